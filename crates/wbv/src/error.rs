@@ -1,0 +1,34 @@
+//! Errors of the core, worded for the user: each names the file, field or value at fault.
+
+use thiserror::Error;
+
+/// Everything that can go wrong while reading, building or analysing a model.
+#[derive(Debug, Error)]
+pub enum WbvError {
+    /// A model source that cannot be read (a missing file, a permission problem).
+    #[error("cannot read model file '{path}': {reason}")]
+    Unreadable { path: String, reason: String },
+
+    /// A TOML syntax or schema error, with the location already in `message`.
+    #[error("{source_name}: {message}")]
+    Parse { source_name: String, message: String },
+
+    /// A model whose content is well-formed TOML but physically or logically invalid.
+    #[error("{source_name}: {message}")]
+    Invalid { source_name: String, message: String },
+
+    /// An unknown preset name.
+    #[error("unknown preset '{name}'; known presets: {known}")]
+    UnknownPreset { name: String, known: String },
+
+    /// A `--set PATH=VALUE` override that cannot be applied.
+    #[error("--set {path}: {message}")]
+    Override { path: String, message: String },
+
+    /// A simulation or analysis option that is out of range.
+    #[error("{0}")]
+    Option(String),
+}
+
+/// Result alias of the core.
+pub type Result<T> = std::result::Result<T, WbvError>;

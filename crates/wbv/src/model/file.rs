@@ -1,0 +1,111 @@
+//! Reading model files: TOML text → overrides applied → [`Model`] → validated.
+
+use super::{overrides, validate, Model};
+use crate::error::{Result, WbvError};
+use std::path::Path;
+
+/// Where a model's text came from, for messages ("model.toml", "preset saravanan-half-car").
+#[derive(Debug, Clone)]
+pub struct ModelSource {
+    /// Human-readable name of the source.
+    pub name: String,
+    /// The TOML text.
+    pub text: String,
+}
+
+/// Reads a model file, applies `--set` overrides and validates it.
+pub fn load_model(path: &Path, sets: &[String]) -> Result<Model> {
+    let text = std::fs::read_to_string(path).map_err(|e| WbvError::Unreadable {
+        path: path.display().to_string(),
+        reason: e.to_string(),
+    })?;
+    parse_model(&ModelSource { name: path.display().to_string(), text }, sets)
+}
+
+/// Parses model TOML, applies `--set PATH=VALUE` overrides and validates the result.
+pub fn parse_model(source: &ModelSource, sets: &[String]) -> Result<Model> {
+    let mut table: toml::Table = toml::from_str(&source.text).map_err(|e| parse_error(source, &e))?;
+    for set in sets {
+        overrides::apply(&mut table, set)?;
+    }
+    // Re-serialising loses spans, so schema errors are first checked on the original text
+    // (where lines are meaningful) and only then on the overridden table.
+    let _: Model = toml::from_str(&source.text).map_err(|e| parse_error(source, &e))?;
+    let model: Model = toml::Value::Table(table).try_into().map_err(|e: toml::de::Error| {
+        WbvError::Parse { source_name: source.name.clone(), message: decorate(e.message()) }
+    })?;
+    validate::validate(&model).map_err(|message| {
+        let line = locate(&source.text, &message);
+        WbvError::Invalid {
+            source_name: match line {
+                Some(l) => format!("{}, line {l}", source.name),
+                None => source.name.clone(),
+            },
+            message,
+        }
+    })?;
+    Ok(model)
+}
+
+fn parse_error(source: &ModelSource, e: &toml::de::Error) -> WbvError {
+    let at = e.span().map(|s| line_col(&source.text, s.start));
+    let name = match at {
+        Some((l, c)) => format!("{}, line {l}, column {c}", source.name),
+        None => source.name.clone(),
+    };
+    WbvError::Parse { source_name: name, message: decorate(e.message()) }
+}
+
+/// 1-based line and column of a byte offset.
+fn line_col(text: &str, offset: usize) -> (usize, usize) {
+    let before = &text[..offset.min(text.len())];
+    let line = before.matches('\n').count() + 1;
+    let col = before.rsplit('\n').next().map_or(0, |s| s.chars().count()) + 1;
+    (line, col)
+}
+
+/// Adds "did you mean" to serde's unknown-field and unknown-variant messages.
+fn decorate(message: &str) -> String {
+    let message = message.trim().to_string();
+    let Some(rest) = message.split_once("unknown field `").or_else(|| message.split_once("unknown variant `")).map(|x| x.1) else {
+        return message;
+    };
+    let Some((given, expected)) = rest.split_once('`') else { return message };
+    let candidates: Vec<&str> = expected.split('`').skip(1).step_by(2).collect();
+    match candidates
+        .iter()
+        .map(|c| (strsim::levenshtein(given, c), *c))
+        .min()
+        .filter(|(d, c)| *d <= (c.len().max(given.len()) / 2).max(2))
+    {
+        Some((_, best)) => format!("{message} (did you mean `{best}`?)"),
+        None => message,
+    }
+}
+
+/// The line of the first quoted name in a validation message (`body 'head': …`), if any.
+fn locate(text: &str, message: &str) -> Option<usize> {
+    let name = message.split('\'').nth(1)?;
+    let needle = format!("\"{name}\"");
+    let offset = text.find(&needle)?;
+    Some(line_col(text, offset).0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn did_you_mean_suggests_the_nearest_field() {
+        let m = decorate("unknown field `mas`, expected one of `name`, `mass`, `pitch_inertia`");
+        assert!(m.ends_with("(did you mean `mass`?)"), "{m}");
+        let m = decorate("unknown field `zzzzzzzz`, expected one of `name`, `mass`");
+        assert!(!m.contains("did you mean"), "{m}");
+    }
+
+    #[test]
+    fn line_and_column_are_one_based() {
+        assert_eq!(line_col("ab\ncd", 4), (2, 2));
+        assert_eq!(line_col("ab", 0), (1, 1));
+    }
+}

@@ -1,0 +1,214 @@
+//! A model described as data: bodies, road contacts and the links (spring ∥ damper) between them.
+//!
+//! The [`Model`] is the one type every analysis starts from; [`crate::assembly`] turns it into
+//! matrices. Models are read from TOML ([`file`]), may be presets ([`crate::presets`]), and any
+//! number in them can be overridden by path ([`overrides`]).
+
+pub mod file;
+pub mod overrides;
+mod validate;
+
+pub use file::{load_model, parse_model, ModelSource};
+
+use serde::{Deserialize, Serialize};
+
+/// A point on a body, measured from its centre of gravity in ISO 8855 axes (x forward, y left), m.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct Point {
+    /// Longitudinal offset from the body's centre of gravity, m (forward positive).
+    pub x: f64,
+    /// Lateral offset from the body's centre of gravity, m (left positive).
+    pub y: f64,
+}
+
+/// A rigid body: heave always, pitch and roll when their inertias are given.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Body {
+    /// Unique name; also the name of its heave degree of freedom.
+    pub name: String,
+    /// Mass, kg.
+    pub mass: f64,
+    /// Pitch inertia about the y axis through the centre of gravity, kg·m²; adds a pitch DOF.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pitch_inertia: Option<f64>,
+    /// Roll inertia about the x axis through the centre of gravity, kg·m²; adds a roll DOF.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub roll_inertia: Option<f64>,
+    /// Symbol of the mass in printed equations (e.g. `m_h`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub symbol: Option<String>,
+    /// Symbol of the heave coordinate in printed equations (e.g. `y1`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub coordinate: Option<String>,
+    /// Free text: where the numbers come from, which are assumptions.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub note: Option<String>,
+}
+
+/// Which wheel track a road contact runs on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Track {
+    /// Left track (y > 0).
+    Left,
+    /// Right track (y < 0).
+    Right,
+}
+
+impl std::fmt::Display for Track {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Track::Left => "left",
+            Track::Right => "right",
+        })
+    }
+}
+
+/// A point where the road displaces the lower end of a link (a tyre's footprint).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Contact {
+    /// Unique name (e.g. `front`, `rear_left`).
+    pub name: String,
+    /// Longitudinal position on the vehicle, m (forward positive). The contact furthest forward
+    /// meets the road first; the others are delayed by their distance behind it over the speed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub x: Option<f64>,
+    /// Explicit delay behind the first contact, s (instead of `x`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub delay: Option<f64>,
+    /// Track the contact runs on; a half car's contacts run on the left track by convention.
+    #[serde(default = "default_track")]
+    pub track: Track,
+    /// Symbol of the road input in printed equations (e.g. `u_f`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub symbol: Option<String>,
+}
+
+fn default_track() -> Track {
+    Track::Left
+}
+
+/// A spring and a damper in parallel between a point of an upper body and a point of a lower
+/// body or a road contact. Deflection is the upper point's displacement minus the lower's, m.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Link {
+    /// Unique name; defaults to `upper-lower`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
+    /// Name of the body at the upper end.
+    pub upper: String,
+    /// Name of the body or road contact at the lower end.
+    pub lower: String,
+    /// Attachment on the upper body, from its centre of gravity, m.
+    #[serde(default, skip_serializing_if = "is_origin")]
+    pub upper_at: Point,
+    /// Attachment on the lower body, from its centre of gravity, m (ignored for a contact).
+    #[serde(default, skip_serializing_if = "is_origin")]
+    pub lower_at: Point,
+    /// Stiffness, N/m.
+    pub k: f64,
+    /// Viscous damping, N·s/m.
+    #[serde(default)]
+    pub c: f64,
+    /// Symbol of the stiffness in printed equations (e.g. `k_h`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub k_symbol: Option<String>,
+    /// Symbol of the damping in printed equations (e.g. `C_h`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub c_symbol: Option<String>,
+    /// Free text: where the numbers come from, which are assumptions.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub note: Option<String>,
+}
+
+fn is_origin(p: &Point) -> bool {
+    p.x == 0.0 && p.y == 0.0
+}
+
+impl Link {
+    /// The link's name: the explicit one, or `upper-lower`.
+    pub fn name(&self) -> String {
+        self.name.clone().unwrap_or_else(|| format!("{}-{}", self.upper, self.lower))
+    }
+}
+
+/// Descriptive header of a model.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModelInfo {
+    /// Short name (a preset's name).
+    #[serde(default)]
+    pub name: String,
+    /// One-paragraph description.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub description: Option<String>,
+    /// Statements a user must know: sources, corrections, assumptions.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub notes: Vec<String>,
+    /// Name of the body the occupant sits on, whose acceleration is judged by ISO 2631 (Wk).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seat: Option<String>,
+}
+
+/// A validated lumped-parameter model: every name unique, every reference resolved, every
+/// number physical. Build one with [`parse_model`] or [`load_model`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Model {
+    /// Name, description and notes.
+    #[serde(default)]
+    pub model: ModelInfo,
+    /// Rigid bodies.
+    #[serde(default, rename = "body")]
+    pub bodies: Vec<Body>,
+    /// Road contacts.
+    #[serde(default, rename = "contact")]
+    pub contacts: Vec<Contact>,
+    /// Spring–damper links.
+    #[serde(default, rename = "link")]
+    pub links: Vec<Link>,
+}
+
+/// What a link's lower end is attached to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LowerEnd {
+    /// A body, by index into [`Model::bodies`].
+    Body(usize),
+    /// A road contact, by index into [`Model::contacts`].
+    Contact(usize),
+}
+
+impl Model {
+    /// Index of the body with this name.
+    pub fn body_index(&self, name: &str) -> Option<usize> {
+        self.bodies.iter().position(|b| b.name == name)
+    }
+
+    /// Index of the contact with this name.
+    pub fn contact_index(&self, name: &str) -> Option<usize> {
+        self.contacts.iter().position(|c| c.name == name)
+    }
+
+    /// What the lower end of `link` is attached to (valid models always resolve).
+    pub fn lower_end(&self, link: &Link) -> Option<LowerEnd> {
+        self.body_index(&link.lower)
+            .map(LowerEnd::Body)
+            .or_else(|| self.contact_index(&link.lower).map(LowerEnd::Contact))
+    }
+
+    /// The body judged by ISO 2631 as the seat surface: `model.seat`, else a body named `seat`.
+    pub fn seat_body(&self) -> Option<&str> {
+        match &self.model.seat {
+            Some(s) => Some(s.as_str()),
+            None => self.bodies.iter().find(|b| b.name == "seat").map(|b| b.name.as_str()),
+        }
+    }
+
+    /// The model as TOML, ready to edit and load again.
+    pub fn to_toml(&self) -> String {
+        toml::to_string_pretty(self).unwrap_or_default()
+    }
+}

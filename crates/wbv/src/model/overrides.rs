@@ -1,0 +1,74 @@
+//! `--set PATH=VALUE`: change any number of a model before it is validated.
+//!
+//! A path is `ITEM.FIELD`, where ITEM is the name of a body, link or contact (a link without an
+//! explicit name is `upper-lower`), e.g. `seat-body.k=3000`, `head.mass=4.5`,
+//! `body.pitch_inertia=3500`, `front.x=1.2`. Values are SI numbers, or text for text fields.
+
+use crate::error::{Result, WbvError};
+
+const BODY_FIELDS: &[&str] = &["mass", "pitch_inertia", "roll_inertia", "symbol", "coordinate", "note"];
+const LINK_FIELDS: &[&str] = &["k", "c", "upper", "lower", "k_symbol", "c_symbol", "note", "upper_at.x", "upper_at.y", "lower_at.x", "lower_at.y"];
+const CONTACT_FIELDS: &[&str] = &["x", "delay", "track", "symbol"];
+
+/// Applies one `PATH=VALUE` to the model's TOML table.
+pub fn apply(table: &mut toml::Table, set: &str) -> Result<()> {
+    let err = |path: &str, message: String| WbvError::Override { path: path.to_string(), message };
+    let Some((path, value)) = set.split_once('=') else {
+        return Err(err(set, "expected PATH=VALUE, e.g. seat-body.k=3000".into()));
+    };
+    let (path, value) = (path.trim(), value.trim());
+    let Some((item, field)) = path.split_once('.') else {
+        return Err(err(path, "expected ITEM.FIELD, e.g. seat-body.k".into()));
+    };
+    let value = match value.parse::<f64>() {
+        Ok(v) => toml::Value::Float(v),
+        Err(_) => toml::Value::String(value.to_string()),
+    };
+    let mut names = Vec::new();
+    for (array, fields) in [("body", BODY_FIELDS), ("link", LINK_FIELDS), ("contact", CONTACT_FIELDS)] {
+        let Some(toml::Value::Array(entries)) = table.get_mut(array) else { continue };
+        for entry in entries.iter_mut() {
+            let Some(t) = entry.as_table_mut() else { continue };
+            let name = item_name(array, t);
+            if name != item {
+                names.push(name);
+                continue;
+            }
+            if !fields.contains(&field) {
+                return Err(err(path, format!("{array} '{item}' has no field '{field}'; its fields are {}", fields.join(", "))));
+            }
+            match field.split_once('.') {
+                Some((point, coord)) => {
+                    let p = t.entry(point).or_insert_with(|| toml::Value::Table(Default::default()));
+                    match p.as_table_mut() {
+                        Some(p) => {
+                            p.insert(coord.to_string(), value);
+                        }
+                        None => return Err(err(path, format!("{point} is not a point table"))),
+                    }
+                }
+                None => {
+                    t.insert(field.to_string(), value);
+                }
+            }
+            return Ok(());
+        }
+    }
+    let nearest = names.iter().min_by_key(|n| strsim::levenshtein(n, item));
+    Err(err(
+        path,
+        format!(
+            "no body, link or contact is named '{item}'{}",
+            nearest.map(|n| format!(" (did you mean '{n}'?)")).unwrap_or_default()
+        ),
+    ))
+}
+
+fn item_name(array: &str, t: &toml::Table) -> String {
+    let get = |k: &str| t.get(k).and_then(|v| v.as_str()).unwrap_or("").to_string();
+    match (array, t.get("name").and_then(|v| v.as_str())) {
+        (_, Some(n)) => n.to_string(),
+        ("link", None) => format!("{}-{}", get("upper"), get("lower")),
+        _ => String::new(),
+    }
+}

@@ -1,0 +1,132 @@
+//! Checks that a parsed model is physical and consistent, with messages in the user's terms.
+
+use super::{LowerEnd, Model};
+use std::collections::HashSet;
+
+/// Returns the first problem found, worded for the user.
+pub(super) fn validate(m: &Model) -> Result<(), String> {
+    if m.bodies.is_empty() {
+        return Err("the model has no [[body]]".into());
+    }
+    let mut names = HashSet::new();
+    let mut unique = |kind: &str, name: &str| -> Result<(), String> {
+        if name.is_empty() {
+            return Err(format!("a {kind} has an empty name"));
+        }
+        if !names.insert(name.to_string()) {
+            return Err(format!("{kind} '{name}': the name is used twice (bodies, links and contacts need distinct names)"));
+        }
+        Ok(())
+    };
+    for b in &m.bodies {
+        unique("body", &b.name)?;
+    }
+    for c in &m.contacts {
+        unique("contact", &c.name)?;
+    }
+    for l in &m.links {
+        unique("link", &l.name())?;
+    }
+    for b in &m.bodies {
+        positive(&format!("body '{}'", b.name), "mass", b.mass, "kg")?;
+        if let Some(i) = b.pitch_inertia {
+            positive(&format!("body '{}'", b.name), "pitch_inertia", i, "kg·m²")?;
+        }
+        if let Some(i) = b.roll_inertia {
+            positive(&format!("body '{}'", b.name), "roll_inertia", i, "kg·m²")?;
+        }
+    }
+    for c in &m.contacts {
+        let what = format!("contact '{}'", c.name);
+        match (c.x, c.delay) {
+            (Some(_), Some(_)) => return Err(format!("{what}: give x or delay, not both")),
+            (Some(x), None) if !x.is_finite() => return Err(format!("{what}: x must be finite, got {x} m")),
+            (None, Some(d)) if !(d.is_finite() && d >= 0.0) => return Err(format!("{what}: delay must be finite and not negative, got {d} s")),
+            _ => {}
+        }
+    }
+    for l in &m.links {
+        let what = format!("link '{}'", l.name());
+        if m.body_index(&l.upper).is_none() {
+            return Err(format!(
+                "{what}: upper '{}' is not a body{}",
+                l.upper,
+                if m.contact_index(&l.upper).is_some() { " (a road contact can only be a link's lower end)" } else { "" }
+            ));
+        }
+        if m.lower_end(l).is_none() {
+            let known: Vec<&str> = m.bodies.iter().map(|b| b.name.as_str()).chain(m.contacts.iter().map(|c| c.name.as_str())).collect();
+            return Err(format!("{what}: lower '{}' is neither a body nor a contact; known: {}", l.lower, known.join(", ")));
+        }
+        if l.upper == l.lower {
+            return Err(format!("{what}: connects body '{}' to itself", l.upper));
+        }
+        non_negative(&what, "k", l.k, "N/m")?;
+        non_negative(&what, "c", l.c, "N·s/m")?;
+        for (field, p) in [("upper_at", l.upper_at), ("lower_at", l.lower_at)] {
+            if !(p.x.is_finite() && p.y.is_finite()) {
+                return Err(format!("{what}: {field} must be finite, got ({}, {}) m", p.x, p.y));
+            }
+        }
+    }
+    ground_path(m)?;
+    if let Some(seat) = &m.model.seat {
+        if m.body_index(seat).is_none() {
+            return Err(format!("model.seat '{seat}' is not a body"));
+        }
+    }
+    Ok(())
+}
+
+fn positive(what: &str, field: &str, v: f64, unit: &str) -> Result<(), String> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(format!("{what}: {field} must be positive and finite, got {v} {unit}"))
+    }
+}
+
+fn non_negative(what: &str, field: &str, v: f64, unit: &str) -> Result<(), String> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(())
+    } else {
+        Err(format!("{what}: {field} must be finite and not negative, got {v} {unit}"))
+    }
+}
+
+/// Every body must reach a road contact through springs; otherwise the stiffness matrix is
+/// singular and the body drifts away under any load.
+fn ground_path(m: &Model) -> Result<(), String> {
+    let n = m.bodies.len();
+    let mut grounded = vec![false; n];
+    for l in m.links.iter().filter(|l| l.k > 0.0) {
+        if let (Some(u), Some(LowerEnd::Contact(_))) = (m.body_index(&l.upper), m.lower_end(l)) {
+            grounded[u] = true;
+        }
+    }
+    loop {
+        let mut changed = false;
+        for l in m.links.iter().filter(|l| l.k > 0.0) {
+            if let (Some(u), Some(LowerEnd::Body(b))) = (m.body_index(&l.upper), m.lower_end(l)) {
+                if grounded[u] != grounded[b] {
+                    grounded[u] = true;
+                    grounded[b] = true;
+                    changed = true;
+                }
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+    let floating: Vec<&str> = (0..n).filter(|&i| !grounded[i]).map(|i| m.bodies[i].name.as_str()).collect();
+    if floating.is_empty() {
+        Ok(())
+    } else {
+        Err(format!(
+            "body '{}' has no path through springs to a road contact (the stiffness matrix is singular){}",
+            floating[0],
+            if floating.len() > 1 { format!("; so do: {}", floating[1..].join(", ")) } else { String::new() }
+        ))
+    }
+}

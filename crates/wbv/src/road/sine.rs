@@ -1,0 +1,114 @@
+//! Sinusoidal field profile: h(s) = A·sin(2π s/λ + φ_track), the paper's excitation.
+
+use super::{contact_delays, RoadInput};
+use crate::error::{Result, WbvError};
+use crate::model::{Model, Track};
+use std::f64::consts::PI;
+
+/// A sinusoidal road, as the user gives it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SineSpec {
+    /// Amplitude A, m.
+    pub amplitude_m: f64,
+    /// Wavelength λ, m.
+    pub wavelength_m: f64,
+    /// Speed v, m/s; the excitation frequency is v/λ.
+    pub speed_mps: f64,
+    /// Phase of the right track relative to the left, rad (0: identical tracks, no roll input).
+    pub right_phase_rad: f64,
+}
+
+impl SineSpec {
+    /// The default excitation of PRESETS.md §1, wbv's choice (the paper gives none):
+    /// A = 0.025 m, λ = 1.0 m, v = 2.0 m/s, i.e. 2 Hz.
+    pub const PAPER_DEFAULT: SineSpec = SineSpec { amplitude_m: 0.025, wavelength_m: 1.0, speed_mps: 2.0, right_phase_rad: 0.0 };
+
+    /// Excitation frequency v/λ, Hz.
+    pub fn frequency_hz(&self) -> f64 {
+        self.speed_mps / self.wavelength_m
+    }
+}
+
+/// u_j(t) = A·sin(ω(t − τ_j) + φ_j), all contacts from t = 0 with the state at rest: the
+/// paper's form (front A·sin ωt, rear A·sin(ωt − α), α = ωL/v).
+#[derive(Debug, Clone)]
+pub struct SineRoad {
+    spec: SineSpec,
+    omega: f64,
+    /// Phase of each contact, rad: −ω τ_j + φ_track.
+    phase: Vec<f64>,
+}
+
+impl SineRoad {
+    /// Builds the road for a model's contacts.
+    pub fn new(model: &Model, spec: SineSpec) -> Result<SineRoad> {
+        for (what, v, unit) in [("amplitude", spec.amplitude_m, "m"), ("wavelength", spec.wavelength_m, "m"), ("speed", spec.speed_mps, "m/s")] {
+            let ok = if what == "amplitude" { v.is_finite() && v >= 0.0 } else { v.is_finite() && v > 0.0 };
+            if !ok {
+                return Err(WbvError::Option(format!("{what} must be {} and finite, got {v} {unit}", if what == "amplitude" { "non-negative" } else { "positive" })));
+            }
+        }
+        if !spec.right_phase_rad.is_finite() {
+            return Err(WbvError::Option(format!("right-track phase must be finite, got {} rad", spec.right_phase_rad)));
+        }
+        let omega = 2.0 * PI * spec.frequency_hz();
+        let delays = contact_delays(model, spec.speed_mps)?;
+        let phase = model
+            .contacts
+            .iter()
+            .zip(&delays)
+            .map(|(c, tau)| -omega * tau + if c.track == Track::Right { spec.right_phase_rad } else { 0.0 })
+            .collect();
+        Ok(SineRoad { spec, omega, phase })
+    }
+
+    /// The spec it was built from.
+    pub fn spec(&self) -> SineSpec {
+        self.spec
+    }
+
+    /// Phase of each contact, rad.
+    pub fn phases(&self) -> &[f64] {
+        &self.phase
+    }
+
+    /// Angular frequency, rad/s.
+    pub fn omega(&self) -> f64 {
+        self.omega
+    }
+}
+
+impl RoadInput for SineRoad {
+    fn contacts(&self) -> usize {
+        self.phase.len()
+    }
+
+    fn fill(&mut self, k0: usize, dt: f64, len: usize, u: &mut [f64], udot: &mut [f64]) {
+        let a = self.spec.amplitude_m;
+        // A rotation per sample instead of sin/cos per sample: exact at the block start,
+        // rounding drift over one block is ~1e-14.
+        let (sd, cd) = (self.omega * dt).sin_cos();
+        for (j, &ph) in self.phase.iter().enumerate() {
+            let (mut s, mut c) = (self.omega * k0 as f64 * dt + ph).sin_cos();
+            let (uj, vj) = (&mut u[j * len..(j + 1) * len], &mut udot[j * len..(j + 1) * len]);
+            for i in 0..len {
+                uj[i] = a * s;
+                vj[i] = a * self.omega * c;
+                let s2 = s * cd + c * sd;
+                c = c * cd - s * sd;
+                s = s2;
+            }
+        }
+    }
+
+    fn describe(&self) -> String {
+        format!(
+            "sinusoidal profile: amplitude {} m, wavelength {} m, speed {} m/s ({} Hz), right track phase {}°",
+            self.spec.amplitude_m,
+            self.spec.wavelength_m,
+            self.spec.speed_mps,
+            self.spec.frequency_hz(),
+            self.spec.right_phase_rad.to_degrees()
+        )
+    }
+}
