@@ -7,6 +7,7 @@
 pub mod assembly;
 pub mod equations;
 pub mod error;
+pub mod freq;
 pub mod model;
 pub mod presets;
 pub mod road;

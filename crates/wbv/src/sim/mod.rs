@@ -93,11 +93,20 @@ const BLOCK: usize = 512;
 impl Simulator {
     /// Discretises the model at `rate_hz`.
     pub fn new(sys: &LinearSystem, rate_hz: f64) -> Simulator {
+        Self::build(sys, rate_hz, true)
+    }
+
+    /// The same simulator stepping the dense state (Φ x): slower, for checking the modal one.
+    pub fn new_dense(sys: &LinearSystem, rate_hz: f64) -> Simulator {
+        Self::build(sys, rate_hz, false)
+    }
+
+    fn build(sys: &LinearSystem, rate_hz: f64, modal: bool) -> Simulator {
         let ss = sys.state_space();
         let dt = 1.0 / rate_hz;
         let d = Discrete::new(&ss, dt);
         let map = sys.outputs();
-        let (stepper, cz_re, cz_im) = match Modes::new(&ss.a) {
+        let (stepper, cz_re, cz_im) = match Modes::new(&ss.a).filter(|_| modal) {
             Some(modes) => {
                 let cz = map.c.map(|x| Complex::new(x, 0.0)) * &modes.v;
                 let w = DMatrix::from_fn(cz.nrows(), cz.ncols(), |_, k| modes.weight[k]);
