@@ -1,1 +1,49 @@
-fn main() {}
+//! `wbv`: whole-body vibration of vehicle occupants, from the command line.
+//!
+//! A thin face over the `wbv` core and the `wbv-iso2631` standard: argument parsing, file
+//! formats, tables, JSON and output folders live here; physics does not.
+
+mod commands;
+mod output;
+mod plot;
+mod table;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// Whole-body vibration of vehicle occupants: models, roads, simulation and ISO 2631.
+#[derive(Parser)]
+#[command(name = "wbv", version, about, long_about = None, after_help = "Start with `wbv run`: the paper's tractor and driver, judged by ISO 2631.")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// The main job: the paper's half car over the default road, with its report folder.
+    Run(commands::run::RunArgs),
+    /// Simulate a model over a road and tabulate r.m.s. and peak accelerations.
+    Simulate(commands::simulate::SimulateArgs),
+    /// Print a model's equations of motion (and with --matrices its M, C, K, B).
+    Equations(commands::equations::EquationsArgs),
+    /// List the built-in models, or print one as TOML.
+    Presets(commands::presets::PresetsArgs),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match &cli.command {
+        Command::Run(a) => commands::run::run(a),
+        Command::Simulate(a) => commands::simulate::run(a),
+        Command::Equations(a) => commands::equations::run(a),
+        Command::Presets(a) => commands::presets::run(a),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}

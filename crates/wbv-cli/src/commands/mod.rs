@@ -1,0 +1,6 @@
+//! One file per verb.
+
+pub mod equations;
+pub mod presets;
+pub mod run;
+pub mod simulate;

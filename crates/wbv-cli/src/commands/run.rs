@@ -1,0 +1,71 @@
+//! `wbv run`: the main job, the paper's half car over wbv's default road, beside Table 2.
+
+use super::simulate::{print_human, simulate, write_outputs, RoadArgs, RunOptions};
+use crate::output::OutputDir;
+use anyhow::Result;
+use clap::Args;
+use std::path::PathBuf;
+
+/// The paper's Table 2: r.m.s. accelerations (m/s²) of each mass over 120 s, as printed.
+/// It cannot be reproduced by any single sinusoid (ERRATA.md); shown for comparison only.
+const PAPER_TABLE_2: [(&str, f64); 8] = [
+    ("head", 0.24),
+    ("upper_torso", 0.30),
+    ("viscera", 0.31),
+    ("lower_torso", 0.53),
+    ("seat", 0.86),
+    ("body", 1.77),
+    ("front_wheel", 2.37),
+    ("rear_wheel", 1.58),
+];
+
+const WHY_DIFFERENT: &str = "Why the columns differ: the paper gives no excitation (amplitude, frequency, phase) and its \
+Table 2 cannot be reproduced by any single sinusoid of its own model: for a sinusoid the ratios seat/body, \
+lower torso/seat, viscera/lower torso and head/upper torso depend on frequency alone, and Table 2's ratios call \
+for five different frequencies (about 1.8, 9, 20, 24 and 43 Hz); below about 30 Hz this occupant's head always \
+moves more than its upper torso, the opposite of Table 2 (ERRATA.md). wbv is not tuned to Table 2.";
+
+/// The main job: the paper's 8-DOF half car, 120 s over wbv's default road, judged by ISO 2631.
+#[derive(Args)]
+#[command(after_help = "Examples:\n  wbv run\n  wbv run --out results/ --hours 6\n  wbv run --json")]
+pub struct RunArgs {
+    /// Folder for the results.
+    #[arg(long, value_name = "DIR", default_value = "wbv-out")]
+    pub out: PathBuf,
+    /// Replace an existing output folder that wbv did not write.
+    #[arg(long)]
+    pub force: bool,
+    /// Print one JSON object on stdout instead of tables.
+    #[arg(long)]
+    pub json: bool,
+    #[command(flatten)]
+    pub options: RunOptions,
+}
+
+/// Runs `wbv run`.
+pub fn run(args: &RunArgs) -> Result<()> {
+    let model = wbv::presets::load("saravanan-half-car", &[])?;
+    let road = RoadArgs {
+        amplitude: wbv::road::SineSpec::PAPER_DEFAULT.amplitude_m,
+        wavelength: wbv::road::SineSpec::PAPER_DEFAULT.wavelength_m,
+        frequency: None,
+        speed: wbv::road::SineSpec::PAPER_DEFAULT.speed_mps,
+        right_phase: 0.0,
+    };
+    let out = OutputDir::create(&args.out, args.force)?;
+    let mut outcome = simulate(model, &road, &args.options)?;
+    outcome.summary.notes.push(WHY_DIFFERENT.into());
+    write_outputs(out.path(), &outcome)?;
+    let written = out.commit()?;
+    if args.json {
+        let mut v = serde_json::to_value(&outcome.summary)?;
+        v["paper_table_2_rms_acceleration"] = serde_json::json!(PAPER_TABLE_2.iter().map(|(n, a)| (n.to_string(), *a)).collect::<std::collections::BTreeMap<_, _>>());
+        v["output_folder"] = serde_json::json!(written.display().to_string());
+        println!("{}", serde_json::to_string_pretty(&v)?);
+    } else {
+        let paper = |name: &str| PAPER_TABLE_2.iter().find(|(n, _)| *n == name).map(|(_, a)| format!("{a:.2}"));
+        print_human(&outcome.summary, Some(("paper Table 2 r.m.s. (m/s²)", &paper)));
+        println!("\nWrote {}/ (timeseries.csv, summary.json, acceleration_*.svg)", written.display());
+    }
+    Ok(())
+}

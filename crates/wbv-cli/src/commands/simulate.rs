@@ -1,0 +1,414 @@
+//! `wbv simulate MODEL [road] [--duration S] [--rate HZ] [--set P=V]… [--out DIR] [--json]`.
+
+use crate::output::OutputDir;
+use crate::plot::{write_svg, Chart, Scale, Series};
+use crate::table::Table;
+use anyhow::{Context, Result};
+use clap::Args;
+use serde::Serialize;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use wbv::assembly::OutputKind;
+use wbv::road::{contact_delays, RoadInput, SineRoad, SineSpec};
+use wbv::sim::{peak, rms, SimOptions, TimeResponse};
+use wbv::{LinearSystem, Model};
+use wbv_iso2631::SeatAssessment;
+
+/// The road: a sinusoidal field profile (defaults: PRESETS.md §1, wbv's choice).
+#[derive(Args, Clone, Debug)]
+pub struct RoadArgs {
+    /// Profile amplitude A, m.
+    #[arg(long, default_value_t = SineSpec::PAPER_DEFAULT.amplitude_m, value_name = "M")]
+    pub amplitude: f64,
+    /// Profile wavelength λ, m.
+    #[arg(long, default_value_t = SineSpec::PAPER_DEFAULT.wavelength_m, value_name = "M", conflicts_with = "frequency")]
+    pub wavelength: f64,
+    /// Excitation frequency, Hz (sets the wavelength to speed/frequency).
+    #[arg(long, value_name = "HZ")]
+    pub frequency: Option<f64>,
+    /// Forward speed, m/s: sets the delay of each contact behind the front one (wheelbase/speed).
+    #[arg(long, default_value_t = SineSpec::PAPER_DEFAULT.speed_mps, value_name = "M/S")]
+    pub speed: f64,
+    /// Phase of the right track relative to the left, degrees (excites roll in a full car).
+    #[arg(long, default_value_t = 0.0, value_name = "DEG", allow_hyphen_values = true)]
+    pub right_phase: f64,
+}
+
+impl RoadArgs {
+    /// The sinusoid these options describe.
+    pub fn spec(&self) -> SineSpec {
+        let wavelength_m = match self.frequency {
+            Some(f) => self.speed / f,
+            None => self.wavelength,
+        };
+        SineSpec { amplitude_m: self.amplitude, wavelength_m, speed_mps: self.speed, right_phase_rad: self.right_phase.to_radians() }
+    }
+
+    fn is_default(&self) -> bool {
+        self.spec() == SineSpec::PAPER_DEFAULT
+    }
+}
+
+/// Run length, sampling and the working day.
+#[derive(Args, Clone, Debug)]
+pub struct RunOptions {
+    /// Simulated time, s.
+    #[arg(long, default_value_t = 120.0, value_name = "S", allow_hyphen_values = true)]
+    pub duration: f64,
+    /// Sample rate, Hz.
+    #[arg(long, default_value_t = 1000.0, value_name = "HZ", allow_hyphen_values = true)]
+    pub rate: f64,
+    /// Hours of such driving per working day, for A(8) and the hours to the action value.
+    #[arg(long, default_value_t = 8.0, value_name = "H", allow_hyphen_values = true)]
+    pub hours: f64,
+}
+
+/// Simulate a model over a road; tabulate r.m.s. and peak absolute acceleration per DOF and the
+/// ISO 2631-1 assessment of the seat.
+#[derive(Args)]
+#[command(after_help = "Examples:\n  wbv simulate saravanan-half-car\n  wbv simulate my-tractor.toml --speed 3 --wavelength 2 --duration 60 --json\n  wbv simulate saravanan-half-car --set seat-body.k=3000 --out results/")]
+pub struct SimulateArgs {
+    /// A preset name or a model file (TOML).
+    pub model: String,
+    #[command(flatten)]
+    pub road: RoadArgs,
+    #[command(flatten)]
+    pub options: RunOptions,
+    /// Override a parameter, e.g. `seat-body.k=3000` (SI units); repeatable.
+    #[arg(long = "set", value_name = "PATH=VALUE")]
+    pub sets: Vec<String>,
+    /// Write timeseries.csv, summary.json and plots to this folder.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Replace an existing output folder that wbv did not write.
+    #[arg(long)]
+    pub force: bool,
+    /// Print one JSON object on stdout instead of tables.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// r.m.s. and peak of one DOF, SI units.
+#[derive(Serialize)]
+pub struct DofSummary {
+    pub name: String,
+    /// Unit of the acceleration figures (m/s² or rad/s²).
+    pub acceleration_unit: &'static str,
+    pub rms_acceleration: f64,
+    pub peak_acceleration: f64,
+    pub rms_velocity: f64,
+    pub rms_displacement: f64,
+    pub peak_displacement: f64,
+}
+
+/// r.m.s. and peak of one link's deflection (m) and force (N).
+#[derive(Serialize)]
+pub struct LinkSummary {
+    pub name: String,
+    pub rms_deflection: f64,
+    pub peak_deflection: f64,
+    pub rms_force: f64,
+    pub peak_force: f64,
+}
+
+/// The road as used, SI units.
+#[derive(Serialize)]
+pub struct RoadSummary {
+    pub kind: &'static str,
+    pub description: String,
+    pub amplitude_m: f64,
+    pub wavelength_m: f64,
+    pub speed_mps: f64,
+    pub frequency_hz: f64,
+    pub right_phase_deg: f64,
+    /// Delay of each contact behind the front one, s.
+    pub contact_delays_s: Vec<(String, f64)>,
+    /// Whether this is wbv's default excitation (an assumption: the paper gives none).
+    pub is_wbv_default: bool,
+}
+
+/// ISO 2631-1 judgement of the seat surface.
+#[derive(Serialize)]
+pub struct SeatIso {
+    /// The body whose acceleration was judged (weighting Wk, k = 1).
+    pub seat: String,
+    #[serde(flatten)]
+    pub assessment: SeatAssessment,
+}
+
+/// Everything `wbv simulate` reports.
+#[derive(Serialize)]
+pub struct Summary {
+    pub model: String,
+    pub duration_s: f64,
+    pub rate_hz: f64,
+    /// How the state was stepped: "modal" or "dense" exact discretisation.
+    pub stepper: &'static str,
+    pub road: RoadSummary,
+    pub dofs: Vec<DofSummary>,
+    pub links: Vec<LinkSummary>,
+    /// None when the model has no seat or the record cannot be assessed (see `notes`).
+    pub iso2631: Option<SeatIso>,
+    /// Sources, corrections and assumptions of the model and the run.
+    pub notes: Vec<String>,
+}
+
+/// A finished simulation with its summary.
+pub struct Outcome {
+    /// The model as simulated (after --set).
+    #[allow(dead_code)]
+    pub model: Model,
+    pub response: TimeResponse,
+    pub summary: Summary,
+}
+
+/// Validates, simulates and summarises: the part shared by `wbv simulate` and `wbv run`.
+pub fn simulate(model: Model, road_args: &RoadArgs, opts: &RunOptions) -> Result<Outcome> {
+    let sys = LinearSystem::assemble(&model)?;
+    let sim_opts = SimOptions { duration_s: opts.duration, rate_hz: opts.rate };
+    wbv::sim::check_options(&sys, &sim_opts)?;
+    if !(opts.hours.is_finite() && opts.hours > 0.0 && opts.hours <= 24.0) {
+        anyhow::bail!("--hours must be more than 0 and at most 24, got {} h", opts.hours);
+    }
+    let spec = road_args.spec();
+    let mut road = SineRoad::new(&model, spec)?;
+    let sim = wbv::sim::Simulator::new(&sys, opts.rate);
+    let rows: Vec<usize> = (0..sim.output_map().names.len()).collect();
+    let samples = (opts.duration * opts.rate).round() as usize;
+    let response = sim.run(&mut road, samples, &rows)?;
+    let stats = |name: &str, kind| response.get(name, kind).map(|x| (rms(x), peak(x))).unwrap_or((0.0, 0.0));
+    let dofs = sys
+        .dofs
+        .iter()
+        .map(|d| {
+            let (ra, pa) = stats(&d.name, OutputKind::Acceleration);
+            let (rv, _) = stats(&d.name, OutputKind::Velocity);
+            let (rd, pd) = stats(&d.name, OutputKind::Displacement);
+            DofSummary {
+                name: d.name.clone(),
+                acceleration_unit: if d.unit() == "rad" { "rad/s²" } else { "m/s²" },
+                rms_acceleration: ra,
+                peak_acceleration: pa,
+                rms_velocity: rv,
+                rms_displacement: rd,
+                peak_displacement: pd,
+            }
+        })
+        .collect();
+    let links = sys
+        .links
+        .iter()
+        .map(|l| {
+            let (rd, pd) = stats(&l.name, OutputKind::Deflection);
+            let (rf, pf) = stats(&l.name, OutputKind::Force);
+            LinkSummary { name: l.name.clone(), rms_deflection: rd, peak_deflection: pd, rms_force: rf, peak_force: pf }
+        })
+        .collect();
+    let mut notes = model.model.notes.clone();
+    if road_args.is_default() {
+        notes.push(format!(
+            "Assumption (wbv): the paper gives no excitation; wbv's default is PRESETS.md §1: {}.",
+            road.describe()
+        ));
+    }
+    notes.push("Initial state: at rest (zero), all contacts driven from t = 0 (the paper's form); peaks include the start-up transient.".into());
+    let iso2631 = match model.seat_body() {
+        None => {
+            notes.push("ISO 2631: not assessed, the model names no seat (model.seat).".into());
+            None
+        }
+        Some(seat) => {
+            let acc = response.get(seat, OutputKind::Acceleration).context("seat output")?;
+            match wbv_iso2631::assess_seat_z(acc, opts.rate, opts.hours) {
+                Ok(a) => Some(SeatIso { seat: seat.to_string(), assessment: a }),
+                Err(e) => {
+                    notes.push(format!("ISO 2631: not assessed: {e}"));
+                    None
+                }
+            }
+        }
+    };
+    let delays = contact_delays(&model, spec.speed_mps)?;
+    let summary = Summary {
+        model: model.model.name.clone(),
+        duration_s: opts.duration,
+        rate_hz: opts.rate,
+        stepper: if sim.is_modal() { "modal" } else { "dense" },
+        road: RoadSummary {
+            kind: "sine",
+            description: road.describe(),
+            amplitude_m: spec.amplitude_m,
+            wavelength_m: spec.wavelength_m,
+            speed_mps: spec.speed_mps,
+            frequency_hz: spec.frequency_hz(),
+            right_phase_deg: road_args.right_phase,
+            contact_delays_s: model.contacts.iter().map(|c| c.name.clone()).zip(delays).collect(),
+            is_wbv_default: road_args.is_default(),
+        },
+        dofs,
+        links,
+        iso2631,
+        notes,
+    };
+    Ok(Outcome { model, response, summary })
+}
+
+/// The per-DOF table (the paper's Table 2 form), with an optional extra column.
+pub fn dof_table(summary: &Summary, extra: Option<(&str, &dyn Fn(&str) -> Option<String>)>) -> String {
+    let mut header = vec!["DOF".to_string(), "r.m.s. accel.".into(), "peak accel.".into(), "unit".into(), "r.m.s. displ. (m or rad)".into()];
+    if let Some((h, _)) = extra {
+        header.push(h.to_string());
+    }
+    let mut t = Table::new(header);
+    for d in &summary.dofs {
+        let mut row = vec![d.name.clone(), format!("{:.4}", d.rms_acceleration), format!("{:.4}", d.peak_acceleration), d.acceleration_unit.to_string(), format!("{:.3e}", d.rms_displacement)];
+        if let Some((_, f)) = extra {
+            row.push(f(&d.name).unwrap_or_else(|| "–".into()));
+        }
+        t.row(row);
+    }
+    t.render()
+}
+
+/// The ISO 2631-1 block for people.
+pub fn iso_text(summary: &Summary) -> String {
+    let Some(iso) = &summary.iso2631 else {
+        return "ISO 2631-1: not assessed (see notes).\n".into();
+    };
+    let a = &iso.assessment;
+    let m = &a.metrics;
+    let h = wbv_iso2631::exposure::format_hours;
+    let mut s = format!("ISO 2631-1 at the seat surface ('{}', vertical, Wk, k = 1):\n", iso.seat);
+    s += &format!("  a_w = {:.3} m/s²   VDV = {:.2} m/s^1.75   MTVV = {:.3} m/s²   crest factor = {:.2}\n", m.aw, m.vdv, m.mtvv, m.crest_factor);
+    s += &format!("  for {} h a day: A(8) = {:.3} m/s², VDV(day) = {:.2} m/s^1.75\n", a.hours_per_day, a.a8, a.vdv_day);
+    s += &format!("  health guidance caution zone (Annex B): {} (a_w·T^½), {} (a_w·T^¼)\n", zone(a.zone_sqrt), zone(a.zone_fourth));
+    s += &format!("  comfort (Annex C): {}\n", a.comfort.join("; "));
+    s += &format!(
+        "  Directive 2002/44/EC: action value (A(8) 0.5 m/s²) reached after {}; limit value (1.15 m/s²) after {}\n",
+        h(a.hours_to_action_a8),
+        h(a.hours_to_limit_a8)
+    );
+    s += &format!("  by VDV: action value (9.1 m/s^1.75) after {}; limit value (21 m/s^1.75) after {}\n", h(a.hours_to_action_vdv), h(a.hours_to_limit_vdv));
+    for w in &a.warnings {
+        s += &format!("  warning: {w}\n");
+    }
+    s
+}
+
+fn zone(z: wbv_iso2631::CautionZone) -> String {
+    serde_json::to_value(z).ok().and_then(|v| v.as_str().map(String::from)).unwrap_or_else(|| format!("{z:?}").to_lowercase())
+}
+
+/// Writes timeseries.csv, summary.json and acceleration plots into `dir`.
+pub fn write_outputs(dir: &Path, outcome: &Outcome) -> Result<()> {
+    let r = &outcome.response;
+    let path = dir.join("timeseries.csv");
+    let file = std::fs::File::create(&path).with_context(|| format!("cannot write {}", path.display()))?;
+    let mut w = std::io::BufWriter::with_capacity(1 << 20, file);
+    let kind_name = |k: OutputKind| match k {
+        OutputKind::Displacement => "displacement",
+        OutputKind::Velocity => "velocity",
+        OutputKind::Acceleration => "acceleration",
+        OutputKind::Deflection => "deflection",
+        OutputKind::Force => "force",
+    };
+    write!(w, "time [s]")?;
+    for i in 0..r.names.len() {
+        write!(w, ",{} {} [{}]", r.names[i], kind_name(r.kinds[i]), r.units[i])?;
+    }
+    writeln!(w)?;
+    let mut buf = ryu_free::Buffer::default();
+    for k in 0..r.samples {
+        buf.push(r.time(k));
+        w.write_all(buf.take().as_bytes())?;
+        for i in 0..r.names.len() {
+            w.write_all(b",")?;
+            buf.push(r.series(i)[k]);
+            w.write_all(buf.take().as_bytes())?;
+        }
+        w.write_all(b"\n")?;
+    }
+    w.flush()?;
+    let json = serde_json::to_string_pretty(&outcome.summary)?;
+    std::fs::write(dir.join("summary.json"), json + "\n")?;
+    let t: Vec<f64> = (0..r.samples).map(|k| r.time(k)).collect();
+    let zoom_s = 5.0f64.min(r.duration_s());
+    let z0 = r.samples - ((zoom_s / r.dt).round() as usize).min(r.samples);
+    for d in &outcome.summary.dofs {
+        let Some(a) = r.get(&d.name, OutputKind::Acceleration) else { continue };
+        let ylabel = format!("absolute acceleration ({})", d.acceleration_unit);
+        for (suffix, range, title) in [
+            ("", 0..r.samples, format!("{}: acceleration, whole run", d.name)),
+            ("_zoom", z0..r.samples, format!("{}: acceleration, last {zoom_s} s", d.name)),
+        ] {
+            let chart = Chart {
+                title: &title,
+                x_label: "time (s)",
+                y_label: &ylabel,
+                x_scale: Scale::Linear,
+                y_scale: Scale::Linear,
+                series: vec![Series { label: &d.name, x: &t[range.clone()], y: &a[range] }],
+                x_range: None,
+                y_range: None,
+            };
+            write_svg(&chart, &dir.join(format!("acceleration_{}{suffix}.svg", d.name)), 900, 420)?;
+        }
+    }
+    Ok(())
+}
+
+/// Number formatting for the CSV: 7 significant digits, far below any model's uncertainty
+/// and half the size of round-trip text.
+mod ryu_free {
+    use std::fmt::Write;
+    #[derive(Default)]
+    pub struct Buffer(String);
+    impl Buffer {
+        pub fn push(&mut self, v: f64) {
+            self.0.clear();
+            let _ = if v == 0.0 { write!(self.0, "0") } else { write!(self.0, "{v:.6e}") };
+        }
+        pub fn take(&self) -> &str {
+            &self.0
+        }
+    }
+}
+
+/// Runs `wbv simulate`.
+pub fn run(args: &SimulateArgs) -> Result<()> {
+    let model = wbv::resolve_model(&args.model, &args.sets)?;
+    let out = args.out.as_ref().map(|p| OutputDir::create(p, args.force)).transpose()?;
+    let outcome = simulate(model, &args.road, &args.options)?;
+    let written = match out {
+        Some(dir) => {
+            write_outputs(dir.path(), &outcome)?;
+            Some(dir.commit()?)
+        }
+        None => None,
+    };
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&outcome.summary)?);
+    } else {
+        print_human(&outcome.summary, None);
+        if let Some(p) = written {
+            println!("\nWrote {}/ (timeseries.csv, summary.json, acceleration_*.svg)", p.display());
+        }
+    }
+    Ok(())
+}
+
+/// Prints the tables and notes of a summary for people.
+pub fn print_human(summary: &Summary, extra: Option<(&str, &dyn Fn(&str) -> Option<String>)>) {
+    println!("Model '{}': {} s at {} Hz ({} exact discretisation)", summary.model, summary.duration_s, summary.rate_hz, summary.stepper);
+    println!("Road: {}", summary.road.description);
+    println!();
+    print!("{}", dof_table(summary, extra));
+    println!();
+    print!("{}", iso_text(summary));
+    if !summary.notes.is_empty() {
+        println!("\nNotes:");
+        for n in &summary.notes {
+            println!("  - {n}");
+        }
+    }
+}
