@@ -29,6 +29,10 @@ enum Command {
     Equations(commands::equations::EquationsArgs),
     /// List the built-in models, or print one as TOML.
     Presets(commands::presets::PresetsArgs),
+    /// Assess a measured record (CSV or WAV) by ISO 2631-1: metrics, A(8), zones and a verdict.
+    Assess(commands::assess::AssessArgs),
+    /// Combine a day's operations (a_w and duration) into A(8) against Directive 2002/44/EC.
+    Exposure(commands::exposure::ExposureArgs),
 }
 
 fn main() -> ExitCode {
@@ -38,6 +42,8 @@ fn main() -> ExitCode {
         Command::Simulate(a) => commands::simulate::run(a),
         Command::Equations(a) => commands::equations::run(a),
         Command::Presets(a) => commands::presets::run(a),
+        Command::Assess(a) => commands::assess::run(a),
+        Command::Exposure(a) => commands::exposure::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

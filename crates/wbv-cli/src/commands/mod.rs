@@ -1,6 +1,8 @@
 //! One file per verb.
 
+pub mod assess;
 pub mod equations;
+pub mod exposure;
 pub mod presets;
 pub mod run;
 pub mod simulate;

@@ -145,7 +145,10 @@ impl CsvRecord {
             match rec.step {
                 Some(step) => rec.rate = 1.0 / step,
                 None => {
-                    return Err(Iso2631Error::TooShort { metric: "a rate from the time column".into(), needed_s: 0.0, got_s: 0.0 });
+                    return Err(Iso2631Error::Format {
+                        file: rec.file,
+                        message: "only one data row: at least two are needed to find the sampling rate from the time column (or give the rate)".into(),
+                    });
                 }
             }
         }

@@ -4,6 +4,7 @@
 //! A contact at longitudinal position x runs over the profile (x_front − x)/v later than the
 //! foremost contact, so the wheelbase delay follows from the speed.
 
+pub mod iso8608;
 mod sine;
 
 pub use sine::{SineRoad, SineSpec};

@@ -37,6 +37,8 @@ pub struct SineRoad {
     omega: f64,
     /// Phase of each contact, rad: −ω τ_j + φ_track.
     phase: Vec<f64>,
+    /// (sin, cos) of ω·i·dt for i within a block, for the dt it was made for.
+    table: (f64, Vec<(f64, f64)>),
 }
 
 impl SineRoad {
@@ -59,7 +61,7 @@ impl SineRoad {
             .zip(&delays)
             .map(|(c, tau)| -omega * tau + if c.track == Track::Right { spec.right_phase_rad } else { 0.0 })
             .collect();
-        Ok(SineRoad { spec, omega, phase })
+        Ok(SineRoad { spec, omega, phase, table: (0.0, Vec::new()) })
     }
 
     /// The spec it was built from.
@@ -85,18 +87,19 @@ impl RoadInput for SineRoad {
 
     fn fill(&mut self, k0: usize, dt: f64, len: usize, u: &mut [f64], udot: &mut [f64]) {
         let a = self.spec.amplitude_m;
-        // A rotation per sample instead of sin/cos per sample: exact at the block start,
-        // rounding drift over one block is ~1e-14.
-        let (sd, cd) = (self.omega * dt).sin_cos();
+        // sin(α + ωih) = sin α·cos ωih + cos α·sin ωih with a table of the second factors:
+        // exact to rounding, no dependency between samples, so the loop vectorises.
+        if self.table.0 != dt || self.table.1.len() < len {
+            self.table = (dt, (0..len.max(1025)).map(|i| (self.omega * i as f64 * dt).sin_cos()).collect());
+        }
+        let table = &self.table.1[..len];
         for (j, &ph) in self.phase.iter().enumerate() {
-            let (mut s, mut c) = (self.omega * k0 as f64 * dt + ph).sin_cos();
+            let (s0, c0) = (self.omega * k0 as f64 * dt + ph).sin_cos();
             let (uj, vj) = (&mut u[j * len..(j + 1) * len], &mut udot[j * len..(j + 1) * len]);
-            for i in 0..len {
-                uj[i] = a * s;
-                vj[i] = a * self.omega * c;
-                let s2 = s * cd + c * sd;
-                c = c * cd - s * sd;
-                s = s2;
+            let aw = a * self.omega;
+            for ((ui, vi), &(si, ci)) in uj.iter_mut().zip(vj.iter_mut()).zip(table) {
+                *ui = a * (s0 * ci + c0 * si);
+                *vi = aw * (c0 * ci - s0 * si);
             }
         }
     }

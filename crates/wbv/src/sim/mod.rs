@@ -7,6 +7,7 @@ mod response;
 
 pub use discrete::Discrete;
 pub use modal::{ModalStepper, Modes};
+use modal::{Lanes, LANES};
 pub use response::{peak, rms, TimeResponse};
 
 use crate::assembly::{LinearSystem, OutputMap};
@@ -75,20 +76,26 @@ enum Stepper {
 }
 
 /// A prepared simulation: discretised once, run many times (optimisers, benchmarks).
+///
+/// Each block of samples is stepped into a history H (samples × columns: the stepped state,
+/// then u, then u̇), and every output is one product Y = H·W with a precomputed W: the output
+/// work is a matrix multiply, not a loop per sample and output.
 pub struct Simulator {
     stepper: Stepper,
     map: OutputMap,
-    /// −M⁻¹... the p-part of the initial state: p₀ = −B_c u(0) (at rest, q = q̇ = 0).
+    /// p₀ = −B_c u(0): at rest, q = q̇ = 0.
     bc: DMatrix<f64>,
     n: usize,
     nc: usize,
     dt: f64,
-    /// Output coefficients on the stepped coordinates, real and imaginary parts (ny × nk).
-    cz_re: DMatrix<f64>,
-    cz_im: DMatrix<f64>,
+    /// Number of stepped real coordinates (modal: re and im of each kept mode).
+    width: usize,
+    /// Output weights on the history columns (columns × every output).
+    w: DMatrix<f64>,
 }
 
-const BLOCK: usize = 512;
+/// Samples per block: the history of one block stays in the L2 cache.
+const BLOCK: usize = 1024;
 
 impl Simulator {
     /// Discretises the model at `rate_hz`.
@@ -106,20 +113,32 @@ impl Simulator {
         let dt = 1.0 / rate_hz;
         let d = Discrete::new(&ss, dt);
         let map = sys.outputs();
-        let (stepper, cz_re, cz_im) = match Modes::new(&ss.a).filter(|_| modal) {
+        let nc = sys.contacts.len();
+        let ny = map.names.len();
+        // Output rows as functions of the stepped coordinates (re/im parts for modes).
+        let (stepper, width, coef) = match Modes::new(&ss.a).filter(|_| modal) {
             Some(modes) => {
+                let nk = modes.lambda.len();
+                let padded = nk.div_ceil(LANES) * LANES;
                 let cz = map.c.map(|x| Complex::new(x, 0.0)) * &modes.v;
-                let w = DMatrix::from_fn(cz.nrows(), cz.ncols(), |_, k| modes.weight[k]);
-                let re = cz.map(|z| z.re).component_mul(&w);
-                let im = cz.map(|z| z.im).component_mul(&w);
-                (Stepper::Modal(ModalStepper::new(&ss, modes, &d)), re, im)
+                // y = Σ w_k Re(c_k z_k) = Σ w_k (Re c_k · Re z_k − Im c_k · Im z_k); padding is 0.
+                let coef = DMatrix::from_fn(2 * padded, ny, |col, r| {
+                    let k = col % padded;
+                    if k >= nk {
+                        return 0.0;
+                    }
+                    let c = cz[(r, k)] * modes.weight[k];
+                    if col < padded { c.re } else { -c.im }
+                });
+                (Stepper::Modal(ModalStepper::new(modes, &d)), 2 * padded, coef)
             }
-            None => {
-                let ns = ss.a.nrows();
-                (Stepper::Dense(d), map.c.clone(), DMatrix::zeros(map.c.nrows(), ns))
-            }
+            None => (Stepper::Dense(d), 2 * sys.n(), map.c.transpose()),
         };
-        Simulator { stepper, map, bc: sys.bc.clone(), n: sys.n(), nc: sys.contacts.len(), dt, cz_re, cz_im }
+        let mut w = DMatrix::zeros(width + 2 * nc, ny);
+        w.view_mut((0, 0), (width, ny)).copy_from(&coef);
+        w.view_mut((width, 0), (nc, ny)).copy_from(&map.d.transpose());
+        w.view_mut((width + nc, 0), (nc, ny)).copy_from(&map.e.transpose());
+        Simulator { stepper, map, bc: sys.bc.clone(), n: sys.n(), nc, dt, width, w }
     }
 
     /// Whether the fast modal stepper is in use.
@@ -138,15 +157,15 @@ impl Simulator {
         if road.contacts() != self.nc {
             return Err(WbvError::Option(format!("the road drives {} contacts but the model has {}", road.contacts(), self.nc)));
         }
-        let nk = self.cz_re.ncols();
         let nc = self.nc;
-        let mut data = vec![0.0; rows.len() * samples];
+        let cols = self.width + 2 * nc;
+        let w = DMatrix::from_fn(cols, rows.len(), |c, r| self.w[(c, rows[r])]);
+        let mut data = DMatrix::zeros(samples, rows.len());
         let mut u = vec![0.0; nc * (BLOCK + 1)];
         let mut ud = vec![0.0; nc * (BLOCK + 1)];
-        let mut zr = vec![0.0; nk * BLOCK];
-        let mut zi = vec![0.0; nk * BLOCK];
-        let mut state: Vec<Complex<f64>> = Vec::new();
-        let mut dense_x = DVector::zeros(0);
+        // History, time-major: row i holds the stepped coordinates, u and u̇ of sample i.
+        let mut hist = vec![0.0; BLOCK * cols];
+        let mut state: Vec<f64> = Vec::new();
         let mut k0 = 0;
         while k0 < samples {
             let len = BLOCK.min(samples - k0);
@@ -160,42 +179,47 @@ impl Simulator {
                         x0[self.n + i] -= self.bc[(i, j)] * u[j * stride];
                     }
                 }
-                match &self.stepper {
+                state = match &self.stepper {
                     Stepper::Modal(m) => {
-                        let xc = x0.map(|x| Complex::new(x, 0.0));
-                        state = (&m.modes.w * xc).iter().cloned().collect();
+                        let z = &m.modes.w * x0.map(|x| Complex::new(x, 0.0));
+                        let padded = self.width / 2;
+                        let mut s = vec![0.0; 2 * padded];
+                        for (k, zk) in z.iter().enumerate() {
+                            s[k] = zk.re;
+                            s[padded + k] = zk.im;
+                        }
+                        s
                     }
-                    Stepper::Dense(_) => dense_x = x0,
-                }
+                    Stepper::Dense(_) => x0.iter().cloned().collect(),
+                };
             }
             match &self.stepper {
-                Stepper::Modal(m) => step_modal(m, &mut state, &u, stride, len, nc, &mut zr, &mut zi),
-                Stepper::Dense(d) => step_dense(d, &mut dense_x, &u, stride, len, nc, &mut zr),
+                Stepper::Modal(m) => step_modal(m, &mut state, &u, stride, len, nc, &mut hist, cols),
+                Stepper::Dense(d) => step_dense(d, &mut state, &u, stride, len, nc, &mut hist, cols),
             }
-            for (ri, &r) in rows.iter().enumerate() {
-                let y = &mut data[ri * samples + k0..ri * samples + k0 + len];
-                y.fill(0.0);
+            for i in 0..len {
+                let row = &mut hist[i * cols + self.width..(i + 1) * cols];
                 for j in 0..nc {
-                    let (dj, ej) = (self.map.d[(r, j)], self.map.e[(r, j)]);
-                    if dj != 0.0 || ej != 0.0 {
-                        let (uj, udj) = (&u[j * stride..j * stride + len], &ud[j * stride..j * stride + len]);
-                        for i in 0..len {
-                            y[i] += dj * uj[i] + ej * udj[i];
-                        }
-                    }
+                    row[j] = u[j * stride + i];
+                    row[nc + j] = ud[j * stride + i];
                 }
-                for m in 0..nk {
-                    let (a, b) = (self.cz_re[(r, m)], self.cz_im[(r, m)]);
-                    let (xr, xi) = (&zr[m * BLOCK..m * BLOCK + len], &zi[m * BLOCK..m * BLOCK + len]);
-                    if b == 0.0 {
-                        for i in 0..len {
-                            y[i] += a * xr[i];
-                        }
-                    } else {
-                        for i in 0..len {
-                            y[i] += a * xr[i] - b * xi[i];
-                        }
-                    }
+            }
+            if !rows.is_empty() {
+                // Y[k0.., :] = H (len × cols, row-major) · W (cols × outputs, column-major),
+                // written straight into the column-major result.
+                let ny = rows.len();
+                let out = &mut data.as_mut_slice()[k0..];
+                // SAFETY: the strides describe `hist` (len × cols, row-major), `w` (cols × ny,
+                // column-major) and rows k0..k0+len of `data` (samples × ny, column-major),
+                // all in bounds: (len−1)·cols + cols−1 < hist.len(), (ny−1)·samples + len−1 < out.len().
+                unsafe {
+                    matrixmultiply::dgemm(
+                        len, cols, ny, 1.0,
+                        hist.as_ptr(), cols as isize, 1,
+                        w.as_ptr(), 1, cols as isize,
+                        0.0,
+                        out.as_mut_ptr(), 1, samples as isize,
+                    );
                 }
             }
             k0 += len;
@@ -211,39 +235,147 @@ impl Simulator {
     }
 }
 
-/// Records the modal state at each sample of the block, then steps it.
+/// Records the modal state (re parts of every group, then im parts) in row i of `h` at each
+/// sample of the block, then steps it: z ← e^{λh} z + g0·u_i + g1·(u_{i+1} − u_i).
 #[allow(clippy::too_many_arguments)]
-fn step_modal(m: &ModalStepper, z: &mut [Complex<f64>], u: &[f64], stride: usize, len: usize, nc: usize, zr: &mut [f64], zi: &mut [f64]) {
-    for i in 0..len {
-        for (k, zk) in z.iter_mut().enumerate() {
-            zr[k * BLOCK + i] = zk.re;
-            zi[k * BLOCK + i] = zk.im;
-            let mut next = m.decay[k] * *zk;
-            for j in 0..nc {
-                let (u0, u1) = (u[j * stride + i], u[j * stride + i + 1]);
-                next += m.g0[k * nc + j] * u0 + m.g1[k * nc + j] * (u1 - u0);
+fn step_modal(m: &ModalStepper, z: &mut [f64], u: &[f64], stride: usize, len: usize, nc: usize, h: &mut [f64], cols: usize) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+        // SAFETY: the CPU has the features this copy of the kernel is compiled for.
+        unsafe { step_modal_avx2(m, z, u, stride, len, nc, h, cols) };
+        return;
+    }
+    modal_kernel::<false>(m, z, u, stride, len, nc, h, cols)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+#[allow(clippy::too_many_arguments)]
+unsafe fn step_modal_avx2(m: &ModalStepper, z: &mut [f64], u: &[f64], stride: usize, len: usize, nc: usize, h: &mut [f64], cols: usize) {
+    modal_kernel::<true>(m, z, u, stride, len, nc, h, cols)
+}
+
+#[inline(always)]
+fn fma<const FMA: bool>(a: f64, b: f64, c: f64) -> f64 {
+    if FMA { a.mul_add(b, c) } else { a * b + c }
+}
+
+/// Picks a kernel compiled for this model's number of lane groups and contacts, so the
+/// coefficients stay in registers across the time loop; any other size takes the general one.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn modal_kernel<const FMA: bool>(m: &ModalStepper, z: &mut [f64], u: &[f64], stride: usize, len: usize, nc: usize, h: &mut [f64], cols: usize) {
+    macro_rules! fixed {
+        ($($g:literal, $c:literal);*) => {
+            match (m.groups(), nc) {
+                $(($g, $c) => modal_kernel_fixed::<FMA, $g, $c>(m, z, u, stride, len, h, cols),)*
+                _ => modal_kernel_any::<FMA>(m, z, u, stride, len, nc, h, cols),
             }
-            *zk = next;
+        };
+    }
+    fixed!(1, 1; 1, 2; 1, 4; 2, 1; 2, 2; 2, 4; 3, 2; 3, 4; 4, 4)
+}
+
+#[inline(always)]
+fn modal_kernel_fixed<const FMA: bool, const G: usize, const NC: usize>(m: &ModalStepper, z: &mut [f64], u: &[f64], stride: usize, len: usize, h: &mut [f64], cols: usize) {
+    let padded = G * LANES;
+    let load = |v: &[Lanes], off: usize| -> [Lanes; G] { std::array::from_fn(|g| v[off + g]) };
+    let (dr, di) = (load(&m.decay_re, 0), load(&m.decay_im, 0));
+    let g0r: [[Lanes; G]; NC] = std::array::from_fn(|j| load(&m.g0_re, j * G));
+    let g0i: [[Lanes; G]; NC] = std::array::from_fn(|j| load(&m.g0_im, j * G));
+    let g1r: [[Lanes; G]; NC] = std::array::from_fn(|j| load(&m.g1_re, j * G));
+    let g1i: [[Lanes; G]; NC] = std::array::from_fn(|j| load(&m.g1_im, j * G));
+    let mut zr: [Lanes; G] = std::array::from_fn(|g| z[g * LANES..(g + 1) * LANES].try_into().unwrap());
+    let mut zi: [Lanes; G] = std::array::from_fn(|g| z[padded + g * LANES..padded + (g + 1) * LANES].try_into().unwrap());
+    for i in 0..len {
+        let row = &mut h[i * cols..i * cols + 2 * padded];
+        for g in 0..G {
+            row[g * LANES..(g + 1) * LANES].copy_from_slice(&zr[g]);
+            row[padded + g * LANES..padded + (g + 1) * LANES].copy_from_slice(&zi[g]);
         }
+        let u0: [f64; NC] = std::array::from_fn(|j| u[j * stride + i]);
+        let du: [f64; NC] = std::array::from_fn(|j| u[j * stride + i + 1] - u0[j]);
+        for g in 0..G {
+            let (a, b) = (zr[g], zi[g]);
+            let mut nr = [0.0; LANES];
+            let mut ni = [0.0; LANES];
+            for l in 0..LANES {
+                nr[l] = fma::<FMA>(dr[g][l], a[l], -di[g][l] * b[l]);
+                ni[l] = fma::<FMA>(dr[g][l], b[l], di[g][l] * a[l]);
+                for j in 0..NC {
+                    nr[l] = fma::<FMA>(g1r[j][g][l], du[j], fma::<FMA>(g0r[j][g][l], u0[j], nr[l]));
+                    ni[l] = fma::<FMA>(g1i[j][g][l], du[j], fma::<FMA>(g0i[j][g][l], u0[j], ni[l]));
+                }
+            }
+            zr[g] = nr;
+            zi[g] = ni;
+        }
+    }
+    for g in 0..G {
+        z[g * LANES..(g + 1) * LANES].copy_from_slice(&zr[g]);
+        z[padded + g * LANES..padded + (g + 1) * LANES].copy_from_slice(&zi[g]);
     }
 }
 
-fn step_dense(d: &Discrete, x: &mut DVector<f64>, u: &[f64], stride: usize, len: usize, nc: usize, zr: &mut [f64]) {
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn modal_kernel_any<const FMA: bool>(m: &ModalStepper, z: &mut [f64], u: &[f64], stride: usize, len: usize, nc: usize, h: &mut [f64], cols: usize) {
+    let groups = m.groups();
+    let padded = groups * LANES;
+    let mut zr: Vec<Lanes> = (0..groups).map(|g| z[g * LANES..(g + 1) * LANES].try_into().unwrap()).collect();
+    let mut zi: Vec<Lanes> = (0..groups).map(|g| z[padded + g * LANES..padded + (g + 1) * LANES].try_into().unwrap()).collect();
+    for i in 0..len {
+        let row = &mut h[i * cols..i * cols + 2 * padded];
+        for g in 0..groups {
+            row[g * LANES..(g + 1) * LANES].copy_from_slice(&zr[g]);
+            row[padded + g * LANES..padded + (g + 1) * LANES].copy_from_slice(&zi[g]);
+        }
+        for g in 0..groups {
+            let (dr, di) = (&m.decay_re[g], &m.decay_im[g]);
+            let (a, b) = (zr[g], zi[g]);
+            let mut nr = [0.0; LANES];
+            let mut ni = [0.0; LANES];
+            for l in 0..LANES {
+                nr[l] = fma::<FMA>(dr[l], a[l], -di[l] * b[l]);
+                ni[l] = fma::<FMA>(dr[l], b[l], di[l] * a[l]);
+            }
+            for j in 0..nc {
+                let u0 = u[j * stride + i];
+                let du = u[j * stride + i + 1] - u0;
+                let k = j * groups + g;
+                let (g0r, g0i, g1r, g1i) = (&m.g0_re[k], &m.g0_im[k], &m.g1_re[k], &m.g1_im[k]);
+                for l in 0..LANES {
+                    nr[l] = fma::<FMA>(g1r[l], du, fma::<FMA>(g0r[l], u0, nr[l]));
+                    ni[l] = fma::<FMA>(g1i[l], du, fma::<FMA>(g0i[l], u0, ni[l]));
+                }
+            }
+            zr[g] = nr;
+            zi[g] = ni;
+        }
+    }
+    for g in 0..groups {
+        z[g * LANES..(g + 1) * LANES].copy_from_slice(&zr[g]);
+        z[padded + g * LANES..padded + (g + 1) * LANES].copy_from_slice(&zi[g]);
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn step_dense(d: &Discrete, x: &mut Vec<f64>, u: &[f64], stride: usize, len: usize, nc: usize, h: &mut [f64], cols: usize) {
     let ns = x.len();
+    let mut cur = DVector::from_column_slice(x);
     let mut next = DVector::zeros(ns);
     for i in 0..len {
-        for k in 0..ns {
-            zr[k * BLOCK + i] = x[k];
-        }
-        d.phi.mul_to(x, &mut next);
+        h[i * cols..i * cols + ns].copy_from_slice(cur.as_slice());
+        d.phi.mul_to(&cur, &mut next);
         for j in 0..nc {
             let (u0, u1) = (u[j * stride + i], u[j * stride + i + 1]);
             for k in 0..ns {
                 next[k] += d.gamma0[(k, j)] * u0 + d.gamma1[(k, j)] * (u1 - u0);
             }
         }
-        std::mem::swap(x, &mut next);
+        std::mem::swap(&mut cur, &mut next);
     }
+    x.copy_from_slice(cur.as_slice());
 }
 
 /// Simulates `sys` over `road` and records every output (DOF displacement, velocity and

@@ -5,7 +5,6 @@
 //! modes come in conjugate pairs; only one of each is stepped and its output counted twice.
 
 use super::discrete::Discrete;
-use crate::assembly::StateSpace;
 use nalgebra::{Complex, DMatrix};
 
 type C64 = Complex<f64>;
@@ -75,33 +74,66 @@ impl Modes {
     }
 }
 
-/// The discrete system in modal coordinates, ready to step.
+/// Modes are stepped in groups of this many lanes (one AVX2 register).
+pub(crate) const LANES: usize = 4;
+
+/// One group of modes.
+pub(crate) type Lanes = [f64; LANES];
+
+/// The discrete system in modal coordinates, ready to step. Real and imaginary parts are
+/// stored apart and the modes padded to whole groups of [`LANES`] (padding modes are zero), so
+/// one step is a few vector operations.
 #[derive(Debug, Clone)]
 pub struct ModalStepper {
-    /// e^{λh} per kept mode.
-    pub(crate) decay: Vec<C64>,
-    /// V⁻¹Γ0, kept modes × contacts (row-major: [mode·nc + contact]).
-    pub(crate) g0: Vec<C64>,
+    /// e^{λh} per kept mode, by group.
+    pub(crate) decay_re: Vec<Lanes>,
+    pub(crate) decay_im: Vec<Lanes>,
+    /// V⁻¹Γ0 by contact then group: [contact·groups + group].
+    pub(crate) g0_re: Vec<Lanes>,
+    pub(crate) g0_im: Vec<Lanes>,
     /// V⁻¹Γ1, same layout.
-    pub(crate) g1: Vec<C64>,
+    pub(crate) g1_re: Vec<Lanes>,
+    pub(crate) g1_im: Vec<Lanes>,
     pub(crate) modes: Modes,
 }
 
 impl ModalStepper {
     /// Builds the stepper from the modes and the exact discretisation.
-    pub fn new(ss: &StateSpace, modes: Modes, d: &Discrete) -> ModalStepper {
-        let _ = ss;
+    pub fn new(modes: Modes, d: &Discrete) -> ModalStepper {
         let to_c = |m: &DMatrix<f64>| m.map(|x| C64::new(x, 0.0));
         let g0 = &modes.w * to_c(&d.gamma0);
         let g1 = &modes.w * to_c(&d.gamma1);
         let nk = modes.lambda.len();
+        let groups = nk.div_ceil(LANES);
         let nc = d.gamma0.ncols();
-        let flat = |g: &DMatrix<C64>| (0..nk * nc).map(|k| g[(k / nc.max(1), k % nc.max(1))]).collect();
+        let decay: Vec<C64> = modes.lambda.iter().map(|l| (l * d.dt).exp()).collect();
+        let lanes = |f: &dyn Fn(usize) -> f64, g: usize| -> Lanes {
+            let mut a = [0.0; LANES];
+            for (l, v) in a.iter_mut().enumerate() {
+                let k = g * LANES + l;
+                if k < nk {
+                    *v = f(k);
+                }
+            }
+            a
+        };
+        let per_mode = |f: &dyn Fn(usize) -> f64| (0..groups).map(|g| lanes(f, g)).collect::<Vec<_>>();
+        let per_input = |m: &DMatrix<C64>, re: bool| {
+            (0..nc).flat_map(|j| (0..groups).map(move |g| (j, g))).map(|(j, g)| lanes(&|k| if re { m[(k, j)].re } else { m[(k, j)].im }, g)).collect::<Vec<_>>()
+        };
         ModalStepper {
-            decay: modes.lambda.iter().map(|l| (l * d.dt).exp()).collect(),
-            g0: if nc == 0 { Vec::new() } else { flat(&g0) },
-            g1: if nc == 0 { Vec::new() } else { flat(&g1) },
+            decay_re: per_mode(&|k| decay[k].re),
+            decay_im: per_mode(&|k| decay[k].im),
+            g0_re: per_input(&g0, true),
+            g0_im: per_input(&g0, false),
+            g1_re: per_input(&g1, true),
+            g1_im: per_input(&g1, false),
             modes,
         }
+    }
+
+    /// Number of lane groups.
+    pub(crate) fn groups(&self) -> usize {
+        self.decay_re.len()
     }
 }

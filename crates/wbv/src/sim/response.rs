@@ -15,11 +15,12 @@ pub struct TimeResponse {
     pub kinds: Vec<OutputKind>,
     /// SI unit of each output.
     pub units: Vec<&'static str>,
-    data: Vec<f64>,
+    /// samples × outputs, column-major: each series is contiguous.
+    data: nalgebra::DMatrix<f64>,
 }
 
 impl TimeResponse {
-    pub(crate) fn new(dt: f64, samples: usize, names: Vec<String>, kinds: Vec<OutputKind>, units: Vec<&'static str>, data: Vec<f64>) -> Self {
+    pub(crate) fn new(dt: f64, samples: usize, names: Vec<String>, kinds: Vec<OutputKind>, units: Vec<&'static str>, data: nalgebra::DMatrix<f64>) -> Self {
         TimeResponse { dt, samples, names, kinds, units, data }
     }
 
@@ -30,7 +31,7 @@ impl TimeResponse {
 
     /// Series `i`.
     pub fn series(&self, i: usize) -> &[f64] {
-        &self.data[i * self.samples..(i + 1) * self.samples]
+        &self.data.as_slice()[i * self.samples..(i + 1) * self.samples]
     }
 
     /// The series of `name` and `kind`, if recorded.

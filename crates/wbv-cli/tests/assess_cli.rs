@@ -1,0 +1,419 @@
+//! `wbv assess` and `wbv exposure` end to end: closed-form sines, WAV, column mapping,
+//! exposure arithmetic, output folders, and one test per refused input.
+
+use std::f64::consts::PI;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use wbv_iso2631::Weighting;
+
+fn wbv(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_wbv")).args(args).output().expect("run wbv")
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn json(o: &Output) -> serde_json::Value {
+    assert!(o.status.success(), "wbv failed: {}", stderr(o));
+    serde_json::from_slice(&o.stdout).unwrap_or_else(|e| panic!("not JSON ({e}): {}", stdout(o)))
+}
+
+/// Asserts a refusal: the exit code, every fragment in the message, and no panic.
+fn refused(o: &Output, code: i32, fragments: &[&str]) {
+    let err = stderr(o);
+    assert_eq!(o.status.code(), Some(code), "exit code; stderr: {err}");
+    assert!(!err.contains("panicked"), "panic: {err}");
+    for f in fragments {
+        assert!(err.contains(f), "message lacks '{f}': {err}");
+    }
+}
+
+fn close(got: f64, want: f64, rel: f64, what: &str) {
+    assert!(((got - want) / want).abs() < rel, "{what}: got {got}, want {want}");
+}
+
+const FS: f64 = 1000.0;
+/// Amplitudes (m/s²) and frequencies (Hz) of the test sines.
+const X: (f64, f64) = (0.2, 2.0);
+const Y: (f64, f64) = (0.1, 8.0);
+const Z: (f64, f64) = (1.0, 4.0);
+
+fn sine(a: (f64, f64), t: f64) -> f64 {
+    a.0 * (2.0 * PI * a.1 * t).sin()
+}
+
+/// Closed-form a_w of a sine: A·|W(f)|/√2.
+fn aw(a: (f64, f64), w: Weighting) -> f64 {
+    a.0 * w.analog_response(a.1).0 / 2f64.sqrt()
+}
+
+/// Writes `header` and `rows` rows of `row(k)` to `dir/name`.
+fn write_csv(dir: &Path, name: &str, header: &str, rows: usize, row: impl Fn(usize) -> String) -> PathBuf {
+    let mut s = String::with_capacity(rows * 40);
+    s.push_str(header);
+    s.push('\n');
+    for k in 0..rows {
+        s.push_str(&row(k));
+        s.push('\n');
+    }
+    let p = dir.join(name);
+    std::fs::write(&p, s).unwrap();
+    p
+}
+
+/// 1 kHz, three axes, `secs` s, time column t.
+fn three_axis_csv(dir: &Path, secs: f64) -> PathBuf {
+    let n = (secs * FS) as usize;
+    write_csv(dir, "ride.csv", "t,x,y,z", n, |k| {
+        let t = k as f64 / FS;
+        let mut r = String::new();
+        write!(r, "{t:.3},{:.6},{:.6},{:.6}", sine(X, t), sine(Y, t), sine(Z, t)).unwrap();
+        r
+    })
+}
+
+fn axis<'a>(v: &'a serde_json::Value, name: &str) -> &'a serde_json::Value {
+    v["axes"].as_array().unwrap().iter().find(|a| a["axis"] == name).unwrap_or_else(|| panic!("no axis {name}: {v}"))
+}
+
+fn f(v: &serde_json::Value) -> f64 {
+    v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
+}
+
+#[test]
+fn three_axis_sine_matches_closed_forms() {
+    let d = tempfile::tempdir().unwrap();
+    let p = three_axis_csv(d.path(), 20.0);
+    let v = json(&wbv(&["assess", p.to_str().unwrap(), "--json", "--hours", "8"]));
+    close(f(&v["rate_hz"]), FS, 1e-6, "rate");
+    close(f(&v["duration_s"]), 20.0, 1e-9, "duration");
+    let (awx, awy, awz) = (aw(X, Weighting::Wd), aw(Y, Weighting::Wd), aw(Z, Weighting::Wk));
+    for (name, want, w, k) in [("x", awx, "Wd", 1.4), ("y", awy, "Wd", 1.4), ("z", awz, "Wk", 1.0)] {
+        let a = axis(&v, name);
+        close(f(&a["aw"]), want, 0.01, &format!("a_w {name}"));
+        assert_eq!(a["weighting"], w);
+        assert_eq!(f(&a["k"]), k);
+        // A steady sine: MTVV = a_w and peak = √2·a_w, but the filter starts at rest, so the
+        // first second's transient may lift MTVV and the peak by a few %.
+        let (mtvv, cf) = (f(&a["mtvv"]), f(&a["crest_factor"]));
+        assert!(mtvv > 0.99 * want && mtvv < 1.08 * want, "MTVV {name}: {mtvv} vs a_w {want}");
+        assert!(cf > 0.99 * 2f64.sqrt() && cf < 1.6 * 2f64.sqrt(), "crest factor {name}: {cf}");
+        // VDV of a sine: A·|W|·(3T/8)^¼.
+        let vdv_sine = want * 2f64.sqrt() * (3.0 / 8.0f64 * 20.0).powf(0.25);
+        close(f(&a["vdv"]), vdv_sine, 0.02, &format!("VDV {name}"));
+        assert!(a["peak"].is_number());
+    }
+    // MSDV only on the vertical axis (Wf path).
+    assert!(f(&axis(&v, "z")["msdv"]) > 0.0);
+    assert!(axis(&v, "x")["msdv"].is_null());
+    let av = ((1.4 * awx).powi(2) + (1.4 * awy).powi(2) + awz.powi(2)).sqrt();
+    close(f(&v["total_value"]), av, 0.01, "total value");
+    let e = &v["exposure"];
+    assert_eq!(e["governing_axis"], "z");
+    close(f(&e["a8"]), awz, 0.01, "A(8) at 8 h");
+    close(f(&e["a8_x"]), 1.4 * awx, 0.01, "A_x(8)");
+    close(f(&e["hours_to_action_value"]), 8.0 * (0.5 / awz).powi(2), 0.01, "hours to action value");
+    close(f(&e["hours_to_limit_value"]), 8.0 * (1.15 / awz).powi(2), 0.01, "hours to limit value");
+    assert!(f(&e["vdv_day"]) > f(&axis(&v, "z")["vdv"]));
+    assert_eq!(v["zones"]["zone_sqrt"], "Inside");
+    assert!(v["verdict"].as_str().unwrap().contains("action value"));
+}
+
+#[test]
+fn hours_scale_a8_and_default_is_the_record_length() {
+    let d = tempfile::tempdir().unwrap();
+    let p = three_axis_csv(d.path(), 5.0);
+    let awz = aw(Z, Weighting::Wk);
+    let v = json(&wbv(&["assess", p.to_str().unwrap(), "--json", "--hours", "2"]));
+    close(f(&v["exposure"]["a8"]), awz * (2.0f64 / 8.0).sqrt(), 0.01, "A(8) for 2 h");
+    close(f(&v["exposure"]["hours_per_day"]), 2.0, 1e-12, "hours");
+    let v = json(&wbv(&["assess", p.to_str().unwrap(), "--json"]));
+    close(f(&v["exposure"]["hours_per_day"]), 5.0 / 3600.0, 1e-9, "default hours");
+    close(f(&v["exposure"]["a8"]), awz * (5.0f64 / 8.0 / 3600.0).sqrt(), 0.02, "A(8) for the record");
+}
+
+#[test]
+fn human_report_has_table_exposure_and_verdict() {
+    let d = tempfile::tempdir().unwrap();
+    let p = three_axis_csv(d.path(), 3.0);
+    let o = wbv(&["assess", p.to_str().unwrap(), "--hours", "8"]);
+    let s = stdout(&o);
+    assert!(o.status.success(), "{}", stderr(&o));
+    for frag in ["a_w (m/s²)", "MTVV (m/s²)", "Wk", "Wd", "A(8) =", "caution zone", "Verdict: At this level the Directive's exposure action value is reached after"] {
+        assert!(s.contains(frag), "lacks '{frag}':\n{s}");
+    }
+}
+
+#[test]
+fn columns_mapping_and_units_g() {
+    let d = tempfile::tempdir().unwrap();
+    let g = 9.80665;
+    let p = write_csv(d.path(), "mapped.csv", "time,fwd,lat,vert", 10_000, |k| {
+        let t = k as f64 / FS;
+        format!("{t:.3},{:.8},{:.8},{:.8}", sine(X, t) / g, sine(Y, t) / g, sine(Z, t) / g)
+    });
+    let v = json(&wbv(&["assess", p.to_str().unwrap(), "--columns", "x=fwd,y=lat,z=vert", "--units", "g", "--json"]));
+    close(f(&axis(&v, "z")["aw"]), aw(Z, Weighting::Wk), 0.01, "a_w z");
+    assert_eq!(axis(&v, "z")["source"], "vert");
+    close(f(&axis(&v, "x")["aw"]), aw(X, Weighting::Wd), 0.02, "a_w x");
+}
+
+#[test]
+fn single_column_with_axis_and_rate() {
+    let d = tempfile::tempdir().unwrap();
+    let p = write_csv(d.path(), "seat.csv", "accel", 10_000, |k| format!("{:.6}", sine(Z, k as f64 / FS)));
+    let v = json(&wbv(&["assess", p.to_str().unwrap(), "--axis", "z", "--rate", "1000", "--json"]));
+    assert_eq!(v["axes"].as_array().unwrap().len(), 1);
+    assert_eq!(axis(&v, "z")["source"], "accel");
+    close(f(&axis(&v, "z")["aw"]), aw(Z, Weighting::Wk), 0.01, "a_w z");
+    close(f(&v["duration_s"]), 10.0, 1e-9, "duration");
+}
+
+#[test]
+fn weighting_override() {
+    let d = tempfile::tempdir().unwrap();
+    let p = write_csv(d.path(), "seat.csv", "t,z", 10_000, |k| {
+        let t = k as f64 / FS;
+        format!("{t:.3},{:.6}", sine(Z, t))
+    });
+    let v = json(&wbv(&["assess", p.to_str().unwrap(), "--weighting", "z=Wd", "--json"]));
+    assert_eq!(axis(&v, "z")["weighting"], "Wd");
+    close(f(&axis(&v, "z")["aw"]), aw(Z, Weighting::Wd), 0.01, "a_w z with Wd");
+}
+
+#[test]
+fn comfort_at_another_position() {
+    let d = tempfile::tempdir().unwrap();
+    let p = three_axis_csv(d.path(), 3.0);
+    let v = json(&wbv(&["assess", p.to_str().unwrap(), "--position", "feet", "--json"]));
+    assert_eq!(v["purpose"], "comfort");
+    assert_eq!(f(&axis(&v, "z")["k"]), 0.4);
+    assert!(v["zones"].is_null());
+    assert!(v["comfort"].is_array());
+}
+
+#[test]
+fn wav_with_scale() {
+    let d = tempfile::tempdir().unwrap();
+    let p = d.path().join("seat.wav");
+    let spec = hound::WavSpec { channels: 1, sample_rate: 1000, bits_per_sample: 16, sample_format: hound::SampleFormat::Int };
+    let mut w = hound::WavWriter::create(&p, spec).unwrap();
+    // Half of full scale; --scale 2 m/s² per full-scale unit gives 1 m/s².
+    for k in 0..5000 {
+        let t = k as f64 / 1000.0;
+        w.write_sample((0.5 * 32768.0 * (2.0 * PI * 4.0 * t).sin()).round() as i16).unwrap();
+    }
+    w.finalize().unwrap();
+    let v = json(&wbv(&["assess", p.to_str().unwrap(), "--axis", "z", "--scale", "2", "--json"]));
+    close(f(&v["rate_hz"]), 1000.0, 1e-12, "rate");
+    close(f(&axis(&v, "z")["aw"]), aw(Z, Weighting::Wk), 0.01, "a_w z from WAV");
+    assert_eq!(axis(&v, "z")["source"], "channel 1");
+}
+
+#[test]
+fn out_writes_summary_and_metrics_and_leaves_no_temp_folder() {
+    let d = tempfile::tempdir().unwrap();
+    let p = three_axis_csv(d.path(), 3.0);
+    let out = d.path().join("report");
+    let o = wbv(&["assess", p.to_str().unwrap(), "--out", out.to_str().unwrap(), "--json"]);
+    let v = json(&o);
+    let s: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(s["total_value"], v["total_value"]);
+    let csv = std::fs::read_to_string(out.join("metrics.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 4, "{csv}");
+    assert!(csv.lines().next().unwrap().starts_with("axis,"));
+    let leftovers: Vec<_> = std::fs::read_dir(d.path()).unwrap().flatten().filter(|e| e.file_name().to_string_lossy().starts_with(".wbv-tmp")).collect();
+    assert!(leftovers.is_empty());
+    // A failing run leaves neither the folder nor a temporary one.
+    let bad = write_csv(d.path(), "short.csv", "t,z", 100, |k| format!("{:.3},0.1", k as f64 / FS));
+    let out2 = d.path().join("report2");
+    let o = wbv(&["assess", bad.to_str().unwrap(), "--out", out2.to_str().unwrap()]);
+    refused(&o, 1, &["MTVV"]);
+    assert!(!out2.exists());
+    let leftovers: Vec<_> = std::fs::read_dir(d.path()).unwrap().flatten().filter(|e| e.file_name().to_string_lossy().starts_with(".wbv-tmp")).collect();
+    assert!(leftovers.is_empty());
+}
+
+// ---- wbv exposure ----
+
+#[test]
+fn exposure_two_operations() {
+    let v = json(&wbv(&["exposure", "--op", "0.8:3h", "--op", "0.4:2.5h", "--json"]));
+    let a8 = ((0.8f64.powi(2) * 3.0 + 0.4f64.powi(2) * 2.5) / 8.0).sqrt();
+    close(f(&v["a8"]), a8, 1e-9, "A(8)");
+    close(f(&v["operations"][0]["partial_a8"]), 0.8 * (3.0f64 / 8.0).sqrt(), 1e-9, "partial 1");
+    close(f(&v["operations"][1]["partial_a8"]), 0.4 * (2.5f64 / 8.0).sqrt(), 1e-9, "partial 2");
+    assert_eq!(v["exceeds_action_value"], true);
+    assert_eq!(v["exceeds_limit_value"], false);
+    let eq = (a8 * a8 * 8.0 / 5.5).sqrt();
+    close(f(&v["equivalent_aw"]), eq, 1e-9, "equivalent level");
+    close(f(&v["hours_to_action_value"]), 8.0 * (0.5 / eq).powi(2), 1e-9, "hours to action");
+    close(f(&v["hours_to_limit_value"]), 8.0 * (1.15 / eq).powi(2), 1e-9, "hours to limit");
+    // The same day written in minutes, seconds and a compound duration.
+    let w = json(&wbv(&["exposure", "--op", "0.8:180min", "--op", "0.4:2h30min", "--json"]));
+    close(f(&w["a8"]), a8, 1e-12, "A(8) in minutes");
+    let w = json(&wbv(&["exposure", "--op", "0.8:10800s", "--op", "0.4:9000s", "--json"]));
+    close(f(&w["a8"]), a8, 1e-12, "A(8) in seconds");
+    let o = wbv(&["exposure", "--op", "0.8:3h", "--op", "0.4:2.5h"]);
+    assert!(stdout(&o).contains("A(8) = 0.539 m/s²"), "{}", stdout(&o));
+}
+
+#[test]
+fn exposure_vdv_route() {
+    let v = json(&wbv(&["exposure", "--vdv", "12:30min:4h", "--vdv", "6:1h:2h", "--json"]));
+    let want = (12f64.powi(4) * 8.0 + 6f64.powi(4) * 2.0).powf(0.25);
+    close(f(&v["vdv"]["vdv_day"]), want, 1e-9, "VDV(day)");
+    assert!(v["a8"].is_null());
+    assert_eq!(v["vdv"]["exceeds_action_value"], true);
+}
+
+#[test]
+fn exposure_bad_op_syntax() {
+    refused(&wbv(&["exposure", "--op", "0.8-3h"]), 1, &["0.8-3h", "AW:DURATION"]);
+    refused(&wbv(&["exposure", "--op", "0.8:3"]), 1, &["no unit"]);
+    refused(&wbv(&["exposure", "--op", "abc:3h"]), 1, &["'abc' is not a number"]);
+    refused(&wbv(&["exposure", "--op", "0.8:3days"]), 1, &["unknown unit 'days'"]);
+    refused(&wbv(&["exposure", "--vdv", "12:30min"]), 1, &["VDV:MEASURED:EXPOSURE"]);
+}
+
+#[test]
+fn exposure_negative_duration() {
+    refused(&wbv(&["exposure", "--op", "0.5:-2h"]), 1, &["-2h", "negative"]);
+    refused(&wbv(&["exposure", "--op", "-0.5:2h"]), 1, &["-0.5", "negative"]);
+}
+
+#[test]
+fn exposure_usage_errors() {
+    refused(&wbv(&["exposure"]), 2, &["--op"]);
+    refused(&wbv(&["exposure", "--op", "0.5:1h", "--bogus"]), 2, &["--bogus"]);
+}
+
+// ---- refused records ----
+
+#[test]
+fn usage_errors_are_exit_2() {
+    refused(&wbv(&["assess"]), 2, &["FILE"]);
+    refused(&wbv(&["assess", "x.csv", "--frobnicate"]), 2, &["--frobnicate"]);
+}
+
+#[test]
+fn missing_file() {
+    refused(&wbv(&["assess", "/nonexistent/ride.csv"]), 1, &["/nonexistent/ride.csv"]);
+}
+
+#[test]
+fn empty_file() {
+    let d = tempfile::tempdir().unwrap();
+    let p = d.path().join("empty.csv");
+    std::fs::write(&p, "").unwrap();
+    refused(&wbv(&["assess", p.to_str().unwrap()]), 1, &["empty.csv", "empty"]);
+    let p = d.path().join("header_only.csv");
+    std::fs::write(&p, "t,x,y,z\n").unwrap();
+    refused(&wbv(&["assess", p.to_str().unwrap()]), 1, &["header_only.csv", "empty"]);
+}
+
+#[test]
+fn no_header_row() {
+    let d = tempfile::tempdir().unwrap();
+    let p = write_csv(d.path(), "bare.csv", "0.0,0.1", 10, |k| format!("{},{}", k as f64 / FS, 0.1));
+    refused(&wbv(&["assess", p.to_str().unwrap()]), 1, &["bare.csv", "header"]);
+}
+
+#[test]
+fn non_numeric_cell() {
+    let d = tempfile::tempdir().unwrap();
+    // Header on line 1, data from line 2: row k is on line k + 2.
+    let p = write_csv(d.path(), "bad.csv", "t,z", 2000, |k| if k == 3 { "0.003,abc".into() } else { format!("{:.3},0.1", k as f64 / FS) });
+    refused(&wbv(&["assess", p.to_str().unwrap()]), 1, &["bad.csv:5", "'z'", "'abc' is not a number"]);
+}
+
+#[test]
+fn nan_or_infinity() {
+    let d = tempfile::tempdir().unwrap();
+    let p = write_csv(d.path(), "nan.csv", "t,z", 2000, |k| if k == 10 { "0.010,NaN".into() } else { format!("{:.3},0.1", k as f64 / FS) });
+    refused(&wbv(&["assess", p.to_str().unwrap()]), 1, &["nan.csv:12", "not finite"]);
+    let p = write_csv(d.path(), "inf.csv", "t,z", 2000, |k| if k == 10 { "0.010,inf".into() } else { format!("{:.3},0.1", k as f64 / FS) });
+    refused(&wbv(&["assess", p.to_str().unwrap()]), 1, &["inf.csv:12", "not finite"]);
+}
+
+#[test]
+fn time_not_increasing() {
+    let d = tempfile::tempdir().unwrap();
+    let p = write_csv(d.path(), "back.csv", "t,z", 2000, |k| {
+        let t = if k == 20 { 0.005 } else { k as f64 / FS };
+        format!("{t:.3},0.1")
+    });
+    refused(&wbv(&["assess", p.to_str().unwrap()]), 1, &["back.csv:22", "not increasing"]);
+}
+
+#[test]
+fn time_not_uniform() {
+    let d = tempfile::tempdir().unwrap();
+    // One step 30 % long at row 700 (line 702), the rest uniform.
+    let p = write_csv(d.path(), "jitter.csv", "t,z", 2000, |k| {
+        let t = k as f64 / FS + if k >= 700 { 0.0003 } else { 0.0 };
+        format!("{t:.4},0.1")
+    });
+    refused(&wbv(&["assess", p.to_str().unwrap()]), 1, &["jitter.csv", "not uniform", "jitter 30.00 %", "line 702"]);
+}
+
+#[test]
+fn rate_too_low_for_the_weighting() {
+    let d = tempfile::tempdir().unwrap();
+    let p = write_csv(d.path(), "slow.csv", "t,z", 500, |k| format!("{:.2},0.1", k as f64 / 100.0));
+    refused(&wbv(&["assess", p.to_str().unwrap()]), 1, &["slow.csv", "Wk", "130 Hz", "100 Hz"]);
+}
+
+#[test]
+fn record_too_short_for_mtvv() {
+    let d = tempfile::tempdir().unwrap();
+    let p = write_csv(d.path(), "short.csv", "t,z", 500, |k| format!("{:.3},0.1", k as f64 / FS));
+    refused(&wbv(&["assess", p.to_str().unwrap()]), 1, &["short.csv", "MTVV", "1 s", "0.500 s"]);
+    let p = write_csv(d.path(), "one.csv", "t,z", 1, |_| "0,0.1".into());
+    refused(&wbv(&["assess", p.to_str().unwrap()]), 1, &["one.csv", "one data row"]);
+}
+
+#[test]
+fn unknown_column() {
+    let d = tempfile::tempdir().unwrap();
+    let p = three_axis_csv(d.path(), 1.5);
+    refused(&wbv(&["assess", p.to_str().unwrap(), "--columns", "z=vertical"]), 1, &["ride.csv", "unknown column 'vertical'", "t, x, y, z"]);
+    let q = write_csv(d.path(), "odd.csv", "t,foo,bar", 1500, |k| format!("{:.3},0.1,0.2", k as f64 / FS));
+    refused(&wbv(&["assess", q.to_str().unwrap()]), 1, &["odd.csv", "unknown column", "foo, bar"]);
+}
+
+#[test]
+fn unknown_axis() {
+    let d = tempfile::tempdir().unwrap();
+    let p = three_axis_csv(d.path(), 1.5);
+    refused(&wbv(&["assess", p.to_str().unwrap(), "--axis", "q"]), 1, &["unknown axis 'q'"]);
+    refused(&wbv(&["assess", p.to_str().unwrap(), "--columns", "w=z"]), 1, &["unknown axis 'w'"]);
+}
+
+#[test]
+fn unknown_weighting() {
+    let d = tempfile::tempdir().unwrap();
+    let p = three_axis_csv(d.path(), 1.5);
+    refused(&wbv(&["assess", p.to_str().unwrap(), "--weighting", "z=Wq"]), 1, &["unknown weighting 'Wq'", "Wk"]);
+}
+
+#[test]
+fn unknown_position_or_purpose() {
+    let d = tempfile::tempdir().unwrap();
+    let p = three_axis_csv(d.path(), 1.5);
+    refused(&wbv(&["assess", p.to_str().unwrap(), "--position", "roof"]), 1, &["unknown position 'roof'", "seat-back"]);
+    refused(&wbv(&["assess", p.to_str().unwrap(), "--purpose", "fun"]), 1, &["'fun'", "health, comfort"]);
+}
+
+#[test]
+fn negative_hours() {
+    let d = tempfile::tempdir().unwrap();
+    let p = three_axis_csv(d.path(), 1.5);
+    refused(&wbv(&["assess", p.to_str().unwrap(), "--hours", "-2"]), 1, &["--hours", "-2"]);
+}
