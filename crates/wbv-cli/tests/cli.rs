@@ -83,7 +83,8 @@ fn simulate_json_has_the_documented_fields_in_si_units() {
         assert!(dof["peak_acceleration"].as_f64().unwrap() >= dof["rms_acceleration"].as_f64().unwrap());
     }
     assert!(v["iso2631"]["aw"].as_f64().unwrap() > 0.0);
-    assert!(v["iso2631"]["hours_to_action_a8"].as_f64().unwrap() > 0.0);
+    assert!(v["iso2631"]["hours_to_action_value"].as_f64().unwrap() > 0.0);
+    assert!(v["iso2631"]["a8"].as_f64().unwrap() > 0.0);
 }
 
 #[test]

@@ -14,6 +14,7 @@ use wbv::sim::{peak, rms, SimOptions, TimeResponse};
 use wbv::{LinearSystem, Model};
 use wbv_iso2631::SeatAssessment;
 
+
 /// The road: a sinusoidal field profile (defaults: PRESETS.md §1, wbv's choice).
 #[derive(Args, Clone, Debug)]
 pub struct RoadArgs {
@@ -127,13 +128,77 @@ pub struct RoadSummary {
     pub is_wbv_default: bool,
 }
 
-/// ISO 2631-1 judgement of the seat surface.
+/// ISO 2631-1 judgement of the seat surface, flat, SI units (hours: h; `null`: never reached).
 #[derive(Serialize)]
 pub struct SeatIso {
-    /// The body whose acceleration was judged (weighting Wk, k = 1).
+    /// The body whose acceleration was judged.
     pub seat: String,
-    #[serde(flatten)]
-    pub assessment: SeatAssessment,
+    /// Frequency weighting applied (vertical, seat surface, k = 1).
+    pub weighting: &'static str,
+    /// Weighted r.m.s. acceleration a_w, m/s².
+    pub aw: f64,
+    /// Vibration dose value, m/s^1.75.
+    pub vdv: f64,
+    /// Maximum transient vibration value (1 s), m/s².
+    pub mtvv: f64,
+    /// Peak weighted acceleration, m/s².
+    pub peak: f64,
+    /// max|a_w(t)| / a_w.
+    pub crest_factor: f64,
+    /// Hours of such driving per day assumed, h.
+    pub hours_per_day: f64,
+    /// Daily exposure A(8), m/s².
+    pub a8: f64,
+    /// VDV over the working day, m/s^1.75.
+    pub vdv_day: f64,
+    /// ISO 2631-1 Annex B caution zone, a_w·T^½ form.
+    pub caution_zone_sqrt: wbv_iso2631::CautionZone,
+    /// ISO 2631-1 Annex B caution zone, a_w·T^¼ form.
+    pub caution_zone_fourth: wbv_iso2631::CautionZone,
+    /// ISO 2631-1 Annex C comfort labels that apply.
+    pub comfort: Vec<&'static str>,
+    /// Hours a day until A(8) reaches the Directive's action value 0.5 m/s².
+    pub hours_to_action_value: f64,
+    /// Hours a day until A(8) reaches the Directive's limit value 1.15 m/s².
+    pub hours_to_limit_value: f64,
+    /// Hours a day until the VDV reaches 9.1 m/s^1.75.
+    pub hours_to_action_value_vdv: f64,
+    /// Hours a day until the VDV reaches 21 m/s^1.75.
+    pub hours_to_limit_value_vdv: f64,
+    /// Whether ISO 2631-5 (multiple shocks) is called for by the crest factor.
+    pub iso2631_5_recommended: bool,
+    /// ISO 2631-5 daily acceleration dose D_zd, m/s², when computed.
+    pub iso2631_5_dzd: Option<f64>,
+    /// The standard's warnings ("the basic method alone is not sufficient").
+    pub warnings: Vec<String>,
+}
+
+impl SeatIso {
+    fn new(seat: &str, a: SeatAssessment) -> SeatIso {
+        let m = &a.metrics;
+        SeatIso {
+            seat: seat.to_string(),
+            weighting: "Wk",
+            aw: m.aw,
+            vdv: m.vdv,
+            mtvv: m.mtvv,
+            peak: m.peak,
+            crest_factor: m.crest_factor,
+            hours_per_day: a.hours_per_day,
+            a8: a.a8,
+            vdv_day: a.vdv_day,
+            caution_zone_sqrt: a.zone_sqrt,
+            caution_zone_fourth: a.zone_fourth,
+            comfort: a.comfort.clone(),
+            hours_to_action_value: a.hours_to_action_a8,
+            hours_to_limit_value: a.hours_to_limit_a8,
+            hours_to_action_value_vdv: a.hours_to_action_vdv,
+            hours_to_limit_value_vdv: a.hours_to_limit_vdv,
+            iso2631_5_recommended: a.shock_recommended,
+            iso2631_5_dzd: a.shock_dzd,
+            warnings: a.warnings,
+        }
+    }
 }
 
 /// Everything `wbv simulate` reports.
@@ -220,7 +285,7 @@ pub fn simulate(model: Model, road_args: &RoadArgs, opts: &RunOptions) -> Result
         Some(seat) => {
             let acc = response.get(seat, OutputKind::Acceleration).context("seat output")?;
             match wbv_iso2631::assess_seat_z(acc, opts.rate, opts.hours) {
-                Ok(a) => Some(SeatIso { seat: seat.to_string(), assessment: a }),
+                Ok(a) => Some(SeatIso::new(seat, a)),
                 Err(e) => {
                     notes.push(format!("ISO 2631: not assessed: {e}"));
                     None
@@ -275,20 +340,19 @@ pub fn iso_text(summary: &Summary) -> String {
     let Some(iso) = &summary.iso2631 else {
         return "ISO 2631-1: not assessed (see notes).\n".into();
     };
-    let a = &iso.assessment;
-    let m = &a.metrics;
+    let a = iso;
     let h = wbv_iso2631::exposure::format_hours;
-    let mut s = format!("ISO 2631-1 at the seat surface ('{}', vertical, Wk, k = 1):\n", iso.seat);
-    s += &format!("  a_w = {:.3} m/s²   VDV = {:.2} m/s^1.75   MTVV = {:.3} m/s²   crest factor = {:.2}\n", m.aw, m.vdv, m.mtvv, m.crest_factor);
+    let mut s = format!("ISO 2631-1 at the seat surface ('{}', vertical, {}, k = 1):\n", iso.seat, iso.weighting);
+    s += &format!("  a_w = {:.3} m/s²   VDV = {:.2} m/s^1.75   MTVV = {:.3} m/s²   crest factor = {:.2}\n", a.aw, a.vdv, a.mtvv, a.crest_factor);
     s += &format!("  for {} h a day: A(8) = {:.3} m/s², VDV(day) = {:.2} m/s^1.75\n", a.hours_per_day, a.a8, a.vdv_day);
-    s += &format!("  health guidance caution zone (Annex B): {} (a_w·T^½), {} (a_w·T^¼)\n", zone(a.zone_sqrt), zone(a.zone_fourth));
+    s += &format!("  health guidance caution zone (Annex B): {} (a_w·T^½), {} (a_w·T^¼)\n", zone(a.caution_zone_sqrt), zone(a.caution_zone_fourth));
     s += &format!("  comfort (Annex C): {}\n", a.comfort.join("; "));
     s += &format!(
-        "  Directive 2002/44/EC: action value (A(8) 0.5 m/s²) reached after {}; limit value (1.15 m/s²) after {}\n",
-        h(a.hours_to_action_a8),
-        h(a.hours_to_limit_a8)
+        "  Directive 2002/44/EC: the action value (A(8) = 0.5 m/s²) is reached after {} a day; the limit value (1.15 m/s²) after {}\n",
+        h(a.hours_to_action_value),
+        h(a.hours_to_limit_value)
     );
-    s += &format!("  by VDV: action value (9.1 m/s^1.75) after {}; limit value (21 m/s^1.75) after {}\n", h(a.hours_to_action_vdv), h(a.hours_to_limit_vdv));
+    s += &format!("  by VDV: action value (9.1 m/s^1.75) after {}; limit value (21 m/s^1.75) after {}\n", h(a.hours_to_action_value_vdv), h(a.hours_to_limit_value_vdv));
     for w in &a.warnings {
         s += &format!("  warning: {w}\n");
     }
@@ -296,7 +360,7 @@ pub fn iso_text(summary: &Summary) -> String {
 }
 
 fn zone(z: wbv_iso2631::CautionZone) -> String {
-    serde_json::to_value(z).ok().and_then(|v| v.as_str().map(String::from)).unwrap_or_else(|| format!("{z:?}").to_lowercase())
+    format!("{z:?}").to_lowercase()
 }
 
 /// Writes timeseries.csv, summary.json and acceleration plots into `dir`.

@@ -86,8 +86,11 @@ fn decorate(message: &str) -> String {
 /// The line of the first quoted name in a validation message (`body 'head': …`), if any.
 fn locate(text: &str, message: &str) -> Option<usize> {
     let name = message.split('\'').nth(1)?;
-    let needle = format!("\"{name}\"");
-    let offset = text.find(&needle)?;
+    // The item's own `name = "…"` line first; a link named by its ends, at its `upper`.
+    let (upper, _) = name.split_once('-').unwrap_or((name, ""));
+    let offset = [format!("name = \"{name}\""), format!("upper = \"{upper}\""), format!("\"{name}\"")]
+        .iter()
+        .find_map(|needle| text.find(needle.as_str()))?;
     Some(line_col(text, offset).0)
 }
 
