@@ -13,7 +13,7 @@ use std::process::ExitCode;
 
 /// Whole-body vibration of vehicle occupants: models, roads, simulation and ISO 2631.
 #[derive(Parser)]
-#[command(name = "wbv", version, about, long_about = None, after_help = "Start with `wbv run`: the paper's tractor and driver, judged by ISO 2631.")]
+#[command(name = "wbv", version, about = "Whole-body vibration of vehicle occupants: models, roads, simulation and ISO 2631", long_about = None, after_help = "Start with `wbv run`: the paper's tractor and driver, judged by ISO 2631.")]
 struct Cli {
     #[command(subcommand)]
     command: Command,
