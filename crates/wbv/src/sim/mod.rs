@@ -297,18 +297,20 @@ fn modal_kernel_fixed<const FMA: bool, const G: usize, const NC: usize>(m: &Moda
         let du: [f64; NC] = std::array::from_fn(|j| u[j * stride + i + 1] - u0[j]);
         for g in 0..G {
             let (a, b) = (zr[g], zi[g]);
-            let mut nr = [0.0; LANES];
-            let mut ni = [0.0; LANES];
-            for l in 0..LANES {
-                nr[l] = fma::<FMA>(dr[g][l], a[l], -di[g][l] * b[l]);
-                ni[l] = fma::<FMA>(dr[g][l], b[l], di[g][l] * a[l]);
-                for j in 0..NC {
-                    nr[l] = fma::<FMA>(g1r[j][g][l], du[j], fma::<FMA>(g0r[j][g][l], u0[j], nr[l]));
-                    ni[l] = fma::<FMA>(g1i[j][g][l], du[j], fma::<FMA>(g0i[j][g][l], u0[j], ni[l]));
+            // The road's contribution first: it does not depend on z, so only two FMAs per step
+            // lie on the loop-carried chain through the state.
+            let mut fr = [0.0; LANES];
+            let mut fi = [0.0; LANES];
+            for j in 0..NC {
+                for l in 0..LANES {
+                    fr[l] = fma::<FMA>(g1r[j][g][l], du[j], fma::<FMA>(g0r[j][g][l], u0[j], fr[l]));
+                    fi[l] = fma::<FMA>(g1i[j][g][l], du[j], fma::<FMA>(g0i[j][g][l], u0[j], fi[l]));
                 }
             }
-            zr[g] = nr;
-            zi[g] = ni;
+            for l in 0..LANES {
+                zr[g][l] = fma::<FMA>(dr[g][l], a[l], fma::<FMA>(-di[g][l], b[l], fr[l]));
+                zi[g][l] = fma::<FMA>(dr[g][l], b[l], fma::<FMA>(di[g][l], a[l], fi[l]));
+            }
         }
     }
     for g in 0..G {
