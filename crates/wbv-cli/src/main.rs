@@ -6,6 +6,7 @@
 mod commands;
 mod output;
 mod plot;
+mod report;
 mod table;
 
 use clap::{Parser, Subcommand};
@@ -33,6 +34,10 @@ enum Command {
     Assess(commands::assess::AssessArgs),
     /// Combine a day's operations (a_w and duration) into A(8) against Directive 2002/44/EC.
     Exposure(commands::exposure::ExposureArgs),
+    /// List a model's damped modes (frequency, damping ratio, shape) and undamped frequencies.
+    Modes(commands::modes::ModesArgs),
+    /// Frequency response: road-to-DOF transmissibility, link deflection and force, occupant figures.
+    Frf(commands::frf::FrfArgs),
 }
 
 fn main() -> ExitCode {
@@ -50,6 +55,8 @@ fn main() -> ExitCode {
         Command::Presets(a) => commands::presets::run(a),
         Command::Assess(a) => commands::assess::run(a),
         Command::Exposure(a) => commands::exposure::run(a),
+        Command::Modes(a) => commands::modes::run(a),
+        Command::Frf(a) => commands::frf::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

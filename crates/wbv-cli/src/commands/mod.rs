@@ -3,6 +3,8 @@
 pub mod assess;
 pub mod equations;
 pub mod exposure;
+pub mod frf;
+pub mod modes;
 pub mod presets;
 pub mod run;
 pub mod simulate;

@@ -2,6 +2,7 @@
 
 use super::simulate::{print_human, simulate, write_outputs, RoadArgs, RunOptions};
 use crate::output::OutputDir;
+use crate::report::simulation::PaperTable;
 use anyhow::Result;
 use clap::Args;
 use std::path::PathBuf;
@@ -38,6 +39,9 @@ pub struct RunArgs {
     /// Print one JSON object on stdout instead of tables.
     #[arg(long)]
     pub json: bool,
+    /// Also write PNG copies of the plots.
+    #[arg(long)]
+    pub png: bool,
     #[command(flatten)]
     pub options: RunOptions,
 }
@@ -55,7 +59,7 @@ pub fn run(args: &RunArgs) -> Result<()> {
     let out = OutputDir::create(&args.out, args.force)?;
     let mut outcome = simulate(model, &road, &args.options)?;
     outcome.summary.notes.push(WHY_DIFFERENT.into());
-    write_outputs(out.path(), &outcome)?;
+    write_outputs(out.path(), &outcome, Some(PaperTable { rows: &PAPER_TABLE_2, why: WHY_DIFFERENT }), args.png)?;
     let written = out.commit()?;
     if args.json {
         let mut v = serde_json::to_value(&outcome.summary)?;
@@ -65,7 +69,8 @@ pub fn run(args: &RunArgs) -> Result<()> {
     } else {
         let paper = |name: &str| PAPER_TABLE_2.iter().find(|(n, _)| *n == name).map(|(_, a)| format!("{a:.2}"));
         print_human(&outcome.summary, Some(("paper Table 2 r.m.s. (m/s²)", &paper)));
-        println!("\nWrote {}/ (timeseries.csv, summary.json, acceleration_*.svg)", written.display());
+        println!("\nWrote {}/ (timeseries.csv, summary.json, *.svg)", written.display());
+        println!("Report: {}", written.join("report.html").display());
     }
     Ok(())
 }

@@ -1,7 +1,7 @@
 //! `wbv simulate MODEL [road] [--duration S] [--rate HZ] [--set P=V]… [--out DIR] [--json]`.
 
 use crate::output::OutputDir;
-use crate::plot::{write_svg, Chart, Scale, Series};
+use crate::report::simulation::{simulation_report, PaperTable};
 use crate::table::Table;
 use anyhow::{Context, Result};
 use clap::Args;
@@ -87,6 +87,9 @@ pub struct SimulateArgs {
     /// Print one JSON object on stdout instead of tables.
     #[arg(long)]
     pub json: bool,
+    /// With --out, also write PNG copies of the plots.
+    #[arg(long, requires = "out")]
+    pub png: bool,
 }
 
 /// r.m.s. and peak of one DOF, SI units.
@@ -363,8 +366,9 @@ fn zone(z: wbv_iso2631::CautionZone) -> String {
     format!("{z:?}").to_lowercase()
 }
 
-/// Writes timeseries.csv, summary.json and acceleration plots into `dir`.
-pub fn write_outputs(dir: &Path, outcome: &Outcome) -> Result<()> {
+/// Writes timeseries.csv, summary.json, the SVG plots and report.html into `dir` (and PNG
+/// copies of the plots with `png`).
+pub fn write_outputs(dir: &Path, outcome: &Outcome, paper: Option<PaperTable>, png: bool) -> Result<()> {
     let r = &outcome.response;
     let path = dir.join("timeseries.csv");
     let file = std::fs::File::create(&path).with_context(|| format!("cannot write {}", path.display()))?;
@@ -395,29 +399,11 @@ pub fn write_outputs(dir: &Path, outcome: &Outcome) -> Result<()> {
     w.flush()?;
     let json = serde_json::to_string_pretty(&outcome.summary)?;
     std::fs::write(dir.join("summary.json"), json + "\n")?;
-    let t: Vec<f64> = (0..r.samples).map(|k| r.time(k)).collect();
-    let zoom_s = 5.0f64.min(r.duration_s());
-    let z0 = r.samples - ((zoom_s / r.dt).round() as usize).min(r.samples);
-    for d in &outcome.summary.dofs {
-        let Some(a) = r.get(&d.name, OutputKind::Acceleration) else { continue };
-        let ylabel = format!("absolute acceleration ({})", d.acceleration_unit);
-        for (suffix, range, title) in [
-            ("", 0..r.samples, format!("{}: acceleration, whole run", d.name)),
-            ("_zoom", z0..r.samples, format!("{}: acceleration, last {zoom_s} s", d.name)),
-        ] {
-            let chart = Chart {
-                title: &title,
-                x_label: "time (s)",
-                y_label: &ylabel,
-                x_scale: Scale::Linear,
-                y_scale: Scale::Linear,
-                series: vec![Series { label: &d.name, x: &t[range.clone()], y: &a[range] }],
-                x_range: None,
-                y_range: None,
-            };
-            write_svg(&chart, &dir.join(format!("acceleration_{}{suffix}.svg", d.name)), 900, 420)?;
-        }
+    let (report, figures) = simulation_report(outcome, paper, png.then_some(dir))?;
+    for f in &figures {
+        std::fs::write(dir.join(format!("{}.svg", f.file_stem)), &f.svg)?;
     }
+    std::fs::write(dir.join("report.html"), report.render())?;
     Ok(())
 }
 
@@ -445,7 +431,7 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
     let outcome = simulate(model, &args.road, &args.options)?;
     let written = match out {
         Some(dir) => {
-            write_outputs(dir.path(), &outcome)?;
+            write_outputs(dir.path(), &outcome, None, args.png)?;
             Some(dir.commit()?)
         }
         None => None,
@@ -455,7 +441,7 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
     } else {
         print_human(&outcome.summary, None);
         if let Some(p) = written {
-            println!("\nWrote {}/ (timeseries.csv, summary.json, acceleration_*.svg)", p.display());
+            println!("\nWrote {}/ (report.html, timeseries.csv, summary.json, *.svg)", p.display());
         }
     }
     Ok(())

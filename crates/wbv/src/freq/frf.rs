@@ -28,6 +28,10 @@ pub struct FrfEvaluator {
     gqi: Vec<f64>,
     gu: Vec<f64>,
     gui: Vec<f64>,
+    /// Largest entries of K, M, C: the scale of a negligible pivot.
+    kmax: f64,
+    mmax: f64,
+    cmax: f64,
     /// Augmented system [Z | RHS], n×(n+nc) row-major.
     work: Vec<C64>,
     /// H of the last evaluation (rows×nc) for [`FrfEvaluator::eval_with_inputs`].
@@ -60,6 +64,9 @@ impl FrfEvaluator {
             n,
             nc,
             rows: rows.to_vec(),
+            kmax: sys.k.amax(),
+            mmax: sys.m.amax(),
+            cmax: sys.c.amax(),
             m: rm(&sys.m),
             c: rm(&sys.c),
             k: rm(&sys.k),
@@ -108,7 +115,7 @@ impl FrfEvaluator {
         }
         // Gaussian elimination with partial pivoting, then back substitution into the RHS columns.
         let a = &mut self.work;
-        let scale = self.k.iter().chain(self.m.iter().map(|_| &0.0)).fold(0.0f64, |s, v| s.max(v.abs())).max(w2 * self.m.iter().fold(0.0f64, |s, v| s.max(v.abs())));
+        let scale = self.kmax + w2 * self.mmax + omega * self.cmax;
         for col in 0..n {
             let mut piv = col;
             let mut best = a[col * w + col].norm_sqr();

@@ -17,12 +17,22 @@ pub fn lyapunov(a: &DMatrix<f64>, q: &DMatrix<f64>) -> Result<DMatrix<f64>> {
     if n == 0 {
         return Ok(DMatrix::zeros(0, 0));
     }
-    let schur = nalgebra::Schur::try_new(a.clone(), f64::EPSILON, 0)
+    // Balance first: the augmented vehicle mixes kg·m/s momenta, metres and filter states whose
+    // scales differ by 1e6; without it the solution loses ~5 digits (seen: 3e-5 in r.m.s.).
+    let mut ab = a.clone();
+    let d = balance(&mut ab);
+    let qb = DMatrix::from_fn(n, n, |i, j| q[(i, j)] / (d[i] * d[j]));
+    let schur = nalgebra::Schur::try_new(ab, f64::EPSILON, 0)
         .ok_or_else(|| WbvError::Option("the Schur decomposition of the state matrix did not converge".into()))?;
     let (u, t) = schur.unpack();
-    let f = u.transpose() * q * &u;
+    let f = u.transpose() * qb * &u;
     let y = solve_quasi_triangular(&t, &f)?;
     let mut x = &u * y * u.transpose();
+    for i in 0..n {
+        for j in 0..n {
+            x[(i, j)] *= d[i] * d[j];
+        }
+    }
     // Symmetrise away the rounding.
     for i in 0..n {
         for j in 0..i {
@@ -32,6 +42,51 @@ pub fn lyapunov(a: &DMatrix<f64>, q: &DMatrix<f64>) -> Result<DMatrix<f64>> {
         }
     }
     Ok(x)
+}
+
+/// Parlett–Reinsch balancing by powers of 2 (exact in floating point): replaces `a` by
+/// D⁻¹ A D with rows and columns of similar norms and returns the diagonal of D.
+fn balance(a: &mut DMatrix<f64>) -> Vec<f64> {
+    let n = a.nrows();
+    let mut d = vec![1.0; n];
+    let mut converged = false;
+    while !converged {
+        converged = true;
+        for i in 0..n {
+            let (mut c, mut r) = (0.0, 0.0);
+            for j in 0..n {
+                if j != i {
+                    c += a[(j, i)].abs();
+                    r += a[(i, j)].abs();
+                }
+            }
+            if c == 0.0 || r == 0.0 {
+                continue;
+            }
+            let s = c + r;
+            let mut f = 1.0;
+            let (mut cc, mut rr) = (c, r);
+            while cc < rr / 2.0 {
+                cc *= 2.0;
+                rr /= 2.0;
+                f *= 2.0;
+            }
+            while cc >= rr * 2.0 {
+                cc /= 2.0;
+                rr *= 2.0;
+                f /= 2.0;
+            }
+            if cc + rr < 0.95 * s {
+                converged = false;
+                d[i] *= f;
+                for j in 0..n {
+                    a[(i, j)] /= f;
+                    a[(j, i)] *= f;
+                }
+            }
+        }
+    }
+    d
 }
 
 /// Block starts of a quasi-triangular T: a 2×2 block where the subdiagonal is not negligible.

@@ -1,4 +1,15 @@
-//! Frequency domain: the exact steady response to sinusoidal road inputs.
+//! Frequency domain: the exact steady response to sinusoidal road inputs, frequency response
+//! functions, modes, occupant figures and random response to ISO 8608 roads.
+
+pub mod frf;
+pub mod lyapunov;
+pub mod modes;
+pub mod occupant;
+pub mod pade;
+pub mod random;
+pub mod ss;
+pub mod steady;
+pub mod weighting;
 
 use crate::assembly::{LinearSystem, OutputMap};
 use nalgebra::{Complex, DMatrix, DVector};

@@ -15,15 +15,34 @@ pub fn pade_coefficients(order: usize) -> Vec<f64> {
 }
 
 /// The [N/N] Padé approximant of e^{−sτ}, τ in s, as a state-space filter of order N
-/// (a unit gain when τ = 0 or N = 0). Realised in the normalised variable σ = sτ so that the
-/// coefficients stay O(1), then scaled: H(s) = G(sτ) ⇒ A = A_σ/τ, B = B_σ/τ.
+/// (a unit gain when τ = 0 or N = 0).
+///
+/// Its numerator is its denominator at −σ (σ = sτ), so with p_k the denominator's roots,
+/// G(σ) = (−1)^N Π (σ + p_k)/(σ − p_k): realised as a cascade of first- and second-order
+/// all-pass sections, whose coefficients are O(|p|²) ≈ 10–100. (The companion form of the whole
+/// polynomial has entries up to (2N)!/N! and made the augmented Lyapunov system ill-conditioned
+/// enough to come out unstable.) Then H(s) = G(sτ) ⇒ A = A_σ/τ, B = B_σ/τ.
 pub fn pade_delay(order: usize, tau_s: f64) -> Siso {
     if tau_s == 0.0 || order == 0 {
         return Siso::gain(1.0);
     }
     let c = pade_coefficients(order);
-    let num: Vec<f64> = c.iter().enumerate().map(|(k, &ck)| if k % 2 == 0 { ck } else { -ck }).collect();
-    let mut g = Siso::from_rational(&num, &c);
+    // Roots of Σ c_k σ^k from its monic companion matrix (small and fixed: well within reach).
+    let lead = c[order];
+    let comp = nalgebra::DMatrix::from_fn(order, order, |i, j| if i + 1 == j { 1.0 } else if i == order - 1 { -c[j] / lead } else { 0.0 });
+    let mut roots: Vec<_> = comp.complex_eigenvalues().iter().copied().collect();
+    roots.sort_by(|a, b| a.im.total_cmp(&b.im));
+    let mut g = Siso::gain(if order % 2 == 0 { 1.0 } else { -1.0 });
+    for p in roots {
+        let scale = p.norm().max(1.0);
+        if p.im.abs() <= 1e-9 * scale {
+            // (σ + p)/(σ − p), p real
+            g = g.then(&Siso::from_rational(&[p.re, 1.0], &[-p.re, 1.0]));
+        } else if p.im > 0.0 {
+            let (re, m2) = (p.re, p.norm_sqr());
+            g = g.then(&Siso::from_rational(&[m2, 2.0 * re, 1.0], &[m2, -2.0 * re, 1.0]));
+        }
+    }
     g.a /= tau_s;
     g.b /= tau_s;
     g

@@ -1,5 +1,6 @@
 //! Reading model files: TOML text → overrides applied → [`Model`] → validated.
 
+use super::parts::{self, Parts, Swaps};
 use super::{overrides, validate, Model};
 use crate::error::{Result, WbvError};
 use std::path::Path;
@@ -22,9 +23,55 @@ pub fn load_model(path: &Path, sets: &[String]) -> Result<Model> {
     parse_model(&ModelSource { name: path.display().to_string(), text }, sets)
 }
 
-/// Parses model TOML, applies `--set PATH=VALUE` overrides and validates the result.
+/// Parses model TOML, applies `--set PATH=VALUE` overrides and validates the result. A parts
+/// file (with `[parts]`) is composed first ([`parts`]).
 pub fn parse_model(source: &ModelSource, sets: &[String]) -> Result<Model> {
+    parse_model_with(source, sets, &Swaps::default())
+}
+
+/// The folder of a file source, for the relative paths of its parts.
+fn source_dir(source: &ModelSource) -> Option<std::path::PathBuf> {
+    let p = Path::new(&source.name);
+    p.is_file().then(|| p.parent().map(Path::to_path_buf)).flatten()
+}
+
+/// As [`parse_model`], replacing parts first: in a parts file, its `[parts]` entries; in a flat
+/// model, the parts found by [`parts::split`]. Overrides apply to the composed model.
+pub fn parse_model_with(source: &ModelSource, sets: &[String], swaps: &Swaps) -> Result<Model> {
     let mut table: toml::Table = toml::from_str(&source.text).map_err(|e| parse_error(source, &e))?;
+    let invalid = |e: WbvError| match e {
+        WbvError::Invalid { message, .. } => WbvError::Invalid { source_name: source.name.clone(), message },
+        other => other,
+    };
+    if let Some(value) = table.remove("parts") {
+        let mut p: Parts = value.try_into().map_err(|e: toml::de::Error| WbvError::Parse {
+            source_name: source.name.clone(),
+            message: format!("[parts]: {}", decorate(e.message())),
+        })?;
+        if let Some(v) = &swaps.vehicle {
+            p.vehicle = v.clone();
+        }
+        if let Some(v) = &swaps.seat {
+            p.seat = v.clone();
+        }
+        if let Some(v) = &swaps.occupant {
+            p.occupant = v.clone();
+        }
+        if let Some(m) = &swaps.mount {
+            p.mount = Some(m.clone());
+        }
+        let own: Model = toml::Value::Table(table).try_into().map_err(|e: toml::de::Error| WbvError::Parse {
+            source_name: source.name.clone(),
+            message: decorate(e.message()),
+        })?;
+        let composed = parts::compose_parts(&p, own, source_dir(source).as_deref()).map_err(invalid)?;
+        return finish(source, composed, sets);
+    }
+    if !swaps.is_empty() {
+        let flat = parse_model_with(source, &[], &Swaps::default())?;
+        let composed = parts::swap(&flat, swaps, source_dir(source).as_deref()).map_err(invalid)?;
+        return finish(source, composed, sets);
+    }
     for set in sets {
         overrides::apply(&mut table, set)?;
     }
@@ -44,6 +91,20 @@ pub fn parse_model(source: &ModelSource, sets: &[String]) -> Result<Model> {
             message,
         }
     })?;
+    Ok(model)
+}
+
+/// Overrides and validation of a composed model (no lines to point at: it has no text).
+fn finish(source: &ModelSource, composed: Model, sets: &[String]) -> Result<Model> {
+    let mut table = toml::Table::try_from(&composed).map_err(|e| WbvError::Parse { source_name: source.name.clone(), message: e.to_string() })?;
+    for set in sets {
+        overrides::apply(&mut table, set)?;
+    }
+    let model: Model = toml::Value::Table(table).try_into().map_err(|e: toml::de::Error| WbvError::Parse {
+        source_name: source.name.clone(),
+        message: decorate(e.message()),
+    })?;
+    validate::validate(&model).map_err(|message| WbvError::Invalid { source_name: format!("{} (composed from parts)", source.name), message })?;
     Ok(model)
 }
 

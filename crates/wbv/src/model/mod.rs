@@ -6,9 +6,13 @@
 
 pub mod file;
 pub mod overrides;
+pub mod parts;
+pub mod statics;
 mod validate;
 
-pub use file::{load_model, parse_model, ModelSource};
+pub use file::{load_model, parse_model, parse_model_with, ModelSource};
+pub use parts::{Mount, Parts, Swaps};
+pub use statics::{static_deflection, static_link_deflections};
 
 use serde::{Deserialize, Serialize};
 
@@ -151,6 +155,14 @@ pub struct ModelInfo {
     /// Name of the body the occupant sits on, whose acceleration is judged by ISO 2631 (Wk).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub seat: Option<String>,
+    /// For a vehicle part: where a seat is mounted by default (a body and a point on it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mount: Option<Mount>,
+    /// For a part: when mounted, fix its one body rigidly to the body below it (its mass and
+    /// inertias are added to that body and its links to its base contact are dropped), instead
+    /// of attaching it through those links. Standalone, the links are used as written.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub rigid_mount: bool,
 }
 
 /// A validated lumped-parameter model: every name unique, every reference resolved, every

@@ -3,11 +3,25 @@
 //! A road is a profile along the distance travelled, per track, traversed at constant speed.
 //! A contact at longitudinal position x runs over the profile (x_front − x)/v later than the
 //! foremost contact, so the wheelbase delay follows from the speed.
+//!
+//! The default road is [`SineRoad`] (the paper's form); every other road is a [`Profile`]
+//! (sine, chirp, ISO 8608 random, obstacles, measured, or a sum) under a [`ProfileRoad`],
+//! usually built from a [`RoadSpec`] string.
 
+pub mod chirp;
 pub mod iso8608;
+pub mod measured;
+pub mod obstacle;
+pub mod profile;
+pub mod random;
 mod sine;
+pub mod spec;
+pub mod spectrum;
 
-pub use sine::{SineRoad, SineSpec};
+pub use profile::{Profile, ProfileRoad, SumProfile, Tracks};
+pub use random::{RandomProfile, TrackRelation};
+pub use sine::{SineProfile, SineRoad, SineSpec};
+pub use spec::{RoadDefaults, RoadSpec, Term};
 
 use crate::error::{Result, WbvError};
 use crate::model::Model;

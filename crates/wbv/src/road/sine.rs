@@ -115,3 +115,57 @@ impl RoadInput for SineRoad {
         )
     }
 }
+
+/// One sinusoid as a profile of distance: h(s) = A·sin(2π s/λ + φ_track). Several of them
+/// added ([`super::profile::SumProfile`]) make a sum of sines; with one it equals [`SineRoad`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SineProfile {
+    /// Amplitude A, m.
+    pub amplitude_m: f64,
+    /// Wavelength λ, m.
+    pub wavelength_m: f64,
+    /// Phase of the left track, rad.
+    pub left_phase_rad: f64,
+    /// Phase of the right track, rad.
+    pub right_phase_rad: f64,
+}
+
+impl SineProfile {
+    /// Checks the numbers, naming the one at fault.
+    pub fn check(&self) -> Result<()> {
+        if !(self.amplitude_m.is_finite() && self.amplitude_m >= 0.0) {
+            return Err(WbvError::Option(format!("sine: amplitude must be non-negative and finite, got {} m", self.amplitude_m)));
+        }
+        if !(self.wavelength_m.is_finite() && self.wavelength_m > 0.0) {
+            return Err(WbvError::Option(format!("sine: wavelength must be positive and finite, got {} m", self.wavelength_m)));
+        }
+        if !(self.left_phase_rad.is_finite() && self.right_phase_rad.is_finite()) {
+            return Err(WbvError::Option("sine: phases must be finite".into()));
+        }
+        Ok(())
+    }
+}
+
+impl super::profile::Profile for SineProfile {
+    fn fill(&mut self, track: Track, s0: f64, ds: f64, h: &mut [f64], slope: &mut [f64]) {
+        let k = 2.0 * PI / self.wavelength_m;
+        let ph = if track == Track::Right { self.right_phase_rad } else { self.left_phase_rad };
+        // Rotation by k·ds per sample: one sin_cos per block, exact to rounding over a block.
+        let (mut s, mut c) = (k * s0 + ph).sin_cos();
+        let (rs, rc) = (k * ds).sin_cos();
+        for (hi, si) in h.iter_mut().zip(slope.iter_mut()) {
+            *hi = self.amplitude_m * s;
+            *si = self.amplitude_m * k * c;
+            (s, c) = (s * rc + c * rs, c * rc - s * rs);
+        }
+    }
+
+    fn describe(&self) -> String {
+        format!(
+            "sine: amplitude {} m, wavelength {} m, right track phase {}°",
+            self.amplitude_m,
+            self.wavelength_m,
+            (self.right_phase_rad - self.left_phase_rad).to_degrees()
+        )
+    }
+}

@@ -1,0 +1,342 @@
+//! `wbv frf MODEL --from CONTACT|all --to DOF[,DOF…] …`: frequency response functions
+//! (transmissibility from the road, link deflection and force, and the occupant's seat-to-head
+//! transmissibility, apparent mass and impedance), as tables, JSON, CSV and SVG plots.
+
+use crate::output::OutputDir;
+use crate::plot::{write_svg, Chart, Scale, Series};
+use crate::table::Table;
+use anyhow::{bail, Context, Result};
+use clap::{Args, ValueEnum};
+use serde::Serialize;
+use std::f64::consts::PI;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use wbv::assembly::OutputKind;
+use wbv::freq::frf::{log_grid, FrfEvaluator};
+use wbv::freq::occupant::occupant_response;
+use wbv::freq::C64;
+use wbv::road::contact_delays;
+use wbv::LinearSystem;
+
+/// What the road input is measured in: the denominator of each ratio.
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Quantity {
+    /// Per m/s² of road acceleration (DOF ratios: acceleration over acceleration).
+    Acceleration,
+    /// Per metre of road displacement (DOF ratios: displacement over displacement).
+    Displacement,
+}
+
+/// Frequency response from the road (or the seat) to DOFs and links.
+#[derive(Args)]
+#[command(after_help = "Examples:\n  wbv frf saravanan-half-car --to seat,head\n  wbv frf saravanan-half-car --from front --to body,seat-body --fmax 30 --out frf/\n  wbv frf saravanan-half-car --seat-to-head --json")]
+pub struct FrfArgs {
+    /// A preset name or a model file (TOML).
+    pub model: String,
+    /// Road contact that moves, or `all` (every contact, each delayed by its distance behind
+    /// the front one over --speed).
+    #[arg(long, default_value = "all", value_name = "CONTACT|all")]
+    pub from: String,
+    /// DOFs (transmissibility) and links (deflection and force), comma-separated.
+    #[arg(long, value_delimiter = ',', value_name = "DOF|LINK")]
+    pub to: Vec<String>,
+    /// The occupant alone on a rigid seat: seat-to-head transmissibility, apparent mass and
+    /// driving-point impedance.
+    #[arg(long)]
+    pub seat_to_head: bool,
+    /// Lowest frequency, Hz.
+    #[arg(long, default_value_t = 0.1, value_name = "HZ", allow_hyphen_values = true)]
+    pub fmin: f64,
+    /// Highest frequency, Hz.
+    #[arg(long, default_value_t = 100.0, value_name = "HZ", allow_hyphen_values = true)]
+    pub fmax: f64,
+    /// Number of log-spaced frequencies.
+    #[arg(long, default_value_t = 400, value_name = "N")]
+    pub points: usize,
+    /// Forward speed for `--from all`, m/s: sets the delay of each contact.
+    #[arg(long, default_value_t = 2.0, value_name = "M/S", allow_hyphen_values = true)]
+    pub speed: f64,
+    /// Road input quantity that each ratio is per.
+    #[arg(long, value_enum, default_value_t = Quantity::Acceleration)]
+    pub quantity: Quantity,
+    /// Override a parameter, e.g. `seat-body.k=3000` (SI units); repeatable.
+    #[arg(long = "set", value_name = "PATH=VALUE")]
+    pub sets: Vec<String>,
+    /// Write frf.csv and magnitude/phase plots to this folder.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Replace an existing output folder that wbv did not write.
+    #[arg(long)]
+    pub force: bool,
+    /// Print one JSON object on stdout instead of tables.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// One response function on the grid.
+#[derive(Serialize)]
+pub struct Curve {
+    /// Output name (`seat`, `seat-body`, `seat-to-head`).
+    pub name: String,
+    /// What it is, in words.
+    pub quantity: String,
+    /// Unit of the magnitude.
+    pub unit: String,
+    pub magnitude: Vec<f64>,
+    /// Phase, degrees in (−180, 180].
+    pub phase_deg: Vec<f64>,
+    pub peak_magnitude: f64,
+    pub peak_frequency_hz: f64,
+}
+
+impl Curve {
+    fn new(name: String, quantity: String, unit: String, values: Vec<C64>, f: &[f64]) -> Curve {
+        let magnitude: Vec<f64> = values.iter().map(|v| v.norm()).collect();
+        let (i, &pk) = magnitude.iter().enumerate().max_by(|a, b| a.1.total_cmp(b.1)).unwrap_or((0, &0.0));
+        Curve { name, quantity, unit, phase_deg: values.iter().map(|v| v.arg().to_degrees()).collect(), peak_magnitude: pk, peak_frequency_hz: f[i], magnitude }
+    }
+}
+
+/// Everything `wbv frf` reports.
+#[derive(Serialize)]
+pub struct FrfSummary {
+    pub model: String,
+    /// `all` or a contact name (`seat` for the occupant figures).
+    pub from: String,
+    pub quantity: String,
+    pub speed_mps: Option<f64>,
+    /// Delay of each contact, s (with `--from all`).
+    pub contact_delays_s: Vec<(String, f64)>,
+    pub frequencies_hz: Vec<f64>,
+    pub outputs: Vec<Curve>,
+    pub method: String,
+    pub notes: Vec<String>,
+}
+
+fn names(list: impl IntoIterator<Item = String>) -> String {
+    list.into_iter().collect::<Vec<_>>().join(", ")
+}
+
+/// Builds the curves of `wbv frf`.
+pub fn compute(args: &FrfArgs) -> Result<FrfSummary> {
+    if !(args.fmin.is_finite() && args.fmin > 0.0) {
+        bail!("--fmin must be positive and finite, got {} Hz", args.fmin);
+    }
+    if !(args.fmax.is_finite() && args.fmax > args.fmin) {
+        bail!("--fmax must be finite and above --fmin ({} Hz), got {} Hz", args.fmin, args.fmax);
+    }
+    if args.points < 2 {
+        bail!("--points must be at least 2, got {}", args.points);
+    }
+    if args.to.is_empty() && !args.seat_to_head {
+        bail!("say what to compute: --to DOF[,DOF…] (or link names), and/or --seat-to-head");
+    }
+    let model = wbv::resolve_model(&args.model, &args.sets)?;
+    let f = log_grid(args.fmin, args.fmax, args.points)?;
+    let sys = LinearSystem::assemble(&model)?;
+    let map = sys.outputs();
+    let mut notes = Vec::new();
+    let mut outputs = Vec::new();
+    let per = |kind_unit: &str| match args.quantity {
+        Quantity::Displacement => format!("{kind_unit}/m"),
+        Quantity::Acceleration => format!("{kind_unit}/(m/s²)"),
+    };
+    // Road input vector and delays.
+    let (from, u, delays, speed) = if args.to.is_empty() {
+        (format!("the seat '{}' (occupant alone)", model.seat_body().unwrap_or("seat")), vec![], vec![], None)
+    } else if args.from == "all" {
+        let d = contact_delays(&model, args.speed).map_err(|_| anyhow::anyhow!("--speed must be positive and finite, got {} m/s", args.speed))?;
+        ("all".to_string(), d.clone(), d, Some(args.speed))
+    } else {
+        let j = sys.contacts.iter().position(|c| c == &args.from).with_context(|| {
+            format!("unknown contact '{}' for --from; the model's contacts are: {} (or 'all')", args.from, names(sys.contacts.iter().cloned()))
+        })?;
+        let mut sel = vec![f64::NAN; sys.contacts.len()];
+        sel[j] = 0.0;
+        (args.from.clone(), sel, vec![], None)
+    };
+    if !args.to.is_empty() {
+        // Rows: a DOF gives its displacement (the ratio to the road's displacement equals the
+        // acceleration ratio), a link its deflection and force.
+        let mut rows = Vec::new();
+        let mut labels = Vec::new();
+        for name in &args.to {
+            if let Some(r) = map.row(name, OutputKind::Displacement) {
+                let unit = map.units[r];
+                rows.push(r);
+                let (q, un) = if unit == "rad" {
+                    ("rotation per road input (rad/m, equal for acceleration ratios in rad/s² per m/s²)".to_string(), "rad/m".to_string())
+                } else {
+                    ("transmissibility: acceleration ratio = displacement ratio".to_string(), "1".to_string())
+                };
+                labels.push((name.clone(), q, un, true));
+            } else if map.row(name, OutputKind::Deflection).is_some() {
+                rows.push(map.row(name, OutputKind::Deflection).unwrap());
+                labels.push((format!("{name} deflection"), "link deflection per road input".into(), per("m"), false));
+                rows.push(map.row(name, OutputKind::Force).unwrap());
+                labels.push((format!("{name} force"), "link force (tension positive) per road input".into(), per("N"), false));
+            } else {
+                bail!(
+                    "unknown DOF or link '{name}' for --to; the model's DOFs are: {}; its links are: {}",
+                    names(sys.dofs.iter().map(|d| d.name.clone())),
+                    names(sys.links.iter().map(|l| l.name.clone()))
+                );
+            }
+        }
+        let nc = sys.contacts.len();
+        let mut ev = FrfEvaluator::new(&sys, &map, &rows);
+        let mut h = vec![C64::new(0.0, 0.0); rows.len() * nc];
+        let mut vals = vec![Vec::with_capacity(f.len()); rows.len()];
+        for &fk in &f {
+            let w = 2.0 * PI * fk;
+            ev.eval(w, &mut h)?;
+            for (r, v) in vals.iter_mut().enumerate() {
+                // u_j = e^{−iωτ_j}; a NaN delay marks a contact held still.
+                let mut y = C64::new(0.0, 0.0);
+                for j in 0..nc {
+                    if !u[j].is_nan() {
+                        y += h[r * nc + j] * C64::from_polar(1.0, -w * u[j]);
+                    }
+                }
+                v.push(y);
+            }
+        }
+        for ((name, q, unit, is_dof), mut v) in labels.into_iter().zip(vals) {
+            if !is_dof && args.quantity == Quantity::Acceleration {
+                // Per unit road acceleration: divide by −ω².
+                for (x, &fk) in v.iter_mut().zip(&f) {
+                    *x /= -(2.0 * PI * fk).powi(2);
+                }
+            }
+            outputs.push(Curve::new(name, q, unit, v, &f));
+        }
+        if from == "all" && nc > 1 {
+            notes.push(format!("All contacts move together, each delayed by its distance behind the front one over {} m/s: u_j = e^(−iωτ_j).", args.speed));
+        } else if nc > 1 {
+            notes.push(format!("Only contact '{from}' moves; the others are held still."));
+        }
+    }
+    if args.seat_to_head {
+        let occ = occupant_response(&model, "head", &f)?;
+        outputs.push(Curve::new("seat-to-head".into(), "head acceleration over seat acceleration".into(), "1".into(), occ.seat_to_head, &f));
+        outputs.push(Curve::new("apparent mass".into(), "force from the seat into the occupant over seat acceleration".into(), "kg".into(), occ.apparent_mass, &f));
+        outputs.push(Curve::new("impedance".into(), "driving-point impedance: apparent mass × iω".into(), "N·s/m".into(), occ.impedance, &f));
+        notes.push(format!(
+            "Occupant figures: the bodies above the seat '{}' ({:.2} kg in all) alone on a rigid seat driven vertically (wbv's definition: the seat links attached to an imposed motion).",
+            model.seat_body().unwrap_or("seat"),
+            occ.occupant_mass_kg
+        ));
+    }
+    Ok(FrfSummary {
+        model: model.model.name.clone(),
+        from,
+        quantity: match args.quantity {
+            Quantity::Acceleration => "per road acceleration (DOFs: acceleration ratio)".into(),
+            Quantity::Displacement => "per road displacement (DOFs: displacement ratio)".into(),
+        },
+        speed_mps: speed,
+        contact_delays_s: if delays.is_empty() { vec![] } else { sys.contacts.iter().cloned().zip(delays).collect() },
+        frequencies_hz: f,
+        outputs,
+        method: "exact steady-state frequency response (K − ω²M + iωC) Q = B_k + iωB_c, complex LU per frequency".into(),
+        notes,
+    })
+}
+
+/// Writes frf.csv, frf_magnitude.svg and frf_phase.svg.
+pub fn write_outputs(dir: &Path, s: &FrfSummary) -> Result<()> {
+    let path = dir.join("frf.csv");
+    let mut w = std::io::BufWriter::new(std::fs::File::create(&path).with_context(|| format!("cannot write {}", path.display()))?);
+    write!(w, "frequency [Hz]")?;
+    for c in &s.outputs {
+        write!(w, ",{} magnitude [{}],{} phase [deg]", c.name, c.unit, c.name)?;
+    }
+    writeln!(w)?;
+    for (k, f) in s.frequencies_hz.iter().enumerate() {
+        write!(w, "{f:.6e}")?;
+        for c in &s.outputs {
+            write!(w, ",{:.6e},{:.3}", c.magnitude[k], c.phase_deg[k])?;
+        }
+        writeln!(w)?;
+    }
+    w.flush()?;
+    let units: Vec<&str> = s.outputs.iter().map(|c| c.unit.as_str()).collect();
+    let mut groups: Vec<&str> = units.clone();
+    groups.dedup();
+    groups.sort();
+    groups.dedup();
+    for (gi, unit) in groups.iter().enumerate() {
+        let members: Vec<&Curve> = s.outputs.iter().filter(|c| c.unit == *unit).collect();
+        let suffix = if groups.len() == 1 { String::new() } else { format!("_{}", gi + 1) };
+        let mag = Chart {
+            title: &format!("{}: magnitude ({})", s.model, unit),
+            x_label: "frequency (Hz)",
+            y_label: &format!("magnitude ({unit})"),
+            x_scale: Scale::Log10,
+            y_scale: Scale::Log10,
+            series: members.iter().map(|c| Series { label: &c.name, x: &s.frequencies_hz, y: &c.magnitude }).collect(),
+            x_range: None,
+            y_range: None,
+        };
+        write_svg(&mag, &dir.join(format!("frf_magnitude{suffix}.svg")), 900, 480)?;
+        let ph = Chart {
+            title: &format!("{}: phase", s.model),
+            x_label: "frequency (Hz)",
+            y_label: "phase (degrees)",
+            x_scale: Scale::Log10,
+            y_scale: Scale::Linear,
+            series: members.iter().map(|c| Series { label: &c.name, x: &s.frequencies_hz, y: &c.phase_deg }).collect(),
+            x_range: None,
+            y_range: Some((-180.0, 180.0)),
+        };
+        write_svg(&ph, &dir.join(format!("frf_phase{suffix}.svg")), 900, 480)?;
+    }
+    Ok(())
+}
+
+/// Runs `wbv frf`.
+pub fn run(args: &FrfArgs) -> Result<()> {
+    let out = args.out.as_ref().map(|p| OutputDir::create(p, args.force)).transpose()?;
+    let s = compute(args)?;
+    let written = match out {
+        Some(dir) => {
+            write_outputs(dir.path(), &s)?;
+            Some(dir.commit()?)
+        }
+        None => None,
+    };
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&s)?);
+        return Ok(());
+    }
+    println!("Frequency response of '{}' from {} ({}), {} points {}–{} Hz", s.model, s.from, s.quantity, s.frequencies_hz.len(), args.fmin, args.fmax);
+    println!();
+    let mut t = Table::new(["output", "peak magnitude", "unit", "at (Hz)", "what"]);
+    for c in &s.outputs {
+        t.row([c.name.clone(), format!("{:.4}", c.peak_magnitude), c.unit.clone(), format!("{:.3}", c.peak_frequency_hz), c.quantity.clone()]);
+    }
+    print!("{}", t.render());
+    // A coarse view: about 3 points per octave.
+    println!();
+    let nf = s.frequencies_hz.len();
+    let step = ((nf as f64) / ((args.fmax / args.fmin).log2() * 3.0).max(1.0)).round().max(1.0) as usize;
+    let mut header = vec!["frequency (Hz)".to_string()];
+    header.extend(s.outputs.iter().map(|c| format!("{} ({})", c.name, c.unit)));
+    let mut t = Table::new(header);
+    let mut k = 0;
+    while k < nf {
+        let mut row = vec![format!("{:.3}", s.frequencies_hz[k])];
+        row.extend(s.outputs.iter().map(|c| format!("{:.4} ∠{:.0}°", c.magnitude[k], c.phase_deg[k])));
+        t.row(row);
+        k += step;
+    }
+    print!("{}", t.render());
+    println!("\nMethod: {}.", s.method);
+    for n in &s.notes {
+        println!("Note: {n}");
+    }
+    if let Some(p) = written {
+        println!("\nWrote {}/ (frf.csv, frf_magnitude*.svg, frf_phase*.svg)", p.display());
+    }
+    Ok(())
+}

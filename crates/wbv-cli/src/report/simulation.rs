@@ -1,0 +1,252 @@
+//! The report of a simulation (`wbv run`, `wbv simulate --out`).
+
+use super::{esc, inline_svg, schematic::schematic_svg, table, Report};
+use crate::commands::simulate::Outcome;
+use crate::plot::{svg, Chart, Scale, Series};
+use anyhow::Result;
+use wbv::freq::C64 as Complex;
+use std::fmt::Write;
+use wbv::assembly::OutputKind;
+use wbv::equations::equations;
+use wbv::LinearSystem;
+
+/// Optional comparison with the paper's Table 2: (DOF, r.m.s. acceleration m/s²) and the
+/// explanation of why they differ.
+pub struct PaperTable<'a> {
+    pub rows: &'a [(&'a str, f64)],
+    pub why: &'a str,
+}
+
+/// A named chart, inlined in the page and also written as a file.
+pub struct Figure {
+    pub file_stem: String,
+    pub svg: String,
+}
+
+/// Collects the figures of a page; with `png_dir` also renders each as PNG (embedded font).
+pub struct Figures<'p> {
+    pub list: Vec<Figure>,
+    pub png_dir: Option<&'p std::path::Path>,
+}
+
+impl Figures<'_> {
+    /// Renders `chart`, keeps it under `stem`, and returns the SVG for inlining.
+    pub fn add(&mut self, chart: &Chart, stem: &str, width: u32, height: u32) -> Result<String> {
+        let s = svg(chart, width, height)?;
+        if let Some(dir) = self.png_dir {
+            crate::plot::write_png(chart, &dir.join(format!("{stem}.png")), width, height)?;
+        }
+        self.list.push(Figure { file_stem: stem.to_string(), svg: s.clone() });
+        Ok(inline_svg(&s))
+    }
+}
+
+/// Builds the page and the figures it contains.
+pub fn simulation_report(outcome: &Outcome, paper: Option<PaperTable>, png_dir: Option<&std::path::Path>) -> Result<(Report, Vec<Figure>)> {
+    let model = &outcome.model;
+    let sum = &outcome.summary;
+    let r = &outcome.response;
+    let sys = LinearSystem::assemble(model)?;
+    let mut rep = Report::new(&format!("wbv: {} — {} s over {}", sum.model, sum.duration_s, sum.road.kind));
+    let mut figures = Figures { list: Vec::new(), png_dir };
+
+    // Verdict first: what the driver needs to know.
+    if let Some(iso) = &sum.iso2631 {
+        let h = wbv_iso2631::exposure::format_hours;
+        rep.section(
+            "verdict",
+            "Verdict",
+            format!(
+                "<p class=\"verdict\">At this level (seat a_w = {:.3} m/s²), the Directive 2002/44/EC exposure action value is reached after {} of driving a day and the limit value after {}. For {} h a day, A(8) = {:.3} m/s².</p>",
+                iso.aw,
+                esc(&h(iso.hours_to_action_value)),
+                esc(&h(iso.hours_to_limit_value)),
+                iso.hours_per_day,
+                iso.a8
+            ),
+        );
+    }
+
+    // Scenario and every assumption.
+    let mut body = format!(
+        "<p>Model <b>{}</b>, {} degrees of freedom; {} s at {} Hz, {} exact discretisation (matrix exponential, first-order hold on the road).</p><p>Road: {}</p>",
+        esc(&sum.model),
+        sys.n(),
+        sum.duration_s,
+        sum.rate_hz,
+        sum.stepper,
+        esc(&sum.road.description)
+    );
+    if let Some(d) = &model.model.description {
+        let _ = write!(body, "<p>{}</p>", esc(d));
+    }
+    body.push_str("<p>Sources, corrections and assumptions (an <i>Assumption</i> is wbv's choice, not a source):</p><ul>");
+    for n in &sum.notes {
+        let _ = write!(body, "<li>{}</li>", esc(n));
+    }
+    body.push_str("</ul>");
+    rep.section("scenario", "Scenario and assumptions", body);
+
+    rep.section("schematic", "Model schematic", format!("<figure>{}<figcaption>Drawn from the model's topology: blocks are masses, zigzags springs, pistons dampers; road contacts at the bottom.</figcaption></figure>", inline_svg(&schematic_svg(model))));
+
+    let mut eq = String::from("<pre>");
+    for e in equations(&sys) {
+        let _ = writeln!(eq, "{}", esc(&e.to_text()));
+    }
+    eq.push_str("</pre>");
+    rep.section("equations", "Equations of motion", eq + "<p>Derived from the links, never typed by hand; coordinates from static equilibrium.</p>");
+
+    // Modes.
+    match wbv::freq::modes::modal_analysis(&sys) {
+        Ok(m) => {
+            let rows: Vec<Vec<String>> = m
+                .modes
+                .iter()
+                .map(|d| {
+                    let main = d.shape.iter().max_by(|a, b| a.amplitude.total_cmp(&b.amplitude)).map(|s| s.dof.clone()).unwrap_or_default();
+                    vec![format!("{:.3}", d.frequency_hz), format!("{:.3}", d.damping_ratio), main]
+                })
+                .collect();
+            let mut b = table(&["natural frequency (Hz)", "damping ratio", "DOF moving most"], &rows);
+            if !m.overdamped.is_empty() {
+                let od: Vec<String> = m.overdamped.iter().map(|o| format!("{:.4} s", o.time_constant_s)).collect();
+                let _ = write!(b, "<p>Overdamped roots, time constants: {}.</p>", esc(&od.join(", ")));
+            }
+            let und: Vec<String> = m.undamped_hz.iter().map(|f| format!("{f:.3}")).collect();
+            let _ = write!(b, "<p>Undamped natural frequencies (Hz): {}.</p>", esc(&und.join(", ")));
+            rep.section("modes", "Modes", b);
+        }
+        Err(e) => rep.section("modes", "Modes", format!("<p>Not computed: {}</p>", esc(&e.to_string()))),
+    }
+
+    // Accelerations against time, the paper's figures.
+    let t: Vec<f64> = (0..r.samples).map(|k| r.time(k)).collect();
+    let zoom_s = 5.0f64.min(r.duration_s());
+    let z0 = r.samples - ((zoom_s / r.dt).round() as usize).min(r.samples);
+    let mut b = String::new();
+    for d in &sum.dofs {
+        let Some(a) = r.get(&d.name, OutputKind::Acceleration) else { continue };
+        let ylabel = format!("acceleration ({})", d.acceleration_unit);
+        for (suffix, range, title) in [("", 0..r.samples, format!("{}: whole run", d.name)), ("_zoom", z0..r.samples, format!("{}: last {zoom_s} s", d.name))] {
+            let chart = Chart { title: &title, x_label: "time (s)", y_label: &ylabel, x_scale: Scale::Linear, y_scale: Scale::Linear, series: vec![Series { label: &d.name, x: &t[range.clone()], y: &a[range] }], x_range: None, y_range: None };
+            let s = figures.add(&chart, &format!("acceleration_{}{suffix}", d.name), 900, 300)?;
+            let _ = write!(b, "<figure>{s}</figure>");
+        }
+    }
+    rep.section("time-histories", "Acceleration against time", b);
+
+    // r.m.s. table, beside Table 2 for the paper's presets.
+    let mut header = vec!["DOF", "r.m.s. acceleration", "peak acceleration", "unit", "r.m.s. displacement (m or rad)"];
+    if paper.is_some() {
+        header.push("paper Table 2 r.m.s. (m/s²)");
+    }
+    let rows: Vec<Vec<String>> = sum
+        .dofs
+        .iter()
+        .map(|d| {
+            let mut row = vec![d.name.clone(), format!("{:.4}", d.rms_acceleration), format!("{:.4}", d.peak_acceleration), d.acceleration_unit.to_string(), format!("{:.3e}", d.rms_displacement)];
+            if let Some(p) = &paper {
+                row.push(p.rows.iter().find(|(n, _)| *n == d.name).map(|(_, a)| format!("{a:.2}")).unwrap_or_else(|| "–".into()));
+            }
+            row
+        })
+        .collect();
+    let mut b = table(&header, &rows);
+    if let Some(p) = &paper {
+        let _ = write!(b, "<p class=\"note\">{}</p>", esc(p.why));
+    }
+    rep.section("rms", "r.m.s. and peak accelerations", b);
+
+    // ISO 2631.
+    if let Some(iso) = &sum.iso2631 {
+        let h = wbv_iso2631::exposure::format_hours;
+        let hours: Vec<f64> = (0..=60).map(|i| 10f64.powf(-1.0 + i as f64 * (24f64.log10() + 1.0) / 60.0)).collect();
+        let lo: Vec<f64> = hours.iter().map(|&x| wbv_iso2631::zones::caution_zone_bounds_sqrt(x).0).collect();
+        let hi: Vec<f64> = hours.iter().map(|&x| wbv_iso2631::zones::caution_zone_bounds_sqrt(x).1).collect();
+        let lo4: Vec<f64> = hours.iter().map(|&x| wbv_iso2631::zones::caution_zone_bounds_fourth(x).0).collect();
+        let hi4: Vec<f64> = hours.iter().map(|&x| wbv_iso2631::zones::caution_zone_bounds_fourth(x).1).collect();
+        let day = [iso.hours_per_day];
+        let aw = [iso.aw];
+        let chart = Chart {
+            title: "ISO 2631-1 Annex B health guidance caution zone",
+            x_label: "daily exposure duration (h)",
+            y_label: "weighted r.m.s. acceleration a_w (m/s²)",
+            x_scale: Scale::Log10,
+            y_scale: Scale::Log10,
+            series: vec![
+                Series { label: "zone lower bound (a_w·T^½)", x: &hours, y: &lo },
+                Series { label: "zone upper bound (a_w·T^½)", x: &hours, y: &hi },
+                Series { label: "zone lower bound (a_w·T^¼)", x: &hours, y: &lo4 },
+                Series { label: "zone upper bound (a_w·T^¼)", x: &hours, y: &hi4 },
+                Series { label: "this driver's day", x: &day, y: &aw },
+            ],
+            x_range: Some((0.1, 24.0)),
+            y_range: Some((0.05, 10.0)),
+        };
+        let zone_svg = figures.add(&chart, "caution_zone", 900, 450)?;
+        let mut b = table(
+            &["quantity", "value", "unit"],
+            &[
+                vec!["a_w (Wk, seat, vertical)".into(), format!("{:.3}", iso.aw), "m/s²".into()],
+                vec!["VDV".into(), format!("{:.3}", iso.vdv), "m/s^1.75".into()],
+                vec!["MTVV".into(), format!("{:.3}", iso.mtvv), "m/s²".into()],
+                vec!["crest factor".into(), format!("{:.2}", iso.crest_factor), "–".into()],
+                vec![format!("A(8) for {} h a day", iso.hours_per_day), format!("{:.3}", iso.a8), "m/s²".into()],
+                vec!["VDV over the day".into(), format!("{:.2}", iso.vdv_day), "m/s^1.75".into()],
+                vec!["hours to the action value (A(8) 0.5 m/s²)".into(), h(iso.hours_to_action_value), "h".into()],
+                vec!["hours to the limit value (A(8) 1.15 m/s²)".into(), h(iso.hours_to_limit_value), "h".into()],
+                vec!["hours to the action value (VDV 9.1)".into(), h(iso.hours_to_action_value_vdv), "h".into()],
+                vec!["hours to the limit value (VDV 21)".into(), h(iso.hours_to_limit_value_vdv), "h".into()],
+            ],
+        );
+        let _ = write!(
+            b,
+            "<p>Caution zone (Annex B): {:?} by a_w·T^½, {:?} by a_w·T^¼. Comfort (Annex C): {}.</p>",
+            iso.caution_zone_sqrt,
+            iso.caution_zone_fourth,
+            esc(&iso.comfort.join("; "))
+        );
+        for w in &iso.warnings {
+            let _ = write!(b, "<p class=\"note\">{}</p>", esc(w));
+        }
+        let _ = write!(b, "<figure>{zone_svg}</figure>");
+        rep.section("iso2631", "ISO 2631-1 assessment and Directive 2002/44/EC", b);
+    }
+
+    // Frequency responses: road to every mass, and seat to head.
+    let freqs = wbv::freq::frf::log_grid(0.2, 50.0, 300)?;
+    let delays = wbv::road::contact_delays(model, sum.road.speed_mps)?;
+    let map = sys.outputs();
+    let mut mags: Vec<Vec<f64>> = vec![Vec::new(); sys.n()];
+    for &f in &freqs {
+        let w = 2.0 * std::f64::consts::PI * f;
+        let u: Vec<Complex> = delays.iter().map(|tau| Complex::from_polar(1.0, -w * tau)).collect();
+        if let Some(y) = wbv::freq::output_amplitudes(&sys, &map, w, &u) {
+            for (i, d) in sys.dofs.iter().enumerate() {
+                let row = map.row(&d.name, OutputKind::Displacement).unwrap_or(i);
+                mags[i].push(y[row].norm());
+            }
+        }
+    }
+    let heave: Vec<usize> = (0..sys.n()).filter(|&i| sys.dofs[i].unit() == "m").collect();
+    let series: Vec<Series> = heave.iter().filter(|&&i| mags[i].len() == freqs.len()).map(|&i| Series { label: &sys.dofs[i].name, x: &freqs, y: &mags[i] }).collect();
+    let chart = Chart { title: "Transmissibility from the road (all contacts, with their delays)", x_label: "frequency (Hz)", y_label: "|displacement / road displacement| (–)", x_scale: Scale::Log10, y_scale: Scale::Log10, series, x_range: None, y_range: None };
+    let road_svg = figures.add(&chart, "transmissibility_road", 900, 450)?;
+    let mut b = format!("<p>Road moving every contact with its delay at {} m/s.</p><figure>{road_svg}</figure>", sum.road.speed_mps);
+    if model.body_index("head").is_some() {
+        match wbv::freq::occupant::occupant_response(model, "head", &freqs) {
+            Ok(o) => {
+                let m: Vec<f64> = o.seat_to_head.iter().map(|z| z.norm()).collect();
+                let (ipk, pk) = m.iter().cloned().enumerate().fold((0, 0.0), |a, (i, v)| if v > a.1 { (i, v) } else { a });
+                let chart = Chart { title: "Seat-to-head transmissibility (occupant on a rigid seat)", x_label: "frequency (Hz)", y_label: "|head / seat acceleration| (–)", x_scale: Scale::Log10, y_scale: Scale::Linear, series: vec![Series { label: "seat to head", x: &freqs, y: &m }], x_range: None, y_range: None };
+                let s = figures.add(&chart, "seat_to_head", 900, 400)?;
+                let _ = write!(b, "<p>Seat-to-head transmissibility peaks at {pk:.2} near {:.2} Hz.</p><figure>{s}</figure>", freqs[ipk]);
+            }
+            Err(e) => {
+                let _ = write!(b, "<p>Seat-to-head transmissibility not computed: {}</p>", esc(&e.to_string()));
+            }
+        }
+    }
+    rep.section("frequency-response", "Frequency responses", b);
+    Ok((rep, figures.list))
+}

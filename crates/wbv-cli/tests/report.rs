@@ -1,0 +1,119 @@
+//! The report page: well-formed, every picture parses, every section there, and it loads in a
+//! real browser (headless Chromium, no network).
+
+use std::path::Path;
+use std::process::Command;
+
+/// The sections of `wbv run`'s page, in order: the page's structure, kept from drifting.
+const RUN_OUTLINE: [(&str, &str); 9] = [
+    ("verdict", "Verdict"),
+    ("scenario", "Scenario and assumptions"),
+    ("schematic", "Model schematic"),
+    ("equations", "Equations of motion"),
+    ("modes", "Modes"),
+    ("time-histories", "Acceleration against time"),
+    ("rms", "r.m.s. and peak accelerations"),
+    ("iso2631", "ISO 2631-1 assessment and Directive 2002/44/EC"),
+    ("frequency-response", "Frequency responses"),
+];
+
+fn run_into(dir: &Path, extra: &[&str]) -> String {
+    let mut args = vec!["run", "--duration", "20", "--out", "out"];
+    args.extend_from_slice(extra);
+    let o = Command::new(env!("CARGO_BIN_EXE_wbv")).args(&args).current_dir(dir).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let stdout = String::from_utf8_lossy(&o.stdout).into_owned();
+    assert!(stdout.contains("report.html"), "wbv run names the report: {stdout}");
+    std::fs::read_to_string(dir.join("out/report.html")).unwrap()
+}
+
+#[test]
+fn report_is_well_formed_and_has_every_section_in_order() {
+    let d = tempfile::tempdir().unwrap();
+    let html = run_into(d.path(), &["--png"]);
+    let opts = roxmltree::ParsingOptions { allow_dtd: true, ..Default::default() };
+    let doc = roxmltree::Document::parse_with_options(&html, opts).expect("report.html is well-formed XML");
+    let sections: Vec<(String, String)> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("section"))
+        .map(|n| {
+            let h2 = n.children().find(|c| c.has_tag_name("h2")).and_then(|h| h.text()).unwrap_or("").to_string();
+            (n.attribute("id").unwrap_or("").to_string(), h2)
+        })
+        .collect();
+    let want: Vec<(String, String)> = RUN_OUTLINE.iter().map(|(a, b)| (a.to_string(), b.to_string())).collect();
+    assert_eq!(sections, want);
+    // Self-contained: no scripts, nothing fetched.
+    assert!(!html.contains("<script"));
+    assert!(!html.contains("src=\"http") && !html.contains("href=\"http"));
+    // The schematic shows every mass; the table shows Table 2 and its explanation.
+    for body in ["head", "viscera", "front_wheel", "rear_wheel"] {
+        assert!(html.contains(&format!("{body} ")), "schematic lacks {body}");
+    }
+    assert!(html.contains("paper Table 2") && html.contains("cannot be reproduced"));
+    assert!(html.contains("health guidance caution zone"));
+    // Every SVG written parses, and PNG copies exist with the PNG signature.
+    let out = d.path().join("out");
+    let mut svgs = 0;
+    for e in std::fs::read_dir(&out).unwrap() {
+        let p = e.unwrap().path();
+        match p.extension().and_then(|x| x.to_str()) {
+            Some("svg") => {
+                roxmltree::Document::parse(&std::fs::read_to_string(&p).unwrap()).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+                svgs += 1;
+            }
+            Some("png") => assert_eq!(&std::fs::read(&p).unwrap()[..8], b"\x89PNG\r\n\x1a\n", "{}", p.display()),
+            _ => {}
+        }
+    }
+    assert!(svgs >= 16 + 3, "{svgs} SVG files");
+    assert!(out.join("caution_zone.png").exists() && out.join("acceleration_seat.png").exists());
+}
+
+fn chromium() -> Option<&'static str> {
+    ["/usr/bin/chromium", "/usr/bin/chromium-browser"].into_iter().find(|p| Path::new(p).exists())
+}
+
+#[test]
+fn report_loads_in_headless_chromium() {
+    let Some(browser) = chromium() else {
+        if std::env::var_os("WBV_SKIP_BROWSER_TEST").is_some() {
+            eprintln!("skipped: no Chromium and WBV_SKIP_BROWSER_TEST is set");
+            return;
+        }
+        panic!("headless Chromium is needed for this test: `apt-get install chromium` (.ci/run does), or set WBV_SKIP_BROWSER_TEST=1");
+    };
+    let d = tempfile::tempdir().unwrap();
+    run_into(d.path(), &[]);
+    let page = d.path().join("out/report.html");
+    let profile = d.path().join("profile");
+    let o = Command::new(browser)
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--disable-quic",
+            "--no-first-run",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            "--enable-logging=stderr",
+            "--v=0",
+        ])
+        .arg(format!("--user-data-dir={}", profile.display()))
+        .arg("--dump-dom")
+        .arg(format!("file://{}", page.display()))
+        .output()
+        .expect("chromium starts");
+    assert!(o.status.success(), "chromium failed: {}", String::from_utf8_lossy(&o.stderr));
+    let dom = String::from_utf8_lossy(&o.stdout);
+    for (id, title) in RUN_OUTLINE {
+        assert!(dom.contains(&format!("id=\"{id}\"")), "the browser's DOM lacks section {id}");
+        assert!(dom.contains(title), "the browser's DOM lacks heading {title}");
+    }
+    assert!(dom.matches("<svg").count() >= 19, "inline pictures rendered into the DOM");
+    let log = String::from_utf8_lossy(&o.stderr);
+    for bad in ["Uncaught", "ERR_FILE_NOT_FOUND", "Failed to load resource"] {
+        assert!(!log.contains(bad), "browser reported {bad}: {log}");
+    }
+}

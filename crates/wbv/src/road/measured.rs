@@ -1,0 +1,136 @@
+//! A measured profile from a CSV file: distance (m), left height (m), right height (m).
+//!
+//! Format: one row per point, comma-separated; lines starting with `#` and a first line that
+//! is not numeric (a header) are skipped. Two columns (distance, height) put the same height
+//! on both tracks. Distances must increase strictly. Between rows the profile is linearly
+//! interpolated (slope piecewise constant), which resamples it to the simulation rate.
+//!
+//! Placement: the file's first distance is where the rearmost contact stands at t = 0, so a run
+//! of T seconds at v needs v·T plus the wheelbase of profile.
+
+use super::profile::Profile;
+use crate::error::{Result, WbvError};
+use crate::model::Track;
+use std::path::Path;
+
+/// A measured two-track profile.
+#[derive(Debug, Clone)]
+pub struct MeasuredProfile {
+    source: String,
+    /// Distances as in the file, m.
+    distance: Vec<f64>,
+    left: Vec<f64>,
+    right: Vec<f64>,
+    /// Road coordinate of the first row, m (set by placement).
+    origin_m: f64,
+}
+
+impl MeasuredProfile {
+    /// Reads and checks a CSV profile.
+    pub fn load(path: &Path) -> Result<MeasuredProfile> {
+        let text = std::fs::read_to_string(path).map_err(|e| WbvError::Option(format!("cannot read profile file '{}': {e}", path.display())))?;
+        MeasuredProfile::parse(&path.display().to_string(), &text)
+    }
+
+    /// Parses CSV text; `source` names it in messages.
+    pub fn parse(source: &str, text: &str) -> Result<MeasuredProfile> {
+        let err = |line: usize, m: String| WbvError::Option(format!("profile file '{source}', line {line}: {m}"));
+        let (mut distance, mut left, mut right) = (Vec::new(), Vec::new(), Vec::new());
+        let mut columns = None;
+        let mut first = true;
+        for (i, raw) in text.lines().enumerate() {
+            let line = i + 1;
+            let t = raw.trim();
+            if t.is_empty() || t.starts_with('#') {
+                continue;
+            }
+            let cells: Vec<&str> = t.split(',').map(str::trim).collect();
+            let values: std::result::Result<Vec<f64>, _> = cells.iter().map(|c| c.parse::<f64>()).collect();
+            let values = match values {
+                Ok(v) => v,
+                Err(_) if first => {
+                    first = false;
+                    continue; // a header
+                }
+                Err(_) => {
+                    let bad = cells.iter().find(|c| c.parse::<f64>().is_err()).unwrap_or(&"");
+                    return Err(err(line, format!("'{bad}' is not a number (columns: distance m, left height m, right height m)")));
+                }
+            };
+            first = false;
+            let n = *columns.get_or_insert(values.len());
+            if !(n == 2 || n == 3) {
+                return Err(err(line, format!("expected 2 columns (distance, height) or 3 (distance, left, right), found {n}")));
+            }
+            if values.len() != n {
+                return Err(err(line, format!("expected {n} columns like the first row, found {}", values.len())));
+            }
+            if let Some(v) = values.iter().find(|v| !v.is_finite()) {
+                return Err(err(line, format!("value {v} is not finite")));
+            }
+            if let Some(&prev) = distance.last() {
+                if values[0] <= prev {
+                    return Err(err(line, format!("distance {} m is not greater than the previous row's {prev} m (the distance column must increase)", values[0])));
+                }
+            }
+            distance.push(values[0]);
+            left.push(values[1]);
+            right.push(if n == 3 { values[2] } else { values[1] });
+        }
+        if distance.len() < 2 {
+            return Err(WbvError::Option(format!("profile file '{source}': needs at least two rows of distance and height, found {}", distance.len())));
+        }
+        Ok(MeasuredProfile { source: source.to_string(), distance, left, right, origin_m: 0.0 })
+    }
+
+    /// Length covered by the file, m.
+    pub fn length_m(&self) -> f64 {
+        self.distance[self.distance.len() - 1] - self.distance[0]
+    }
+
+    fn sample(&self, track: Track, s: f64) -> (f64, f64) {
+        let y = if track == Track::Right { &self.right } else { &self.left };
+        let d = s - self.origin_m + self.distance[0];
+        let n = self.distance.len();
+        // Outside the file (only rounding can take us there after check_span): hold the end.
+        if d <= self.distance[0] {
+            return (y[0], 0.0);
+        }
+        if d >= self.distance[n - 1] {
+            return (y[n - 1], 0.0);
+        }
+        let i = self.distance.partition_point(|&x| x <= d) - 1;
+        let slope = (y[i + 1] - y[i]) / (self.distance[i + 1] - self.distance[i]);
+        (y[i] + slope * (d - self.distance[i]), slope)
+    }
+}
+
+impl Profile for MeasuredProfile {
+    fn fill(&mut self, track: Track, s0: f64, ds: f64, h: &mut [f64], slope: &mut [f64]) {
+        for (i, (hi, si)) in h.iter_mut().zip(slope.iter_mut()).enumerate() {
+            (*hi, *si) = self.sample(track, s0 + i as f64 * ds);
+        }
+    }
+
+    fn describe(&self) -> String {
+        format!("measured profile '{}' ({} rows, {} m)", self.source, self.distance.len(), self.length_m())
+    }
+
+    fn check_span(&self, s_min: f64, s_max: f64, front_travel: f64) -> Result<()> {
+        let need = s_max - s_min;
+        // A little slack for the rounding of the last sample's distance.
+        if self.length_m() + 1e-9 * need.max(1.0) < need {
+            return Err(WbvError::Option(format!(
+                "profile file '{}' covers {} m but the run needs {need} m: v·T = {front_travel} m plus the wheelbase {} m",
+                self.source,
+                self.length_m(),
+                -s_min
+            )));
+        }
+        Ok(())
+    }
+
+    fn place(&mut self, s_min: f64) {
+        self.origin_m = s_min;
+    }
+}

@@ -1,0 +1,222 @@
+//! ISO 8608 random profiles, generated in streaming fashion by harmonic superposition.
+//!
+//! Method (wbv's choice): the band [n_min, n_max] is cut into N bins of equal width in ln n.
+//! Bin k carries one sinusoid at a frequency n_k drawn log-uniformly inside the bin (so the
+//! profile never repeats), with amplitude A_k = √(2·∫_bin Gd(n) dn) (the bin's exact share of
+//! the variance) and a uniform random phase. The profile of a track is
+//!
+//!   h(s) = Σ_k Re(a_k·e^{i2π n_k s}),
+//!
+//! a function of distance alone: any contact, at any time, evaluates the same road, so a rear
+//! contact sees exactly what the front contact of its track saw. A block of samples costs one
+//! sin_cos per component and then one complex rotation per component and sample (rotation
+//! tables): memory is O(N) whatever the length of the road.
+//!
+//! Tracks: the right track uses a_k^R = γ_k·a_k^L + √(1 − γ_k²)·A_k·e^{iψ_k} with ψ_k an
+//! independent phase, so its expected PSD equals the left's and the expected coherence between
+//! the tracks is γ(n_k): 1 (identical), 0 (independent) or exp(−ρ·n·B).
+//!
+//! Randomness: ChaCha20 seeded from the user's seed (rand_chacha, portable, never the OS), the
+//! draws in a fixed order (frequency, left phase, right phase per bin) so that a seed gives the
+//! same left track whatever the track relation.
+
+use super::iso8608::Iso8608;
+use super::profile::Profile;
+use crate::error::{Result, WbvError};
+use crate::model::Track;
+use rand_chacha::rand_core::{RngCore, SeedableRng};
+use rand_chacha::ChaCha20Rng;
+use std::f64::consts::PI;
+
+/// Default number of sinusoids: about 40 per third octave over ISO 8608's band.
+pub const DEFAULT_COMPONENTS: usize = 1024;
+
+/// How the left and right tracks of a random road relate.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum TrackRelation {
+    /// One profile under both tracks (no roll input).
+    Identical,
+    /// Two independent profiles of the same PSD.
+    Independent,
+    /// Isotropic-road approximation γ(n) = exp(−ρ·n·B): ρ (dimensionless) and the lateral
+    /// distance between the tracks B (m) are both required.
+    Exponential {
+        /// Decay constant ρ, dimensionless.
+        rho: f64,
+        /// Distance between the tracks B, m.
+        width_m: f64,
+    },
+}
+
+impl TrackRelation {
+    /// Coherence of the tracks at spatial frequency `n` cycles/m.
+    pub fn coherence(&self, n: f64) -> f64 {
+        match *self {
+            TrackRelation::Identical => 1.0,
+            TrackRelation::Independent => 0.0,
+            TrackRelation::Exponential { rho, width_m } => (-rho * n * width_m).exp(),
+        }
+    }
+
+    /// Checks the parameters, naming the one at fault.
+    pub fn check(&self) -> Result<()> {
+        if let TrackRelation::Exponential { rho, width_m } = *self {
+            if !(rho.is_finite() && rho >= 0.0) {
+                return Err(WbvError::Option(format!("tracks=exponential: rho must be finite and not negative, got {rho}")));
+            }
+            if !(width_m.is_finite() && width_m > 0.0) {
+                return Err(WbvError::Option(format!("tracks=exponential: width must be positive and finite, got {width_m} m")));
+            }
+        }
+        Ok(())
+    }
+}
+
+impl std::fmt::Display for TrackRelation {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            TrackRelation::Identical => f.write_str("identical"),
+            TrackRelation::Independent => f.write_str("independent"),
+            TrackRelation::Exponential { rho, width_m } => write!(f, "exponential:rho={rho},width={width_m}"),
+        }
+    }
+}
+
+/// A random ISO 8608 profile (see the module documentation for the method).
+#[derive(Debug, Clone)]
+pub struct RandomProfile {
+    psd: Iso8608,
+    seed: u64,
+    relation: TrackRelation,
+    /// Spatial frequency of each component, cycles/m (padded to a multiple of 4 with zero
+    /// amplitudes, so the inner loop runs on groups of four).
+    n: Vec<f64>,
+    /// Complex amplitude of each component per track (re, im), m.
+    left: Vec<(f64, f64)>,
+    right: Vec<(f64, f64)>,
+    /// Rotation e^{i2π n ds} per component, for the ds it was made for.
+    rotation: (f64, Vec<(f64, f64)>),
+}
+
+/// Uniform on [0, 1) from 53 bits: the same number on every machine.
+fn uniform(rng: &mut ChaCha20Rng) -> f64 {
+    (rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+}
+
+impl RandomProfile {
+    /// Draws the components of a profile with PSD `psd` from `seed`.
+    pub fn new(psd: Iso8608, seed: u64, relation: TrackRelation, components: usize) -> Result<RandomProfile> {
+        psd.check()?;
+        relation.check()?;
+        if components == 0 || components > 1_000_000 {
+            return Err(WbvError::Option(format!("iso8608: components must be between 1 and 1000000, got {components}")));
+        }
+        let mut rng = ChaCha20Rng::seed_from_u64(seed);
+        let ratio = (psd.n_max / psd.n_min).ln() / components as f64;
+        let padded = components.div_ceil(4) * 4;
+        let (mut n, mut left, mut right) = (vec![0.0; padded], vec![(0.0, 0.0); padded], vec![(0.0, 0.0); padded]);
+        for k in 0..components {
+            let (lo, hi) = (psd.n_min * (ratio * k as f64).exp(), psd.n_min * (ratio * (k + 1) as f64).exp());
+            let (u_n, u_l, u_r) = (uniform(&mut rng), uniform(&mut rng), uniform(&mut rng));
+            let nk = lo * (ratio * u_n).exp();
+            let amp = (2.0 * band_variance(&psd, lo, hi)).sqrt();
+            let (sl, cl) = (2.0 * PI * u_l).sin_cos();
+            let (sr, cr) = (2.0 * PI * u_r).sin_cos();
+            let g = relation.coherence(nk).clamp(0.0, 1.0);
+            let h = (1.0 - g * g).sqrt();
+            n[k] = nk;
+            left[k] = (amp * cl, amp * sl);
+            right[k] = (amp * (g * cl + h * cr), amp * (g * sl + h * sr));
+        }
+        Ok(RandomProfile { psd, seed, relation, n, left, right, rotation: (f64::NAN, Vec::new()) })
+    }
+
+    /// The PSD it realises.
+    pub fn psd(&self) -> &Iso8608 {
+        &self.psd
+    }
+
+    /// Number of sinusoids.
+    pub fn components(&self) -> usize {
+        self.n.iter().filter(|&&n| n > 0.0).count()
+    }
+
+    /// Variance of one track by design, m²: Σ A_k²/2, equal to ∫ Gd dn over the band.
+    pub fn design_variance(&self) -> f64 {
+        self.left.iter().map(|(re, im)| (re * re + im * im) / 2.0).sum()
+    }
+}
+
+/// ∫_lo^hi Gd(n) dn for Gd = Gd(n0)(n/n0)^−w, m², in closed form.
+fn band_variance(psd: &Iso8608, lo: f64, hi: f64) -> f64 {
+    let w = psd.waviness;
+    let g = psd.gd_n0_m3 * super::iso8608::N0.powf(w);
+    if (w - 1.0).abs() < 1e-12 {
+        g * (hi / lo).ln()
+    } else {
+        g * (hi.powf(1.0 - w) - lo.powf(1.0 - w)) / (1.0 - w)
+    }
+}
+
+impl Profile for RandomProfile {
+    fn fill(&mut self, track: Track, s0: f64, ds: f64, h: &mut [f64], slope: &mut [f64]) {
+        if self.rotation.0 != ds {
+            self.rotation = (ds, self.n.iter().map(|&n| { let (s, c) = (2.0 * PI * n * ds).sin_cos(); (c, s) }).collect());
+        }
+        h.fill(0.0);
+        slope.fill(0.0);
+        let amps = if track == Track::Right { &self.right } else { &self.left };
+        let rot = &self.rotation.1;
+        // Four components at a time: four independent rotation chains hide the multiply
+        // latency, and the compiler keeps them in vector registers.
+        for g in (0..self.n.len()).step_by(4) {
+            let mut zr = [0.0; 4];
+            let mut zi = [0.0; 4];
+            let mut rr = [0.0; 4];
+            let mut ri = [0.0; 4];
+            let mut w = [0.0; 4];
+            for l in 0..4 {
+                let k = g + l;
+                // z_k(s0) = a_k·e^{i2π n_k s0}, exactly, at the start of every block.
+                let (s, c) = (2.0 * PI * self.n[k] * s0).sin_cos();
+                let (ar, ai) = amps[k];
+                zr[l] = ar * c - ai * s;
+                zi[l] = ar * s + ai * c;
+                (rr[l], ri[l]) = rot[k];
+                w[l] = -2.0 * PI * self.n[k];
+            }
+            for (hi, si) in h.iter_mut().zip(slope.iter_mut()) {
+                let mut sh = 0.0;
+                let mut ss = 0.0;
+                for l in 0..4 {
+                    sh += zr[l];
+                    ss += w[l] * zi[l];
+                    let (a, b) = (zr[l] * rr[l] - zi[l] * ri[l], zr[l] * ri[l] + zi[l] * rr[l]);
+                    zr[l] = a;
+                    zi[l] = b;
+                }
+                *hi += sh;
+                *si += ss;
+            }
+        }
+    }
+
+    fn describe(&self) -> String {
+        let class = super::iso8608::RoadClass::ALL
+            .iter()
+            .find(|c| (c.gd_n0() - self.psd.gd_n0_m3).abs() <= 1e-12 * c.gd_n0() && self.psd.waviness == 2.0)
+            .map(|c| format!("class {c}, "))
+            .unwrap_or_default();
+        format!(
+            "ISO 8608 random profile: {class}Gd(n0) = {:e} m³, w = {}, {}–{} cycles/m, r.m.s. {:.2} mm, seed {}, tracks {}, {} sinusoids",
+            self.psd.gd_n0_m3,
+            self.psd.waviness,
+            self.psd.n_min,
+            self.psd.n_max,
+            self.psd.rms_height_m() * 1e3,
+            self.seed,
+            self.relation,
+            self.components()
+        )
+    }
+}
