@@ -108,23 +108,45 @@ impl DigitalWeighting {
     /// Filters a block: `y[i]` is the weighted `x[i]`. Processes `min(x.len(), y.len())`
     /// samples; state carries over to the next call.
     pub fn filter_block(&mut self, x: &[f64], y: &mut [f64]) {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("fma") {
+            // SAFETY: the CPU has FMA, the only feature this copy is compiled for.
+            unsafe { self.filter_block_fma(x, y) };
+            return;
+        }
+        self.filter_block_with::<false>(x, y)
+    }
+
+    /// The same loop compiled with fused multiply-adds: each section's recurrence then costs one
+    /// FMA latency per sample instead of a multiply and a subtraction.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "fma")]
+    unsafe fn filter_block_fma(&mut self, x: &[f64], y: &mut [f64]) {
+        self.filter_block_with::<true>(x, y)
+    }
+
+    #[inline(always)]
+    fn filter_block_with<const FMA: bool>(&mut self, x: &[f64], y: &mut [f64]) {
         let [s0, s1, s2, s3] = self.sections;
         let g = self.gain;
         let [[mut x1, mut x2], [mut u1, mut u2], [mut v1, mut v2], [mut w1, mut w2], [mut z1, mut z2]] = self.hist;
         #[inline(always)]
-        fn step(c: &Biquad, x0: f64, x1: f64, x2: f64, y1: f64, y2: f64) -> f64 {
-            // Feed-forward first, so the recurrence on y1, y2 is the short tail of the sum.
-            // and y1 — the value of the previous iteration — enters last: one multiply and one
-            // subtract on the loop-carried path.
-            let ff = c.b[0] * x0 + c.b[1] * x1 + c.b[2] * x2 - c.a[1] * y2;
-            ff - c.a[0] * y1
+        fn madd<const FMA: bool>(a: f64, b: f64, c: f64) -> f64 {
+            if FMA { a.mul_add(b, c) } else { a * b + c }
+        }
+        #[inline(always)]
+        fn step<const FMA: bool>(c: &Biquad, x0: f64, x1: f64, x2: f64, y1: f64, y2: f64) -> f64 {
+            // Feed-forward first, so the recurrence on y1 — the value of the previous
+            // iteration — enters last: one operation on the loop-carried path.
+            let ff = madd::<FMA>(c.b[0], x0, madd::<FMA>(c.b[1], x1, madd::<FMA>(c.b[2], x2, -c.a[1] * y2)));
+            madd::<FMA>(-c.a[0], y1, ff)
         }
         for (xi, yo) in x.iter().zip(y.iter_mut()) {
             let x0 = *xi * g;
-            let u0 = step(&s0, x0, x1, x2, u1, u2);
-            let v0 = step(&s1, u0, u1, u2, v1, v2);
-            let w0 = step(&s2, v0, v1, v2, w1, w2);
-            let z0 = step(&s3, w0, w1, w2, z1, z2);
+            let u0 = step::<FMA>(&s0, x0, x1, x2, u1, u2);
+            let v0 = step::<FMA>(&s1, u0, u1, u2, v1, v2);
+            let w0 = step::<FMA>(&s2, v0, v1, v2, w1, w2);
+            let z0 = step::<FMA>(&s3, w0, w1, w2, z1, z2);
             x2 = x1;
             x1 = x0;
             u2 = u1;
