@@ -5,7 +5,7 @@ use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use std::hint::black_box;
 use wbv::assembly::OutputKind;
 use wbv::road::{SineRoad, SineSpec};
-use wbv::sim::{peak, rms, Simulator};
+use wbv::sim::{peak, rms, Simulator, BLOCK_LEN};
 use wbv::{presets, LinearSystem};
 
 fn half_car(c: &mut Criterion) {
@@ -18,24 +18,41 @@ fn half_car(c: &mut Criterion) {
     let acc: Vec<usize> = sim.output_map().rows_of(OutputKind::Acceleration).collect();
     let mut g = c.benchmark_group("simulate half car 1 kHz");
     g.sample_size(20);
-    for (label, secs) in [("120 s", 120.0), ("3600 s", 3600.0)] {
-        let samples = (secs * rate) as usize;
-        g.bench_with_input(BenchmarkId::new("accelerations of 8 DOFs + r.m.s./peak", label), &samples, |b, &n| {
+    let samples = (120.0 * rate) as usize;
+    g.bench_function("120 s, 8 DOF accelerations stored, r.m.s. and peak", |b| {
+        b.iter(|| {
+            let mut road = SineRoad::new(&model, SineSpec::PAPER_DEFAULT).unwrap();
+            let r = sim.run(&mut road, samples, &acc).unwrap();
+            let s: f64 = (0..acc.len()).map(|i| rms(r.series(i)) + peak(r.series(i))).sum();
+            black_box(s)
+        })
+    });
+    g.bench_function("120 s, all 44 outputs stored (disp., vel., accel., link deflection, force)", |b| {
+        b.iter(|| {
+            let mut road = SineRoad::new(&model, SineSpec::PAPER_DEFAULT).unwrap();
+            black_box(sim.run(&mut road, samples, &all).unwrap())
+        })
+    });
+    // Linear in duration: stream the same outputs through r.m.s./peak accumulators, constant memory.
+    for secs in [120.0, 3600.0] {
+        let n = (secs * rate) as usize;
+        g.bench_with_input(BenchmarkId::new("streamed 8 DOF accelerations, r.m.s. and peak", format!("{secs} s")), &n, |b, &n| {
             b.iter(|| {
                 let mut road = SineRoad::new(&model, SineSpec::PAPER_DEFAULT).unwrap();
-                let r = sim.run(&mut road, n, &acc).unwrap();
-                let s: f64 = (0..acc.len()).map(|i| rms(r.series(i)) + peak(r.series(i))).sum();
-                black_box(s)
+                let mut sq = vec![0.0; acc.len()];
+                let mut pk = vec![0.0f64; acc.len()];
+                sim.run_blocks(&mut road, n, &acc, &mut |_, len, block| {
+                    for r in 0..sq.len() {
+                        for v in &block[r * BLOCK_LEN..r * BLOCK_LEN + len] {
+                            sq[r] += v * v;
+                            pk[r] = pk[r].max(v.abs());
+                        }
+                    }
+                })
+                .unwrap();
+                black_box((sq, pk))
             })
         });
-        if secs <= 120.0 {
-            g.bench_with_input(BenchmarkId::new("all 44 outputs (disp., vel., accel., link deflection and force)", label), &samples, |b, &n| {
-                b.iter(|| {
-                    let mut road = SineRoad::new(&model, SineSpec::PAPER_DEFAULT).unwrap();
-                    black_box(sim.run(&mut road, n, &all).unwrap())
-                })
-            });
-        }
     }
     g.finish();
 }

@@ -97,6 +97,9 @@ pub struct Simulator {
 /// Samples per block: the history of one block stays in the L2 cache.
 const BLOCK: usize = 1024;
 
+/// Leading dimension of the blocks `Simulator::run_blocks` hands out.
+pub const BLOCK_LEN: usize = BLOCK;
+
 impl Simulator {
     /// Discretises the model at `rate_hz`.
     pub fn new(sys: &LinearSystem, rate_hz: f64) -> Simulator {
@@ -154,13 +157,33 @@ impl Simulator {
     /// Runs `samples` steps from rest and records the outputs in `rows` (indices into
     /// [`Simulator::output_map`]).
     pub fn run(&self, road: &mut dyn RoadInput, samples: usize, rows: &[usize]) -> Result<TimeResponse> {
+        let mut data = DMatrix::zeros(samples, rows.len());
+        self.run_blocks(road, samples, rows, &mut |k0, len, block| {
+            for r in 0..rows.len() {
+                data.as_mut_slice()[r * samples + k0..r * samples + k0 + len].copy_from_slice(&block[r * BLOCK..r * BLOCK + len]);
+            }
+        })?;
+        Ok(TimeResponse::new(
+            self.dt,
+            samples,
+            rows.iter().map(|&r| self.map.names[r].clone()).collect(),
+            rows.iter().map(|&r| self.map.kinds[r]).collect(),
+            rows.iter().map(|&r| self.map.units[r]).collect(),
+            data,
+        ))
+    }
+
+    /// Runs `samples` steps from rest and hands the outputs in `rows` to `sink` block by block:
+    /// `sink(k0, len, block)` gets samples k0..k0+len, output r at `block[r·BLOCK_LEN + i]`.
+    /// Memory stays constant whatever the duration (hours of simulated time stream through).
+    pub fn run_blocks(&self, road: &mut dyn RoadInput, samples: usize, rows: &[usize], sink: &mut dyn FnMut(usize, usize, &[f64])) -> Result<()> {
         if road.contacts() != self.nc {
             return Err(WbvError::Option(format!("the road drives {} contacts but the model has {}", road.contacts(), self.nc)));
         }
         let nc = self.nc;
         let cols = self.width + 2 * nc;
         let w = DMatrix::from_fn(cols, rows.len(), |c, r| self.w[(c, rows[r])]);
-        let mut data = DMatrix::zeros(samples, rows.len());
+        let mut block = vec![0.0; BLOCK * rows.len()];
         let mut u = vec![0.0; nc * (BLOCK + 1)];
         let mut ud = vec![0.0; nc * (BLOCK + 1)];
         // History, time-major: row i holds the stepped coordinates, u and u̇ of sample i.
@@ -208,30 +231,24 @@ impl Simulator {
                 // Y[k0.., :] = H (len × cols, row-major) · W (cols × outputs, column-major),
                 // written straight into the column-major result.
                 let ny = rows.len();
-                let out = &mut data.as_mut_slice()[k0..];
                 // SAFETY: the strides describe `hist` (len × cols, row-major), `w` (cols × ny,
-                // column-major) and rows k0..k0+len of `data` (samples × ny, column-major),
-                // all in bounds: (len−1)·cols + cols−1 < hist.len(), (ny−1)·samples + len−1 < out.len().
+                // column-major) and `block` (len × ny, column-major with leading dimension
+                // BLOCK), all in bounds: (len−1)·cols + cols−1 < hist.len() and
+                // (ny−1)·BLOCK + len−1 < block.len().
                 unsafe {
                     matrixmultiply::dgemm(
                         len, cols, ny, 1.0,
                         hist.as_ptr(), cols as isize, 1,
                         w.as_ptr(), 1, cols as isize,
                         0.0,
-                        out.as_mut_ptr(), 1, samples as isize,
+                        block.as_mut_ptr(), 1, BLOCK as isize,
                     );
                 }
             }
+            sink(k0, len, &block);
             k0 += len;
         }
-        Ok(TimeResponse::new(
-            self.dt,
-            samples,
-            rows.iter().map(|&r| self.map.names[r].clone()).collect(),
-            rows.iter().map(|&r| self.map.kinds[r]).collect(),
-            rows.iter().map(|&r| self.map.units[r]).collect(),
-            data,
-        ))
+        Ok(())
     }
 }
 
