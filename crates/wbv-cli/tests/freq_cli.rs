@@ -73,7 +73,9 @@ fn frf_json_and_folder() {
     let csv = std::fs::read_to_string(dir.join("frf.csv")).unwrap();
     assert!(csv.starts_with("frequency [Hz],seat magnitude [1],seat phase [deg]"), "{}", &csv[..100]);
     assert_eq!(csv.lines().count(), 51);
-    assert!(dir.join("frf_magnitude_1.svg").exists() || dir.join("frf_magnitude.svg").exists());
+    for f in ["frf_magnitude_ratio.svg", "frf_phase_ratio.svg", "frf_magnitude_m__m_s.svg", "frf_magnitude_N__m_s.svg"] {
+        assert!(dir.join(f).exists(), "{f}: {:?}", std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).collect::<Vec<_>>());
+    }
 }
 
 #[test]

@@ -9,6 +9,7 @@ pub mod equations;
 pub mod error;
 pub mod freq;
 pub mod model;
+pub mod optimize;
 pub mod presets;
 pub mod road;
 pub mod sim;

@@ -94,8 +94,8 @@ fn two_mass_modes_match_closed_form() {
     let disc = (b * b - 4.0 * a * c).sqrt();
     let w2 = [(-b - disc) / (2.0 * a), (-b + disc) / (2.0 * a)];
     let an = modal_analysis(&sys).unwrap();
-    for i in 0..2 {
-        let want = w2[i].sqrt() / (2.0 * PI);
+    for (i, w2i) in w2.iter().enumerate() {
+        let want = w2i.sqrt() / (2.0 * PI);
         assert!((an.undamped_hz[i] - want).abs() < 1e-10 * want, "{} vs {want}", an.undamped_hz[i]);
     }
     // The damped modes are the complex eigenvalues of the state matrix.
@@ -479,7 +479,7 @@ c = 300.0
         0.5
     }
     let coh = random_response_integral(&s, &map, &rows, None, mk(TrackCorrelation::Coherence(half)), geom.clone(), DelayModel::Exact, grid).unwrap();
-    assert!(same.rms[1] < 1e-9 * same.rms[0], "identical tracks excite no roll");
+    assert!(same.rms[1] < 1e-9 * same.rms[0], "identical tracks excite no roll: {} rad vs {} m", same.rms[1], same.rms[0]);
     assert!((ind.rms[0].powi(2) - 0.5 * same.rms[0].powi(2)).abs() < 1e-9 * same.rms[0].powi(2));
     assert!((coh.rms[0].powi(2) - 0.75 * same.rms[0].powi(2)).abs() < 1e-9 * same.rms[0].powi(2));
     // Lyapunov with independent tracks agrees with the integral.
@@ -590,3 +590,34 @@ fn lyapunov_variance_equals_a_long_random_run() {
 }
 
 
+
+#[test]
+fn modal_and_direct_frf_paths_agree() {
+    let (_, sys) = half_car();
+    let map = sys.outputs();
+    let rows: Vec<usize> = (0..map.names.len()).collect();
+    let mut modal = FrfEvaluator::new(&sys, &map, &rows);
+    assert!(modal.is_modal());
+    let mut direct = FrfEvaluator::new_direct(&sys, &map, &rows);
+    let nc = sys.contacts.len();
+    let f = log_grid(0.05, 200.0, 500).unwrap();
+    let (mut a, mut b) = (vec![C64::new(0.0, 0.0); rows.len() * nc], vec![C64::new(0.0, 0.0); rows.len() * nc]);
+    let mut hm = vec![Vec::new(); rows.len() * nc];
+    let mut hd = vec![Vec::new(); rows.len() * nc];
+    for &fk in &f {
+        modal.eval(2.0 * PI * fk, &mut a).unwrap();
+        direct.eval(2.0 * PI * fk, &mut b).unwrap();
+        for e in 0..a.len() {
+            hm[e].push(a[e]);
+            hd[e].push(b[e]);
+        }
+    }
+    for e in 0..hm.len() {
+        let scale = hd[e].iter().map(|x| x.norm()).fold(0.0, f64::max);
+        if scale == 0.0 {
+            continue;
+        }
+        let err = hm[e].iter().zip(&hd[e]).map(|(x, y)| (x - y).norm()).fold(0.0, f64::max);
+        assert!(err < 1e-8 * scale, "{} {:?} from contact {}: {err:e} of {scale:e}", map.names[rows[e / nc]], map.kinds[rows[e / nc]], e % nc);
+    }
+}

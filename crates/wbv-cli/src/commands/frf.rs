@@ -231,6 +231,7 @@ pub fn compute(args: &FrfArgs) -> Result<FrfSummary> {
         model: model.model.name.clone(),
         from,
         quantity: match args.quantity {
+            _ if args.to.is_empty() => "per seat acceleration (occupant figures)".into(),
             Quantity::Acceleration => "per road acceleration (DOFs: acceleration ratio)".into(),
             Quantity::Displacement => "per road displacement (DOFs: displacement ratio)".into(),
         },
@@ -265,9 +266,11 @@ pub fn write_outputs(dir: &Path, s: &FrfSummary) -> Result<()> {
     groups.dedup();
     groups.sort();
     groups.dedup();
-    for (gi, unit) in groups.iter().enumerate() {
+    for unit in groups.iter() {
         let members: Vec<&Curve> = s.outputs.iter().filter(|c| c.unit == *unit).collect();
-        let suffix = if groups.len() == 1 { String::new() } else { format!("_{}", gi + 1) };
+        // One chart per unit (ratios, m, N, kg…), named after it: frf_magnitude_ratio.svg.
+        let slug: String = if *unit == "1" { "ratio".into() } else { unit.chars().map(|c| if c.is_ascii_alphanumeric() { c } else { '_' }).collect() };
+        let suffix = if groups.len() == 1 { String::new() } else { format!("_{}", slug.trim_matches('_')) };
         let mag = Chart {
             title: &format!("{}: magnitude ({})", s.model, unit),
             x_label: "frequency (Hz)",

@@ -5,6 +5,8 @@ pub mod equations;
 pub mod exposure;
 pub mod frf;
 pub mod modes;
+pub mod optimize;
 pub mod presets;
+pub mod road;
 pub mod run;
 pub mod simulate;

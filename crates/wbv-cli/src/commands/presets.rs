@@ -5,7 +5,7 @@ use clap::{Args, Subcommand};
 
 /// List the built-in models, or print one as TOML to copy and edit.
 #[derive(Args)]
-#[command(after_help = "Examples:\n  wbv presets\n  wbv presets show saravanan-half-car > my-tractor.toml")]
+#[command(after_help = "Kinds: model (complete: vehicle, seat and occupant), vehicle, seat, occupant (parts: combine them in a parts file, or swap them with wbv simulate --vehicle/--seat/--occupant).\n\nExamples:\n  wbv presets\n  wbv presets show saravanan-half-car > my-tractor.toml\n  wbv presets show full-car-boileau-rakheja   # a model from parts")]
 pub struct PresetsArgs {
     #[command(subcommand)]
     action: Option<Action>,
@@ -24,9 +24,9 @@ enum Action {
 pub fn run(args: &PresetsArgs) -> Result<()> {
     match &args.action {
         None => {
-            let mut t = crate::table::Table::new(["preset", "what it is"]);
+            let mut t = crate::table::Table::new(["preset", "kind", "what it is"]);
             for p in wbv::presets::PRESETS {
-                t.row([p.name, p.summary]);
+                t.row([p.name, p.kind, p.summary]);
             }
             print!("{}", t.render());
         }

@@ -28,7 +28,7 @@ moves more than its upper torso, the opposite of Table 2 (ERRATA.md). wbv is not
 
 /// The main job: the paper's 8-DOF half car, 120 s over wbv's default road, judged by ISO 2631.
 #[derive(Args)]
-#[command(after_help = "Examples:\n  wbv run\n  wbv run --out results/ --hours 6\n  wbv run --json")]
+#[command(after_help = "Examples:\n  wbv run\n  wbv run --out results/ --hours 6\n  wbv run --json\n  wbv run --road iso8608:C --speed 3 --seed 7")]
 pub struct RunArgs {
     /// Folder for the results.
     #[arg(long, value_name = "DIR", default_value = "wbv-out")]
@@ -44,20 +44,15 @@ pub struct RunArgs {
     pub png: bool,
     #[command(flatten)]
     pub options: RunOptions,
+    #[command(flatten)]
+    pub road: RoadArgs,
 }
 
 /// Runs `wbv run`.
 pub fn run(args: &RunArgs) -> Result<()> {
     let model = wbv::presets::load("saravanan-half-car", &[])?;
-    let road = RoadArgs {
-        amplitude: wbv::road::SineSpec::PAPER_DEFAULT.amplitude_m,
-        wavelength: wbv::road::SineSpec::PAPER_DEFAULT.wavelength_m,
-        frequency: None,
-        speed: wbv::road::SineSpec::PAPER_DEFAULT.speed_mps,
-        right_phase: 0.0,
-    };
     let out = OutputDir::create(&args.out, args.force)?;
-    let mut outcome = simulate(model, &road, &args.options)?;
+    let mut outcome = simulate(model, &args.road, &args.options)?;
     outcome.summary.notes.push(WHY_DIFFERENT.into());
     write_outputs(out.path(), &outcome, Some(PaperTable { rows: &PAPER_TABLE_2, why: WHY_DIFFERENT }), args.png)?;
     let written = out.commit()?;

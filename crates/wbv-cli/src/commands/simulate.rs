@@ -9,15 +9,21 @@ use serde::Serialize;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use wbv::assembly::OutputKind;
-use wbv::road::{contact_delays, RoadInput, SineRoad, SineSpec};
+use wbv::model::Swaps;
+use wbv::road::{contact_delays, RoadDefaults, RoadInput, RoadSpec, SineRoad, SineSpec};
 use wbv::sim::{peak, rms, SimOptions, TimeResponse};
 use wbv::{LinearSystem, Model};
 use wbv_iso2631::SeatAssessment;
 
 
-/// The road: a sinusoidal field profile (defaults: PRESETS.md §1, wbv's choice).
+/// The road: wbv's default sinusoid (PRESETS.md §1, wbv's choice), or any road by `--road`.
 #[derive(Args, Clone, Debug)]
 pub struct RoadArgs {
+    /// Any road, instead of the default sine: an inline spec or a road TOML file (see
+    /// `wbv road --help`), e.g. `iso8608:D`, `bump:height=0.05,length=0.5,at=10`,
+    /// `sine:amplitude=0.01,wavelength=2+sine:amplitude=0.005,wavelength=0.5`, `csv:profile.csv`.
+    #[arg(long, value_name = "SPEC", conflicts_with_all = ["amplitude", "wavelength", "frequency", "right_phase"])]
+    pub road: Option<String>,
     /// Profile amplitude A, m.
     #[arg(long, default_value_t = SineSpec::PAPER_DEFAULT.amplitude_m, value_name = "M")]
     pub amplitude: f64,
@@ -28,11 +34,19 @@ pub struct RoadArgs {
     #[arg(long, value_name = "HZ")]
     pub frequency: Option<f64>,
     /// Forward speed, m/s: sets the delay of each contact behind the front one (wheelbase/speed).
-    #[arg(long, default_value_t = SineSpec::PAPER_DEFAULT.speed_mps, value_name = "M/S")]
+    #[arg(long, default_value_t = SineSpec::PAPER_DEFAULT.speed_mps, value_name = "M/S", allow_hyphen_values = true)]
     pub speed: f64,
     /// Phase of the right track relative to the left, degrees (excites roll in a full car).
     #[arg(long, default_value_t = 0.0, value_name = "DEG", allow_hyphen_values = true)]
     pub right_phase: f64,
+    /// Left and right tracks of random (iso8608) roads: identical, independent, or
+    /// exponential:rho=R,width=B (coherence exp(−R·n·B), B in m). Default identical.
+    #[arg(long, value_name = "RELATION")]
+    pub tracks: Option<String>,
+    /// Seed of random (iso8608) roads: the same seed gives the same road on every machine.
+    /// Default 1.
+    #[arg(long, value_name = "N")]
+    pub seed: Option<u64>,
 }
 
 impl RoadArgs {
@@ -46,7 +60,102 @@ impl RoadArgs {
     }
 
     fn is_default(&self) -> bool {
-        self.spec() == SineSpec::PAPER_DEFAULT
+        self.road.is_none() && self.spec() == SineSpec::PAPER_DEFAULT
+    }
+
+    /// The road under `model`'s contacts for a run of `duration_s`, and its summary.
+    pub fn build(&self, model: &Model, duration_s: f64) -> Result<(Box<dyn RoadInput>, RoadSummary)> {
+        if !(self.speed.is_finite() && self.speed > 0.0) {
+            anyhow::bail!("--speed must be positive and finite, got {} m/s", self.speed);
+        }
+        let delays = contact_delays(model, self.speed)?;
+        let contact_delays_s = model.contacts.iter().map(|c| c.name.clone()).zip(delays).collect();
+        let Some(text) = &self.road else {
+            if self.tracks.is_some() || self.seed.is_some() {
+                anyhow::bail!("--tracks and --seed apply to random roads (--road iso8608:…); the default road is a sine");
+            }
+            let spec = self.spec();
+            let road = SineRoad::new(model, spec)?;
+            let summary = RoadSummary {
+                kind: "sine",
+                description: road.describe(),
+                spec: format!(
+                    "sine:amplitude={},wavelength={},phase=0,right_phase={}",
+                    spec.amplitude_m, spec.wavelength_m, self.right_phase
+                ),
+                amplitude_m: Some(spec.amplitude_m),
+                wavelength_m: Some(spec.wavelength_m),
+                speed_mps: spec.speed_mps,
+                frequency_hz: Some(spec.frequency_hz()),
+                right_phase_deg: Some(self.right_phase),
+                contact_delays_s,
+                contact_tracks: model.contacts.iter().map(|c| (c.name.clone(), c.track.to_string())).collect(),
+                start_note: "Initial state: at rest (zero), all contacts driven from t = 0 (the paper's form); peaks include the start-up transient.".into(),
+                is_wbv_default: self.is_default(),
+            };
+            return Ok((Box::new(road), summary));
+        };
+        let spec = RoadSpec::parse(text, &self.defaults()?)?;
+        if (self.tracks.is_some() || self.seed.is_some()) && spec.iso_psds().is_empty() {
+            anyhow::bail!("--tracks and --seed apply to random roads (iso8608); road '{text}' has none");
+        }
+        let road = spec.road(model, self.speed, duration_s)?;
+        let summary = RoadSummary {
+            kind: spec.kind(),
+            description: road.describe(),
+            spec: spec.canonical(),
+            amplitude_m: None,
+            wavelength_m: None,
+            speed_mps: self.speed,
+            frequency_hz: None,
+            right_phase_deg: None,
+            contact_delays_s,
+            contact_tracks: model.contacts.iter().map(|c| (c.name.clone(), c.track.to_string())).collect(),
+            start_note: "Initial state: at rest (zero); at t = 0 the foremost contact stands at distance 0 of the road and the others behind it (wheelbase/speed later on the same profile); random roads are flat behind distance 0 and fade in; peaks include any start-up transient.".into(),
+            is_wbv_default: false,
+        };
+        Ok((Box::new(road), summary))
+    }
+
+    /// `--seed` and `--tracks` as defaults of the spec's random terms.
+    pub fn defaults(&self) -> Result<RoadDefaults> {
+        let mut d = RoadDefaults::default();
+        if let Some(s) = self.seed {
+            d.seed = s;
+        }
+        if let Some(t) = &self.tracks {
+            d.tracks = wbv::road::spec::parse_tracks(t, None, None).map_err(|e| anyhow::anyhow!("--tracks: {e}"))?;
+        }
+        Ok(d)
+    }
+}
+
+/// Parts to swap into the model (a preset name or a model file each).
+#[derive(Args, Clone, Debug, Default)]
+pub struct PartArgs {
+    /// Replace the vehicle (e.g. saravanan-half-car-vehicle, quarter-car, a file).
+    #[arg(long, value_name = "PART")]
+    pub vehicle: Option<String>,
+    /// Replace the seat (e.g. saravanan-seat, a file).
+    #[arg(long, value_name = "PART")]
+    pub seat: Option<String>,
+    /// Replace the occupant (wan-schimmels-4dof, boileau-rakheja-4dof, rigid-occupant, a file).
+    #[arg(long, value_name = "PART")]
+    pub occupant: Option<String>,
+    /// Where the seat stands on the vehicle: BODY[:X[,Y]] in m, e.g. body:-0.3,0.
+    #[arg(long, value_name = "BODY:X,Y", allow_hyphen_values = true)]
+    pub mount: Option<String>,
+}
+
+impl PartArgs {
+    /// The swaps these options ask for.
+    pub fn swaps(&self) -> Result<Swaps> {
+        Ok(Swaps {
+            vehicle: self.vehicle.clone(),
+            seat: self.seat.clone(),
+            occupant: self.occupant.clone(),
+            mount: self.mount.as_deref().map(str::parse).transpose()?,
+        })
     }
 }
 
@@ -67,12 +176,14 @@ pub struct RunOptions {
 /// Simulate a model over a road; tabulate r.m.s. and peak absolute acceleration per DOF and the
 /// ISO 2631-1 assessment of the seat.
 #[derive(Args)]
-#[command(after_help = "Examples:\n  wbv simulate saravanan-half-car\n  wbv simulate my-tractor.toml --speed 3 --wavelength 2 --duration 60 --json\n  wbv simulate saravanan-half-car --set seat-body.k=3000 --out results/")]
+#[command(after_help = "Examples:\n  wbv simulate saravanan-half-car\n  wbv simulate my-tractor.toml --speed 3 --wavelength 2 --duration 60 --json\n  wbv simulate saravanan-half-car --set seat-body.k=3000 --out results/\n  wbv simulate saravanan-full-car --road iso8608:D --speed 3 --tracks independent --seed 7\n  wbv simulate saravanan-full-car --occupant boileau-rakheja-4dof --road bump:height=0.05,length=0.5,at=10 --duration 20\n  wbv simulate saravanan-full-car --road iso8608:D --tracks exponential:rho=2,width=1.8")]
 pub struct SimulateArgs {
-    /// A preset name or a model file (TOML).
+    /// A preset name or a model file (TOML; a parts file composes a vehicle, seat and occupant).
     pub model: String,
     #[command(flatten)]
     pub road: RoadArgs,
+    #[command(flatten)]
+    pub parts: PartArgs,
     #[command(flatten)]
     pub options: RunOptions,
     /// Override a parameter, e.g. `seat-body.k=3000` (SI units); repeatable.
@@ -118,15 +229,28 @@ pub struct LinkSummary {
 /// The road as used, SI units.
 #[derive(Serialize)]
 pub struct RoadSummary {
+    /// sine, chirp, iso8608, bump, pothole, step, csv, or sum (several terms).
     pub kind: &'static str,
     pub description: String,
-    pub amplitude_m: f64,
-    pub wavelength_m: f64,
+    /// The road in `--road` form with every parameter written out (seed, tracks, …).
+    pub spec: String,
+    /// Sine roads only.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub amplitude_m: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wavelength_m: Option<f64>,
     pub speed_mps: f64,
-    pub frequency_hz: f64,
-    pub right_phase_deg: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub frequency_hz: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub right_phase_deg: Option<f64>,
     /// Delay of each contact behind the front one, s.
     pub contact_delays_s: Vec<(String, f64)>,
+    /// Track of each contact (left or right).
+    pub contact_tracks: Vec<(String, String)>,
+    /// How the run starts on this road, for the notes.
+    #[serde(skip)]
+    pub start_note: String,
     /// Whether this is wbv's default excitation (an assumption: the paper gives none).
     pub is_wbv_default: bool,
 }
@@ -224,7 +348,6 @@ pub struct Summary {
 /// A finished simulation with its summary.
 pub struct Outcome {
     /// The model as simulated (after --set).
-    #[allow(dead_code)]
     pub model: Model,
     pub response: TimeResponse,
     pub summary: Summary,
@@ -238,12 +361,11 @@ pub fn simulate(model: Model, road_args: &RoadArgs, opts: &RunOptions) -> Result
     if !(opts.hours.is_finite() && opts.hours > 0.0 && opts.hours <= 24.0) {
         anyhow::bail!("--hours must be more than 0 and at most 24, got {} h", opts.hours);
     }
-    let spec = road_args.spec();
-    let mut road = SineRoad::new(&model, spec)?;
+    let (mut road, road_summary) = road_args.build(&model, opts.duration)?;
     let sim = wbv::sim::Simulator::new(&sys, opts.rate);
     let rows: Vec<usize> = (0..sim.output_map().names.len()).collect();
     let samples = (opts.duration * opts.rate).round() as usize;
-    let response = sim.run(&mut road, samples, &rows)?;
+    let response = sim.run(road.as_mut(), samples, &rows)?;
     let stats = |name: &str, kind| response.get(name, kind).map(|x| (rms(x), peak(x))).unwrap_or((0.0, 0.0));
     let dofs = sys
         .dofs
@@ -279,7 +401,7 @@ pub fn simulate(model: Model, road_args: &RoadArgs, opts: &RunOptions) -> Result
             road.describe()
         ));
     }
-    notes.push("Initial state: at rest (zero), all contacts driven from t = 0 (the paper's form); peaks include the start-up transient.".into());
+    notes.push(road_summary.start_note.clone());
     let iso2631 = match model.seat_body() {
         None => {
             notes.push("ISO 2631: not assessed, the model names no seat (model.seat).".into());
@@ -296,23 +418,12 @@ pub fn simulate(model: Model, road_args: &RoadArgs, opts: &RunOptions) -> Result
             }
         }
     };
-    let delays = contact_delays(&model, spec.speed_mps)?;
     let summary = Summary {
         model: model.model.name.clone(),
         duration_s: opts.duration,
         rate_hz: opts.rate,
         stepper: if sim.is_modal() { "modal" } else { "dense" },
-        road: RoadSummary {
-            kind: "sine",
-            description: road.describe(),
-            amplitude_m: spec.amplitude_m,
-            wavelength_m: spec.wavelength_m,
-            speed_mps: spec.speed_mps,
-            frequency_hz: spec.frequency_hz(),
-            right_phase_deg: road_args.right_phase,
-            contact_delays_s: model.contacts.iter().map(|c| c.name.clone()).zip(delays).collect(),
-            is_wbv_default: road_args.is_default(),
-        },
+        road: road_summary,
         dofs,
         links,
         iso2631,
@@ -385,7 +496,7 @@ pub fn write_outputs(dir: &Path, outcome: &Outcome, paper: Option<PaperTable>, p
         write!(w, ",{} {} [{}]", r.names[i], kind_name(r.kinds[i]), r.units[i])?;
     }
     writeln!(w)?;
-    let mut buf = ryu_free::Buffer::default();
+    let mut buf = csv_number::Buffer::default();
     for k in 0..r.samples {
         buf.push(r.time(k));
         w.write_all(buf.take().as_bytes())?;
@@ -409,7 +520,7 @@ pub fn write_outputs(dir: &Path, outcome: &Outcome, paper: Option<PaperTable>, p
 
 /// Number formatting for the CSV: 7 significant digits, far below any model's uncertainty
 /// and half the size of round-trip text.
-mod ryu_free {
+mod csv_number {
     use std::fmt::Write;
     #[derive(Default)]
     pub struct Buffer(String);
@@ -426,7 +537,7 @@ mod ryu_free {
 
 /// Runs `wbv simulate`.
 pub fn run(args: &SimulateArgs) -> Result<()> {
-    let model = wbv::resolve_model(&args.model, &args.sets)?;
+    let model = wbv::model::parts::resolve(&args.model, &args.sets, &args.parts.swaps()?)?;
     let out = args.out.as_ref().map(|p| OutputDir::create(p, args.force)).transpose()?;
     let outcome = simulate(model, &args.road, &args.options)?;
     let written = match out {

@@ -1,9 +1,14 @@
 //! The frequency response matrix H(iω) from every road contact to chosen outputs, evaluated
 //! without allocation: the fast path of sweeps, spectra and optimisers.
 //!
-//! Per frequency: (K − ω²M + iωC) Q = B_k + iωB_c is solved for all contacts at once (complex
-//! LU with partial pivoting in a preallocated workspace), then each output row is
-//! y = (C_q + iω C_p M) Q + (D − C_p B_c) + iω E, since p = M q̇ − B_c u = iωM q − B_c u.
+//! Two paths, chosen at construction:
+//!
+//! * modal (default when the state matrix is diagonalisable and well conditioned): with
+//!   A = V Λ V⁻¹, H(iω) = Σ_k R_k/(iω − λ_k) + D + iωE, R_k = (C v_k)(w_k B); a conjugate pair
+//!   is summed in real arithmetic, so a frequency costs ~6 flops per mode and matrix entry;
+//! * direct (fallback, and the reference in tests): (K − ω²M + iωC) Q = B_k + iωB_c solved for
+//!   all contacts at once by complex LU with partial pivoting in a preallocated workspace, then
+//!   y = (C_q + iω C_p M) Q + (D − C_p B_c) + iω E, since p = M q̇ − B_c u = iωM q − B_c u.
 
 use super::C64;
 use crate::assembly::{LinearSystem, OutputMap};
@@ -36,12 +41,123 @@ pub struct FrfEvaluator {
     work: Vec<C64>,
     /// H of the last evaluation (rows×nc) for [`FrfEvaluator::eval_with_inputs`].
     h: Vec<C64>,
+    /// The modal path, when available.
+    modal: Option<ModalFrf>,
+}
+
+/// Residues and poles of the modal path; entries e = r·nc + j.
+#[derive(Debug, Clone)]
+struct ModalFrf {
+    /// Kept poles (one of each conjugate pair), 1/s.
+    sigma: Vec<f64>,
+    nu: Vec<f64>,
+    /// Whether the kept pole is real (no conjugate partner).
+    real: Vec<bool>,
+    /// R_k by mode then entry.
+    res_re: Vec<f64>,
+    res_im: Vec<f64>,
+    /// D and E of the selected rows (rows×nc).
+    d: Vec<f64>,
+    e: Vec<f64>,
+    /// Accumulators (rows×nc).
+    acc_re: Vec<f64>,
+    acc_im: Vec<f64>,
+}
+
+impl ModalFrf {
+    fn new(sys: &LinearSystem, map: &OutputMap, rows: &[usize]) -> Option<ModalFrf> {
+        let ss = sys.state_space();
+        // Balanced first (D⁻¹AD, D⁻¹B, CD): metres and kg·m/s momenta differ in scale by ~1e4,
+        // and the eigenvectors of the raw A carry that into the residues (seen: 2e-7 errors).
+        let mut ab = ss.a.clone();
+        let dg = super::lyapunov::balance(&mut ab);
+        let modes = crate::sim::Modes::new(&ab)?;
+        let nc = sys.contacts.len();
+        let m = rows.len() * nc;
+        let kept = modes.lambda.len();
+        let cmat = nalgebra::DMatrix::from_fn(rows.len(), ss.a.nrows(), |r, i| C64::new(map.c[(rows[r], i)] * dg[i], 0.0));
+        let cv = cmat * &modes.v;
+        let bb = nalgebra::DMatrix::from_fn(ss.b.nrows(), nc, |i, j| C64::new(ss.b[(i, j)] / dg[i], 0.0));
+        let wb = &modes.w * bb;
+        let (mut res_re, mut res_im) = (vec![0.0; kept * m], vec![0.0; kept * m]);
+        for k in 0..kept {
+            for r in 0..rows.len() {
+                for j in 0..nc {
+                    let v = cv[(r, k)] * wb[(k, j)];
+                    res_re[k * m + r * nc + j] = v.re;
+                    res_im[k * m + r * nc + j] = v.im;
+                }
+            }
+        }
+        let d = (0..m).map(|e| map.d[(rows[e / nc], e % nc)]).collect();
+        let ee = (0..m).map(|e| map.e[(rows[e / nc], e % nc)]).collect();
+        Some(ModalFrf {
+            sigma: modes.lambda.iter().map(|l| l.re).collect(),
+            nu: modes.lambda.iter().map(|l| l.im).collect(),
+            real: modes.weight.iter().map(|&w| w == 1.0).collect(),
+            res_re,
+            res_im,
+            d,
+            e: ee,
+            acc_re: vec![0.0; m],
+            acc_im: vec![0.0; m],
+        })
+    }
+
+    fn eval(&mut self, omega: f64, out: &mut [C64]) {
+        let m = self.d.len();
+        let (are, aim) = (&mut self.acc_re[..m], &mut self.acc_im[..m]);
+        for e in 0..m {
+            are[e] = self.d[e];
+            aim[e] = omega * self.e[e];
+        }
+        for k in 0..self.sigma.len() {
+            let (s, v) = (self.sigma[k], self.nu[k]);
+            let (rr, ri) = (&self.res_re[k * m..(k + 1) * m], &self.res_im[k * m..(k + 1) * m]);
+            // d1 = 1/(iω − λ), d2 = 1/(iω − λ̄).
+            let x1 = omega - v;
+            let n1 = 1.0 / (s * s + x1 * x1);
+            let (p, q) = (-s * n1, -x1 * n1);
+            if self.real[k] {
+                for e in 0..m {
+                    are[e] += rr[e] * p - ri[e] * q;
+                    aim[e] += rr[e] * q + ri[e] * p;
+                }
+            } else {
+                let x2 = omega + v;
+                let n2 = 1.0 / (s * s + x2 * x2);
+                let (ps, pt) = (-s * n2, -x2 * n2);
+                // R d1 + R̄ d2 = a(p+s) − b(q−t) + i(a(q+t) + b(p−s)).
+                let (c1, c2, c3, c4) = (p + ps, q - pt, q + pt, p - ps);
+                for e in 0..m {
+                    are[e] += rr[e] * c1 - ri[e] * c2;
+                    aim[e] += rr[e] * c3 + ri[e] * c4;
+                }
+            }
+        }
+        for e in 0..m {
+            out[e] = C64::new(are[e], aim[e]);
+        }
+    }
 }
 
 impl FrfEvaluator {
     /// Prepares the evaluator for `rows` (indices into `map`, which must be `sys.outputs()` or a
-    /// map built the same way).
+    /// map built the same way): modal when the state matrix is diagonalisable, direct otherwise.
     pub fn new(sys: &LinearSystem, map: &OutputMap, rows: &[usize]) -> FrfEvaluator {
+        let mut ev = Self::new_direct(sys, map, rows);
+        ev.modal = ModalFrf::new(sys, map, rows);
+        ev
+    }
+
+    /// Whether the modal path is in use.
+    pub fn is_modal(&self) -> bool {
+        self.modal.is_some()
+    }
+
+    /// The evaluator on the direct (complex LU) path only: slower, robust for defective or
+    /// badly conditioned systems, and the reference for the modal one.
+    pub fn new_direct(sys: &LinearSystem, map: &OutputMap, rows: &[usize]) -> FrfEvaluator {
         let n = sys.n();
         let nc = sys.contacts.len();
         let rm = |mat: &nalgebra::DMatrix<f64>| {
@@ -78,6 +194,7 @@ impl FrfEvaluator {
             gui,
             work: vec![C64::new(0.0, 0.0); n * (n + nc)],
             h: vec![C64::new(0.0, 0.0); nr * nc],
+            modal: None,
         }
     }
 
@@ -100,6 +217,14 @@ impl FrfEvaluator {
     /// at contact j, at angular frequency `omega` (rad/s). Fails only at an exact undamped
     /// resonance (singular dynamic stiffness). No allocation.
     pub fn eval(&mut self, omega: f64, out: &mut [C64]) -> Result<()> {
+        if let Some(m) = &mut self.modal {
+            m.eval(omega, out);
+            return Ok(());
+        }
+        self.eval_direct(omega, out)
+    }
+
+    fn eval_direct(&mut self, omega: f64, out: &mut [C64]) -> Result<()> {
         let (n, nc) = (self.n, self.nc);
         let w = n + nc;
         let w2 = omega * omega;

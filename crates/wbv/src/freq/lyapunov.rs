@@ -6,6 +6,9 @@
 //! T_II Y_IJ + Y_IJ T_JJᵀ = −F_IJ − Σ_{K>I} T_IK Y_KJ − Σ_{L>J} Y_IL T_JLᵀ,
 //! a Sylvester equation of size at most 2×2 solved through its 4×4 Kronecker form.
 
+// Block indices into T, Y and the small Kronecker systems read best as explicit ranges.
+#![allow(clippy::needless_range_loop)]
+
 use crate::error::{Result, WbvError};
 use nalgebra::DMatrix;
 
@@ -46,7 +49,7 @@ pub fn lyapunov(a: &DMatrix<f64>, q: &DMatrix<f64>) -> Result<DMatrix<f64>> {
 
 /// Parlett–Reinsch balancing by powers of 2 (exact in floating point): replaces `a` by
 /// D⁻¹ A D with rows and columns of similar norms and returns the diagonal of D.
-fn balance(a: &mut DMatrix<f64>) -> Vec<f64> {
+pub(crate) fn balance(a: &mut DMatrix<f64>) -> Vec<f64> {
     let n = a.nrows();
     let mut d = vec![1.0; n];
     let mut converged = false;

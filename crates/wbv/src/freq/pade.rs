@@ -32,7 +32,7 @@ pub fn pade_delay(order: usize, tau_s: f64) -> Siso {
     let comp = nalgebra::DMatrix::from_fn(order, order, |i, j| if i + 1 == j { 1.0 } else if i == order - 1 { -c[j] / lead } else { 0.0 });
     let mut roots: Vec<_> = comp.complex_eigenvalues().iter().copied().collect();
     roots.sort_by(|a, b| a.im.total_cmp(&b.im));
-    let mut g = Siso::gain(if order % 2 == 0 { 1.0 } else { -1.0 });
+    let mut g = Siso::gain(if order.is_multiple_of(2) { 1.0 } else { -1.0 });
     for p in roots {
         let scale = p.norm().max(1.0);
         if p.im.abs() <= 1e-9 * scale {

@@ -155,7 +155,7 @@ impl FrequencyGrid {
     pub fn points(&self) -> Result<Vec<f64>> {
         let decades = (self.f_max_hz / self.f_min_hz).log10();
         let mut n = ((decades * self.points_per_decade as f64).ceil() as usize).max(2) + 1;
-        if n % 2 == 0 {
+        if n.is_multiple_of(2) {
             n += 1;
         }
         super::frf::log_grid(self.f_min_hz, self.f_max_hz, n)
@@ -336,9 +336,10 @@ impl SpectralEvaluator {
                 self.prev[..nr].copy_from_slice(&self.env[..nr]);
             }
             if self.tails && k == nf - 1 {
-                // Above the grid: a power law S ∝ f^−p fitted to the last two points of the
-                // envelope (the PSD itself ripples with the wheelbase delay), ∫_f^∞ S df =
-                // S f/(p − 1) with S the envelope; p ≤ 1 means the integral diverges.
+                // Above the grid: a power law S ∝ f^−p, its slope fitted to the last two points
+                // of the envelope (the PSD itself ripples with the wheelbase delay), ∫_f^∞ S df
+                // = S f/(p − 1) with S the last PSD (not the envelope, which misses the
+                // cancellation of identical inputs); p ≤ 1 means the integral diverges.
                 let ratio = f / self.freqs[nf - 2];
                 for r in 0..nr {
                     let e = self.env[r];
@@ -347,7 +348,7 @@ impl SpectralEvaluator {
                         // Rounding makes the last PSDs of a fast-decaying output noisy: a
                         // negligible end value is a converged integral whatever its slope.
                         var[r] += if p > 1.05 {
-                            e * f / (p - 1.0)
+                            psd[r] * f / (p - 1.0)
                         } else if e * f <= 1e-12 * var[r] {
                             0.0
                         } else {

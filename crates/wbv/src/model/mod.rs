@@ -2,7 +2,9 @@
 //!
 //! The [`Model`] is the one type every analysis starts from; [`crate::assembly`] turns it into
 //! matrices. Models are read from TOML ([`file`]), may be presets ([`crate::presets`]), and any
-//! number in them can be overridden by path ([`overrides`]).
+//! number in them can be overridden by path ([`overrides`]). A model can also be put together
+//! from parts, a vehicle, a seat and an occupant, each an ordinary model ([`parts`]); the
+//! result is one ordinary [`Model`]. [`statics`] gives the deflections under gravity.
 
 pub mod file;
 pub mod overrides;

@@ -120,12 +120,12 @@ impl Profile for MeasuredProfile {
         let need = s_max - s_min;
         // A little slack for the rounding of the last sample's distance.
         if self.length_m() + 1e-9 * need.max(1.0) < need {
-            return Err(WbvError::Option(format!(
-                "profile file '{}' covers {} m but the run needs {need} m: v·T = {front_travel} m plus the wheelbase {} m",
-                self.source,
-                self.length_m(),
-                -s_min
-            )));
+            let why = if s_min < 0.0 {
+                format!("the run needs {} m: v·T = {} m plus the wheelbase {} m", metres(need), metres(front_travel), metres(-s_min))
+            } else {
+                format!("{} m are asked for", metres(need))
+            };
+            return Err(WbvError::Option(format!("profile file '{}' covers {} m but {why}", self.source, metres(self.length_m()))));
         }
         Ok(())
     }
@@ -133,4 +133,9 @@ impl Profile for MeasuredProfile {
     fn place(&mut self, s_min: f64) {
         self.origin_m = s_min;
     }
+}
+
+/// A distance for messages: to the micrometre, without binary noise (1.91, not 1.9099999…).
+pub(crate) fn metres(x: f64) -> f64 {
+    (x * 1e6).round() / 1e6
 }

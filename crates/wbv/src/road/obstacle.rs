@@ -105,11 +105,13 @@ impl Profile for Obstacle {
         let end = self.at_m + self.length_m;
         if end > front_travel {
             return Err(WbvError::Option(format!(
-                "{} at {} m with length {} m ends at {end} m, beyond the {front_travel} m the front contact travels in the run: \
+                "{} at {} m with length {} m ends at {} m, beyond the {} m the front contact travels in the run: \
                  lengthen --duration, raise --speed, or move the obstacle nearer",
                 self.shape.name(),
                 self.at_m,
-                self.length_m
+                self.length_m,
+                super::measured::metres(end),
+                super::measured::metres(front_travel)
             )));
         }
         Ok(())

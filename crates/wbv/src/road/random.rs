@@ -16,6 +16,12 @@
 //! independent phase, so its expected PSD equals the left's and the expected coherence between
 //! the tracks is γ(n_k): 1 (identical), 0 (independent) or exp(−ρ·n·B).
 //!
+//! Start: the road begins at the front contact's position at t = 0 (s = 0). Behind it, where
+//! the rear contacts stand, it is flat, and it fades in over the first `fade` metres with a
+//! raised cosine, so that a run from rest starts without a jolt (a model at rest on a road
+//! already displaced would get a step at t = 0). `fade = 0` gives the stationary profile on
+//! the whole line.
+//!
 //! Randomness: ChaCha20 seeded from the user's seed (rand_chacha, portable, never the OS), the
 //! draws in a fixed order (frequency, left phase, right phase per bin) so that a seed gives the
 //! same left track whatever the track relation.
@@ -30,6 +36,9 @@ use std::f64::consts::PI;
 
 /// Default number of sinusoids: about 40 per third octave over ISO 8608's band.
 pub const DEFAULT_COMPONENTS: usize = 1024;
+
+/// Default fade-in length at the start of the road, m.
+pub const DEFAULT_FADE_M: f64 = 5.0;
 
 /// How the left and right tracks of a random road relate.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -96,6 +105,8 @@ pub struct RandomProfile {
     right: Vec<(f64, f64)>,
     /// Rotation e^{i2π n ds} per component, for the ds it was made for.
     rotation: (f64, Vec<(f64, f64)>),
+    /// Fade-in length from s = 0, m (flat before s = 0).
+    fade_m: Option<f64>,
 }
 
 /// Uniform on [0, 1) from 53 bits: the same number on every machine.
@@ -128,7 +139,17 @@ impl RandomProfile {
             left[k] = (amp * cl, amp * sl);
             right[k] = (amp * (g * cl + h * cr), amp * (g * sl + h * sr));
         }
-        Ok(RandomProfile { psd, seed, relation, n, left, right, rotation: (f64::NAN, Vec::new()) })
+        Ok(RandomProfile { psd, seed, relation, n, left, right, rotation: (f64::NAN, Vec::new()), fade_m: None })
+    }
+
+    /// Makes the road flat before s = 0 and fade in over `fade_m` metres from there (0: full
+    /// height from s = 0 on, a step there). Without it the profile is stationary everywhere.
+    pub fn with_start(mut self, fade_m: f64) -> Result<RandomProfile> {
+        if !(fade_m.is_finite() && fade_m >= 0.0) {
+            return Err(WbvError::Option(format!("iso8608: fade must be finite and not negative, got {fade_m} m")));
+        }
+        self.fade_m = Some(fade_m);
+        Ok(self)
     }
 
     /// The PSD it realises.
@@ -165,6 +186,10 @@ impl Profile for RandomProfile {
         }
         h.fill(0.0);
         slope.fill(0.0);
+        let end = s0 + h.len() as f64 * ds;
+        if self.fade_m.is_some() && end <= 0.0 {
+            return; // all before the start of the road
+        }
         let amps = if track == Track::Right { &self.right } else { &self.left };
         let rot = &self.rotation.1;
         // Four components at a time: four independent rotation chains hide the multiply
@@ -199,6 +224,24 @@ impl Profile for RandomProfile {
                 *si += ss;
             }
         }
+        if let Some(fade) = self.fade_m {
+            if s0 < fade {
+                for (i, (hi, si)) in h.iter_mut().zip(slope.iter_mut()).enumerate() {
+                    let s = s0 + i as f64 * ds;
+                    // w = (1 − cos πs/F)/2 on [0, F]: h → w·h, h' → w·h' + w'·h.
+                    let (w, dw) = if s <= 0.0 {
+                        (0.0, 0.0)
+                    } else if s >= fade {
+                        (1.0, 0.0)
+                    } else {
+                        let x = PI * s / fade;
+                        ((1.0 - x.cos()) / 2.0, PI / (2.0 * fade) * x.sin())
+                    };
+                    *si = w * *si + dw * *hi;
+                    *hi *= w;
+                }
+            }
+        }
     }
 
     fn describe(&self) -> String {
@@ -208,7 +251,7 @@ impl Profile for RandomProfile {
             .map(|c| format!("class {c}, "))
             .unwrap_or_default();
         format!(
-            "ISO 8608 random profile: {class}Gd(n0) = {:e} m³, w = {}, {}–{} cycles/m, r.m.s. {:.2} mm, seed {}, tracks {}, {} sinusoids",
+            "ISO 8608 random profile: {class}Gd(n0) = {:e} m³, w = {}, {}–{} cycles/m, r.m.s. {:.2} mm, seed {}, tracks {}, {} sinusoids{}",
             self.psd.gd_n0_m3,
             self.psd.waviness,
             self.psd.n_min,
@@ -216,7 +259,12 @@ impl Profile for RandomProfile {
             self.psd.rms_height_m() * 1e3,
             self.seed,
             self.relation,
-            self.components()
+            self.components(),
+            match self.fade_m {
+                Some(f) if f > 0.0 => format!(", flat behind the front contact's start, fading in over {f} m"),
+                Some(_) => ", flat behind the front contact's start".to_string(),
+                None => String::new(),
+            }
         )
     }
 }

@@ -7,7 +7,8 @@
 //! - `sine[:amplitude=0.025,wavelength=1,right_phase=0,phase=0]`
 //! - `chirp:amplitude=0.01,from=10,to=0.5,length=300[,right_phase=0]` (wavelengths in m)
 //! - `iso8608:D` or `iso8608:gd=1.024e-3[,w=2,n_min=0.011,n_max=2.83,seed=1,
-//!   tracks=identical|independent|exponential,rho=…,width=…,components=1024]`
+//!   tracks=identical|independent|exponential,rho=…,width=…,components=1024,fade=5]`
+//!   (flat behind the front contact's start, fading in over `fade` m)
 //! - `bump:height=0.05,length=0.5,at=10[,track=both|left|right]`, `pothole:depth=…`, `step:…`
 //! - `csv:profile.csv` (distance, left, right in m)
 //!
@@ -21,7 +22,7 @@ use super::iso8608::{Iso8608, RoadClass};
 use super::measured::MeasuredProfile;
 use super::obstacle::{Obstacle, Shape};
 use super::profile::{Profile, ProfileRoad, SumProfile, Tracks};
-use super::random::{RandomProfile, TrackRelation, DEFAULT_COMPONENTS};
+use super::random::{RandomProfile, TrackRelation, DEFAULT_COMPONENTS, DEFAULT_FADE_M};
 use super::sine::SineProfile;
 use crate::error::{Result, WbvError};
 use crate::model::Model;
@@ -61,6 +62,8 @@ pub enum Term {
         tracks: TrackRelation,
         /// Number of sinusoids.
         components: usize,
+        /// Fade-in length from the front contact's start, m.
+        fade_m: f64,
     },
     /// A bump, pothole or step.
     Obstacle(Obstacle),
@@ -94,7 +97,7 @@ impl Term {
                 "chirp:amplitude={},from={},to={},length={},right_phase={}",
                 c.amplitude_m, c.from_wavelength_m, c.to_wavelength_m, c.length_m, c.right_phase_rad.to_degrees()
             ),
-            Term::Iso8608 { psd, class, seed, tracks, components } => {
+            Term::Iso8608 { psd, class, seed, tracks, components, fade_m } => {
                 let level = match class {
                     Some(c) => format!("{c}"),
                     None => format!("gd={:e}", psd.gd_n0_m3),
@@ -103,7 +106,7 @@ impl Term {
                     TrackRelation::Exponential { rho, width_m } => format!("exponential,rho={rho},width={width_m}"),
                     t => t.to_string(),
                 };
-                format!("iso8608:{level},w={},n_min={},n_max={},seed={seed},tracks={tracks},components={components}", psd.waviness, psd.n_min, psd.n_max)
+                format!("iso8608:{level},w={},n_min={},n_max={},seed={seed},tracks={tracks},components={components},fade={fade_m}", psd.waviness, psd.n_min, psd.n_max)
             }
             Term::Obstacle(o) => {
                 let h = if o.shape == Shape::Pothole { "depth" } else { "height" };
@@ -118,7 +121,7 @@ impl Term {
         Ok(match self {
             Term::Sine(s) => Box::new(*s),
             Term::Chirp(c) => Box::new(*c),
-            Term::Iso8608 { psd, seed, tracks, components, .. } => Box::new(RandomProfile::new(*psd, *seed, *tracks, *components)?),
+            Term::Iso8608 { psd, seed, tracks, components, fade_m, .. } => Box::new(RandomProfile::new(*psd, *seed, *tracks, *components)?.with_start(*fade_m)?),
             Term::Obstacle(o) => Box::new(*o),
             Term::Measured(p) => Box::new(MeasuredProfile::load(p)?),
         })
@@ -286,7 +289,7 @@ fn parse_term(term: &str, defaults: &RoadDefaults, dir: Option<&Path>) -> Result
     let known: &[&str] = match kind.as_str() {
         "sine" => &["amplitude", "wavelength", "phase", "right_phase"],
         "chirp" => &["amplitude", "from", "to", "length", "right_phase"],
-        "iso8608" | "iso" => &["class", "gd", "w", "n_min", "n_max", "seed", "tracks", "rho", "width", "components"],
+        "iso8608" | "iso" => &["class", "gd", "w", "n_min", "n_max", "seed", "tracks", "rho", "width", "components", "fade"],
         "bump" | "step" => &["height", "length", "at", "track"],
         "pothole" => &["depth", "height", "length", "at", "track"],
         other => {
@@ -375,7 +378,11 @@ fn parse_term(term: &str, defaults: &RoadDefaults, dir: Option<&Path>) -> Result
             if components == 0 || components > 1_000_000 {
                 return Err(ctx(format!("components must be between 1 and 1000000, got {components}")));
             }
-            Term::Iso8608 { psd, class, seed, tracks, components }
+            let fade_m = num("fade", Some(DEFAULT_FADE_M))?;
+            if !(fade_m.is_finite() && fade_m >= 0.0) {
+                return Err(ctx(format!("fade must be finite and not negative, got {fade_m} m")));
+            }
+            Term::Iso8608 { psd, class, seed, tracks, components, fade_m }
         }
         shape => {
             let shape = match shape {

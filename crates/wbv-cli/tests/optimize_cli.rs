@@ -1,0 +1,226 @@
+//! `wbv optimize` end to end: the outputs of a run, and one test per refused input.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn wbv(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_wbv")).args(args).output().expect("run wbv")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// Asserts a refusal: the exit code, every fragment in the message, and no panic.
+fn refused(o: &Output, code: i32, fragments: &[&str]) {
+    let err = stderr(o);
+    assert_eq!(o.status.code(), Some(code), "exit code; stderr: {err}");
+    assert!(!err.contains("panicked"), "panic: {err}");
+    for f in fragments {
+        assert!(err.contains(f), "message lacks '{f}': {err}");
+    }
+}
+
+const BASE: &str = r#"model = "saravanan-half-car"
+
+[[scenario]]
+name = "paper"
+road = "sine"
+
+[[variable]]
+path = "seat-body.k"
+min = 1000.0
+max = 30000.0
+log = true
+
+[[variable]]
+path = "seat-body.c"
+min = 50.0
+max = 3000.0
+
+[[objective]]
+metric = "seat_aw"
+
+[algorithm]
+kind = "ga"
+population = 12
+generations = 4
+seed = 1
+"#;
+
+fn write_spec(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+fn run_spec(text: &str, extra: &[&str]) -> Output {
+    let dir = tempfile::tempdir().unwrap();
+    let p = write_spec(dir.path(), "spec.toml", text);
+    let mut args = vec!["optimize", p.to_str().unwrap(), "--quiet"];
+    args.extend_from_slice(extra);
+    wbv(&args)
+}
+
+#[test]
+fn a_run_writes_every_output_and_json() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = format!("{BASE}\n[[constraint]]\nmetric = \"seat_travel_rms\"\nmax = 0.05\n");
+    let spec = write_spec(dir.path(), "spec.toml", &text);
+    let out = dir.path().join("out");
+    let o = wbv(&["optimize", spec.to_str().unwrap(), "--json", "--quiet", "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let j: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(j["algorithm"], "ga");
+    assert_eq!(j["variables"].as_array().unwrap().len(), 2);
+    assert!(j["objectives"][0]["optimum"].as_f64().unwrap() <= j["objectives"][0]["baseline"].as_f64().unwrap());
+    assert!(j["scenarios"][0]["iso_optimum"]["aw"].as_f64().unwrap() > 0.0);
+    assert_eq!(j["history"].as_array().unwrap().len(), 5);
+    for f in ["optimised-model.toml", "summary.json", "convergence.csv", "convergence.svg", "report.html"] {
+        assert!(out.join(f).exists(), "{f} missing");
+    }
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    let opts = roxmltree::ParsingOptions { allow_dtd: true, ..Default::default() };
+    roxmltree::Document::parse_with_options(&html, opts).expect("report.html is well-formed");
+    assert!(html.contains("Before and after") && html.contains("Convergence"));
+    // The optimised model is ready for `wbv simulate`.
+    let s = wbv(&["simulate", out.join("optimised-model.toml").to_str().unwrap(), "--duration", "5", "--json"]);
+    assert!(s.status.success(), "{}", stderr(&s));
+}
+
+#[test]
+fn nsga2_writes_the_pareto_front() {
+    let text = BASE.replace("kind = \"ga\"", "kind = \"nsga2\"") + "\n[[objective]]\nmetric = \"seat_travel_rms\"\n";
+    let dir = tempfile::tempdir().unwrap();
+    let spec = write_spec(dir.path(), "spec.toml", &text);
+    let out = dir.path().join("out");
+    let o = wbv(&["optimize", spec.to_str().unwrap(), "--quiet", "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("Pareto front"));
+    for f in ["pareto.csv", "pareto.svg"] {
+        assert!(out.join(f).exists(), "{f} missing");
+    }
+}
+
+#[test]
+fn the_same_seed_gives_the_same_json_with_one_or_two_threads() {
+    let strip = |o: &Output| {
+        let mut j: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        // Wall time and the temporary spec path differ between runs; nothing else may.
+        j["elapsed_s"] = serde_json::Value::Null;
+        j["spec"] = serde_json::Value::Null;
+        j["optimised_model"] = serde_json::Value::Null;
+        j
+    };
+    let a = run_spec(BASE, &["--json", "--threads", "1"]);
+    let b = run_spec(BASE, &["--json", "--threads", "2"]);
+    assert_eq!(strip(&a), strip(&b));
+}
+
+#[test]
+fn reversed_or_infinite_bounds_are_refused_with_their_line() {
+    let o = run_spec(&BASE.replace("min = 1000.0\nmax = 30000.0", "min = 30000.0\nmax = 1000.0"), &[]);
+    refused(&o, 1, &["spec.toml, line 8", "seat-body.k", "min = 30000 must be below max = 1000"]);
+    let o = run_spec(&BASE.replace("max = 3000.0", "max = inf"), &[]);
+    refused(&o, 1, &["seat-body.c", "bounds must be finite"]);
+}
+
+#[test]
+fn an_unknown_variable_or_metric_lists_the_valid_ones() {
+    let o = run_spec(&BASE.replace("seat-body.k", "seat-body.kk"), &[]);
+    refused(&o, 1, &["seat-body.kk", "fields are", "k, c"]);
+    let o = run_spec(&BASE.replace("seat-body.k", "seat-bod.k"), &[]);
+    refused(&o, 1, &["did you mean 'seat-body'"]);
+    let o = run_spec(&BASE.replace("metric = \"seat_aw\"", "metric = \"seat_avw\""), &[]);
+    refused(&o, 1, &["unknown metric 'seat_avw'", "did you mean 'seat_aw'", "seat_travel_rms", "tyre_load_rms"]);
+}
+
+#[test]
+fn no_objective_is_refused() {
+    let o = run_spec(&BASE.replace("[[objective]]\nmetric = \"seat_aw\"\n", ""), &[]);
+    refused(&o, 1, &["no objective", "seat_aw"]);
+}
+
+#[test]
+fn ga_with_several_objectives_needs_weights() {
+    let o = run_spec(&format!("{BASE}\n[[objective]]\nmetric = \"seat_travel_rms\"\n"), &[]);
+    refused(&o, 1, &["ga minimises one number", "weight", "nsga2"]);
+    // With weights it runs.
+    let text = BASE.replace("metric = \"seat_aw\"", "metric = \"seat_aw\"\nweight = 1.0") + "\n[[objective]]\nmetric = \"seat_travel_rms\"\nweight = 0.5\n";
+    let o = run_spec(&text, &[]);
+    assert!(o.status.success(), "{}", stderr(&o));
+}
+
+#[test]
+fn tiny_populations_and_generations_are_refused_with_the_minimum() {
+    let o = run_spec(&BASE.replace("population = 12", "population = 4"), &[]);
+    refused(&o, 1, &["population = 4", "at least 8"]);
+    let o = run_spec(&BASE.replace("generations = 4", "generations = 1"), &[]);
+    refused(&o, 1, &["generations = 1", "at least 2"]);
+}
+
+#[test]
+fn unmet_constraints_write_the_least_violating_design_and_exit_1() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = format!("{BASE}\n[[constraint]]\nmetric = \"seat_travel_rms\"\nmax = 1e-6\n");
+    let spec = write_spec(dir.path(), "spec.toml", &text);
+    let out = dir.path().join("out");
+    let o = wbv(&["optimize", spec.to_str().unwrap(), "--quiet", "--json", "--out", out.to_str().unwrap()]);
+    refused(&o, 1, &["no design met every constraint", "least-violating"]);
+    let j: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(j["feasible"], false);
+    assert!(out.join("optimised-model.toml").exists());
+}
+
+#[test]
+fn other_bad_inputs_are_refused_clearly() {
+    let o = run_spec(&BASE.replace("kind = \"ga\"", "kind = \"pso\""), &[]);
+    refused(&o, 1, &["kind = \"pso\" is unknown", "nsga2"]);
+    let o = run_spec(&BASE.replace("model = \"saravanan-half-car\"", "model = \"no-such-car\""), &[]);
+    refused(&o, 1, &["no-such-car", "presets:"]);
+    let o = run_spec(&BASE.replace("road = \"sine\"", "road = \"sine:amplitude=-1\""), &[]);
+    refused(&o, 1, &["scenario 'paper'", "amplitude"]);
+    let o = run_spec(&BASE.replace("seed = 1", "seed = 1\nsped = 2"), &[]);
+    refused(&o, 1, &["spec.toml, line", "unknown field `sped`"]);
+    let o = wbv(&["optimize", "/no/such/spec.toml"]);
+    refused(&o, 1, &["/no/such/spec.toml"]);
+    let o = wbv(&["optimize"]);
+    assert_eq!(o.status.code(), Some(2), "usage error: {}", stderr(&o));
+    let o = wbv(&["optimize", "x.toml", "--threads", "many"]);
+    assert_eq!(o.status.code(), Some(2));
+}
+
+#[test]
+fn the_shipped_examples_parse() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples");
+    for f in ["optimize-paper-seat.toml", "optimize-paper-pareto.toml"] {
+        let p = root.join(f);
+        wbv::optimize::load_spec(&p).unwrap_or_else(|e| panic!("{f}: {e}"));
+    }
+}
+
+#[cfg(unix)]
+#[test]
+fn ctrl_c_writes_the_best_so_far_and_exits_130() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = write_spec(dir.path(), "spec.toml", &BASE.replace("generations = 4", "generations = 100000"));
+    let out = dir.path().join("out");
+    let child = Command::new(env!("CARGO_BIN_EXE_wbv"))
+        .args(["optimize", spec.to_str().unwrap(), "--quiet", "--json", "--out", out.to_str().unwrap()])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Long enough for the handler to be installed and a few generations to run.
+    std::thread::sleep(std::time::Duration::from_millis(2500));
+    // SAFETY: signalling a child process we started and still own.
+    unsafe {
+        libc::kill(child.id() as libc::pid_t, libc::SIGINT);
+    }
+    let o = child.wait_with_output().unwrap();
+    refused(&o, 130, &["interrupted"]);
+    let j: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(j["interrupted"], true);
+    assert!(j["generations_run"].as_u64().unwrap() < 100000);
+    assert!(out.join("optimised-model.toml").exists() && out.join("report.html").exists());
+}

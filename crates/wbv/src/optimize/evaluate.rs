@@ -1,0 +1,319 @@
+//! From design values to metrics: the candidate model, then each scenario by the fastest exact
+//! method its road allows.
+//!
+//! - sine road: the steady response from the frequency response at the one excitation
+//!   frequency (no transient, no time step). VDV and peaks follow in closed form: the steady
+//!   response is a sinusoid of amplitude Y, so peak = |Y| and, over a duration T,
+//!   VDV = (∫ a_w⁴ dt)^¼ = |Y_w|·(3T/8)^¼.
+//! - ISO 8608 road: the random response by the frequency integral of the output PSDs
+//!   ([`crate::freq::random::SpectralEvaluator`], the ISO band spectrum, exact delays).
+//! - anything else, or VDV / peaks on a random road: time simulation from rest.
+
+use super::objective::{Metric, ScenarioMetrics};
+use super::spec::{Method, Scenario, Spec};
+use crate::assembly::{LinearSystem, OutputKind, OutputMap};
+use crate::error::{Result, WbvError};
+use crate::freq::frf::FrfEvaluator;
+use crate::freq::random::{DelayModel, FrequencyGrid, RandomRoad, RoadGeometry, RoadSpectrum, SpectralEvaluator, TrackCorrelation};
+use crate::freq::C64;
+use crate::model::Model;
+use crate::road::{RoadInput, SineRoad, Term};
+use crate::sim::{peak, rms, Simulator};
+use std::f64::consts::PI;
+use wbv_iso2631::Weighting;
+
+/// Standard gravity, m/s², for the static tyre loads.
+pub const G: f64 = 9.80665;
+
+/// A number of the model a design variable sets, resolved once to an index.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Target {
+    /// Body mass, kg.
+    Mass(usize),
+    /// Body pitch inertia, kg·m².
+    PitchInertia(usize),
+    /// Body roll inertia, kg·m².
+    RollInertia(usize),
+    /// Link stiffness, N/m.
+    K(usize),
+    /// Link damping, N·s/m.
+    C(usize),
+    /// Link attachment coordinate, m: (link, upper?, x?).
+    At(usize, bool, bool),
+    /// Contact position x, m.
+    ContactX(usize),
+    /// Contact delay, s.
+    ContactDelay(usize),
+}
+
+impl Target {
+    /// Resolves `ITEM.FIELD` (the `--set` path) on `model`; `None` for a path that is not a
+    /// number.
+    pub fn resolve(model: &Model, path: &str) -> Option<Target> {
+        let (item, field) = path.split_once('.')?;
+        if let Some(b) = model.body_index(item) {
+            return match field {
+                "mass" => Some(Target::Mass(b)),
+                "pitch_inertia" => Some(Target::PitchInertia(b)),
+                "roll_inertia" => Some(Target::RollInertia(b)),
+                _ => None,
+            };
+        }
+        if let Some(l) = model.links.iter().position(|l| l.name() == item) {
+            return match field {
+                "k" => Some(Target::K(l)),
+                "c" => Some(Target::C(l)),
+                "upper_at.x" => Some(Target::At(l, true, true)),
+                "upper_at.y" => Some(Target::At(l, true, false)),
+                "lower_at.x" => Some(Target::At(l, false, true)),
+                "lower_at.y" => Some(Target::At(l, false, false)),
+                _ => None,
+            };
+        }
+        let c = model.contact_index(item)?;
+        match field {
+            "x" => Some(Target::ContactX(c)),
+            "delay" => Some(Target::ContactDelay(c)),
+            _ => None,
+        }
+    }
+
+    /// Sets the number in `model`.
+    pub fn set(self, model: &mut Model, v: f64) {
+        match self {
+            Target::Mass(b) => model.bodies[b].mass = v,
+            Target::PitchInertia(b) => model.bodies[b].pitch_inertia = Some(v),
+            Target::RollInertia(b) => model.bodies[b].roll_inertia = Some(v),
+            Target::K(l) => model.links[l].k = v,
+            Target::C(l) => model.links[l].c = v,
+            Target::At(l, upper, x) => {
+                let p = if upper { &mut model.links[l].upper_at } else { &mut model.links[l].lower_at };
+                if x {
+                    p.x = v
+                } else {
+                    p.y = v
+                }
+            }
+            Target::ContactX(c) => model.contacts[c].x = Some(v),
+            Target::ContactDelay(c) => model.contacts[c].delay = Some(v),
+        }
+    }
+
+    /// The number in `model`, when set.
+    pub fn get(self, model: &Model) -> Option<f64> {
+        match self {
+            Target::Mass(b) => Some(model.bodies[b].mass),
+            Target::PitchInertia(b) => model.bodies[b].pitch_inertia,
+            Target::RollInertia(b) => model.bodies[b].roll_inertia,
+            Target::K(l) => Some(model.links[l].k),
+            Target::C(l) => Some(model.links[l].c),
+            Target::At(l, upper, x) => {
+                let p = if upper { model.links[l].upper_at } else { model.links[l].lower_at };
+                Some(if x { p.x } else { p.y })
+            }
+            Target::ContactX(c) => model.contacts[c].x,
+            Target::ContactDelay(c) => model.contacts[c].delay,
+        }
+    }
+}
+
+/// Output rows every scenario reads.
+struct Rows {
+    seat_acc: usize,
+    head_acc: Option<usize>,
+    travel: usize,
+    /// Force row of each tyre (a link ending on a road contact) and its static load, N.
+    tyres: Vec<(usize, f64)>,
+    /// All of them, for the evaluators.
+    all: Vec<usize>,
+}
+
+/// Evaluates candidates of a spec.
+#[derive(Debug, Clone)]
+pub struct Evaluator {
+    base: Model,
+    targets: Vec<Target>,
+    seat: String,
+    seat_link: String,
+    head: Option<String>,
+    scenarios: Vec<Scenario>,
+    /// Which metrics to compute (by [`Metric::index`]); the others are left NaN, which saves
+    /// output rows in the inner loop of a search.
+    wanted: [bool; 6],
+}
+
+impl Evaluator {
+    /// Prepares the evaluation of `spec`'s candidates: the metrics its objectives and
+    /// constraints use.
+    pub fn new(spec: &Spec) -> Result<Evaluator> {
+        let mut e = Evaluator::full(spec)?;
+        e.wanted = [false; 6];
+        for m in spec.objectives.iter().map(|o| o.metric).chain(spec.constraints.iter().map(|c| c.metric)) {
+            e.wanted[m.index()] = true;
+        }
+        Ok(e)
+    }
+
+    /// As [`Evaluator::new`], computing every metric (for reports).
+    pub fn full(spec: &Spec) -> Result<Evaluator> {
+        let targets = spec
+            .variables
+            .iter()
+            .map(|v| Target::resolve(&spec.base, &v.path).ok_or_else(|| WbvError::Option(format!("variable '{}' is not a number of the model", v.path))))
+            .collect::<Result<Vec<_>>>()?;
+        Ok(Evaluator {
+            base: spec.base.clone(),
+            targets,
+            seat: spec.seat.clone(),
+            seat_link: spec.seat_link.clone(),
+            head: spec.head.clone(),
+            scenarios: spec.scenarios.clone(),
+            wanted: [true; 6],
+        })
+    }
+
+    /// The base model's value of each design variable (NaN when the base leaves it unset).
+    pub fn baseline_values(&self) -> Vec<f64> {
+        self.targets.iter().map(|t| t.get(&self.base).unwrap_or(f64::NAN)).collect()
+    }
+
+    /// The candidate model: the base with the design `values` (SI units) set. Valid for any
+    /// values within the spec's bounds, which the spec checked at both corners.
+    pub fn model_at(&self, values: &[f64]) -> Model {
+        let mut m = self.base.clone();
+        for (t, &v) in self.targets.iter().zip(values) {
+            t.set(&mut m, v);
+        }
+        m
+    }
+
+    fn rows(&self, sys: &LinearSystem, map: &OutputMap) -> Result<Rows> {
+        let missing = |what: &str| WbvError::Option(format!("the candidate model has no output for {what}"));
+        let seat_acc = map.row(&self.seat, OutputKind::Acceleration).ok_or_else(|| missing("the seat acceleration"))?;
+        let want = |m: Metric| self.wanted[m.index()];
+        let head_acc = if want(Metric::HeadRms) { self.head.as_ref().and_then(|h| map.row(h, OutputKind::Acceleration)) } else { None };
+        let travel = map.row(&self.seat_link, OutputKind::Deflection).ok_or_else(|| missing("the seat travel"))?;
+        let tyres: Vec<(usize, f64)> = if want(Metric::TyreLoadRms) {
+            let statics = crate::model::static_link_deflections(sys, G)?;
+            sys.links
+                .iter()
+                .zip(&statics)
+                .filter(|(l, _)| l.contact.is_some())
+                .filter_map(|(l, (_, d))| map.row(&l.name, OutputKind::Force).map(|r| (r, l.k * d.abs())))
+                .collect()
+        } else {
+            Vec::new()
+        };
+        // The seat acceleration is always needed (the weighted output of the spectral
+        // evaluator); the travel row only when asked for.
+        let mut all = vec![seat_acc];
+        if want(Metric::SeatTravelRms) || want(Metric::SeatTravelPeak) {
+            all.push(travel);
+        }
+        all.extend(head_acc);
+        all.extend(tyres.iter().map(|t| t.0));
+        Ok(Rows { seat_acc, head_acc, travel, tyres, all })
+    }
+
+    /// Every metric of `model` in every scenario.
+    pub fn metrics(&self, model: &Model) -> Result<Vec<ScenarioMetrics>> {
+        let sys = LinearSystem::assemble(model)?;
+        let map = sys.outputs();
+        let rows = self.rows(&sys, &map)?;
+        self.scenarios.iter().map(|s| self.scenario_metrics(model, &sys, &map, &rows, s)).collect()
+    }
+
+    fn scenario_metrics(&self, model: &Model, sys: &LinearSystem, map: &OutputMap, rows: &Rows, s: &Scenario) -> Result<ScenarioMetrics> {
+        let mut m = [f64::NAN; 6];
+        // The position of a row in `rows.all`.
+        let at = |r: usize| rows.all.iter().position(|&x| x == r);
+        let has_travel = at(rows.travel).is_some();
+        let has_tyres = !rows.tyres.is_empty();
+        let tyre_ratio = |rms_of: &dyn Fn(usize) -> f64| {
+            rows.tyres.iter().map(|&(r, load)| if load > 0.0 { rms_of(r) / load } else { f64::INFINITY }).fold(0.0, f64::max)
+        };
+        match &s.method {
+            Method::Steady(spec) => {
+                let road = SineRoad::new(model, *spec)?;
+                let u = crate::freq::steady::sine_amplitudes(&road);
+                let mut ev = FrfEvaluator::new(sys, map, &rows.all);
+                let mut y = vec![C64::new(0.0, 0.0); rows.all.len()];
+                ev.eval_with_inputs(road.omega(), &u, &mut y)?;
+                let amp = |r: usize| at(r).map_or(f64::NAN, |i| y[i].norm());
+                let wk = Weighting::Wk.analog_response(road.omega() / (2.0 * PI)).0;
+                let aw_amp = amp(rows.seat_acc) * wk;
+                m[Metric::SeatAw.index()] = aw_amp / 2f64.sqrt();
+                m[Metric::HeadRms.index()] = rows.head_acc.map_or(f64::NAN, |r| amp(r) / 2f64.sqrt());
+                m[Metric::SeatVdv.index()] = aw_amp * (3.0 * s.duration_s / 8.0).powf(0.25);
+                m[Metric::SeatTravelRms.index()] = amp(rows.travel) / 2f64.sqrt();
+                m[Metric::SeatTravelPeak.index()] = amp(rows.travel);
+                if has_tyres {
+                    m[Metric::TyreLoadRms.index()] = tyre_ratio(&|r| amp(r) / 2f64.sqrt());
+                }
+            }
+            Method::Random { psd, independent, points_per_decade } => {
+                let road = RandomRoad {
+                    profile: *psd,
+                    speed_mps: s.speed_mps,
+                    tracks: if *independent { TrackCorrelation::Independent } else { TrackCorrelation::Identical },
+                    spectrum: RoadSpectrum::IsoBand,
+                };
+                let grid = FrequencyGrid { points_per_decade: *points_per_decade, ..FrequencyGrid::default_for(&road, sys) };
+                let geometry = RoadGeometry::new(model, s.speed_mps)?;
+                let mut ev = SpectralEvaluator::new(sys, map, &rows.all, Some(rows.seat_acc), road, geometry, DelayModel::Exact, grid)?;
+                let mut var = vec![0.0; rows.all.len()];
+                let wvar = ev.variances(&mut var)?.unwrap_or(f64::NAN);
+                let sd = |r: usize| at(r).map_or(f64::NAN, |i| var[i].max(0.0).sqrt());
+                m[Metric::SeatAw.index()] = wvar.max(0.0).sqrt();
+                m[Metric::HeadRms.index()] = rows.head_acc.map_or(f64::NAN, sd);
+                m[Metric::SeatTravelRms.index()] = sd(rows.travel);
+                if has_tyres {
+                    m[Metric::TyreLoadRms.index()] = tyre_ratio(&sd);
+                }
+            }
+            Method::Time => {
+                let sim = Simulator::new(sys, s.rate_hz);
+                let samples = (s.duration_s * s.rate_hz).round() as usize;
+                let mut road = time_road(model, s)?;
+                let r = sim.run(road.as_mut(), samples, &rows.all)?;
+                let series = |row: usize| r.series(at(row).expect("selected"));
+                let w = wbv_iso2631::weighted_metrics(series(rows.seat_acc), s.rate_hz, Weighting::Wk).map_err(|e| WbvError::Option(format!("scenario '{}': {e}", s.name)))?;
+                m[Metric::SeatAw.index()] = w.aw;
+                m[Metric::SeatVdv.index()] = w.vdv;
+                m[Metric::HeadRms.index()] = rows.head_acc.map_or(f64::NAN, |h| rms(series(h)));
+                if has_travel {
+                    m[Metric::SeatTravelRms.index()] = rms(series(rows.travel));
+                    m[Metric::SeatTravelPeak.index()] = peak(series(rows.travel));
+                }
+                if has_tyres {
+                    m[Metric::TyreLoadRms.index()] = tyre_ratio(&|row| rms(series(row)));
+                }
+            }
+        }
+        Ok(ScenarioMetrics(m))
+    }
+}
+
+/// The road of a scenario in time: the paper's sine form for one sine term (as `wbv simulate`),
+/// else the profile under the contacts.
+pub fn time_road(model: &Model, s: &Scenario) -> Result<Box<dyn RoadInput>> {
+    Ok(match s.road.terms.as_slice() {
+        [Term::Sine(p)] => Box::new(SineRoad::new(
+            model,
+            crate::road::SineSpec { amplitude_m: p.amplitude_m, wavelength_m: p.wavelength_m, speed_mps: s.speed_mps, right_phase_rad: p.right_phase_rad - p.left_phase_rad },
+        )?),
+        _ => Box::new(s.road.road(model, s.speed_mps, s.duration_s)?),
+    })
+}
+
+/// ISO 2631-1 assessment of the seat of `model` in scenario `s` by time simulation (the same
+/// path as `wbv simulate`): the figures a before/after table needs.
+pub fn seat_assessment(model: &Model, seat: &str, s: &Scenario, hours: f64) -> Result<wbv_iso2631::SeatAssessment> {
+    let sys = LinearSystem::assemble(model)?;
+    crate::sim::check_options(&sys, &crate::sim::SimOptions { duration_s: s.duration_s, rate_hz: s.rate_hz })?;
+    let sim = Simulator::new(&sys, s.rate_hz);
+    let row = sim.output_map().row(seat, OutputKind::Acceleration).ok_or_else(|| WbvError::Option(format!("no seat '{seat}'")))?;
+    let mut road = time_road(model, s)?;
+    let r = sim.run(road.as_mut(), (s.duration_s * s.rate_hz).round() as usize, &[row])?;
+    wbv_iso2631::assess_seat_z(r.series(0), s.rate_hz, hours).map_err(|e| WbvError::Option(format!("scenario '{}': {e}", s.name)))
+}

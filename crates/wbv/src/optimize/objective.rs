@@ -1,0 +1,165 @@
+//! What is minimised and what is limited: metrics of the response in one scenario, combined
+//! over scenarios into objectives and constraints.
+//!
+//! An objective is the weighted mean of its metric over the scenarios (each scenario's
+//! `weight`), or the metric of one named scenario. A constraint must hold in every scenario
+//! (its worst scenario counts), or in the one it names.
+
+use crate::error::{Result, WbvError};
+
+/// A scalar figure of the response in one scenario.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Metric {
+    /// ISO 2631-1 Wk-weighted r.m.s. vertical acceleration of the seat surface a_w, m/s².
+    SeatAw,
+    /// Unweighted r.m.s. vertical acceleration of the head, m/s².
+    HeadRms,
+    /// Vibration dose value of the Wk-weighted seat acceleration over the scenario's
+    /// duration, m/s^1.75.
+    SeatVdv,
+    /// r.m.s. deflection of the seat suspension link (seat working space), m.
+    SeatTravelRms,
+    /// Largest absolute deflection of the seat suspension link, m.
+    SeatTravelPeak,
+    /// r.m.s. dynamic tyre force over the static tyre load, of the worst tyre (dimensionless).
+    TyreLoadRms,
+}
+
+impl Metric {
+    /// Every metric, in the order of [`Metric::index`].
+    pub const ALL: [Metric; 6] = [Metric::SeatAw, Metric::HeadRms, Metric::SeatVdv, Metric::SeatTravelRms, Metric::SeatTravelPeak, Metric::TyreLoadRms];
+
+    /// The name written in a spec.
+    pub fn name(self) -> &'static str {
+        match self {
+            Metric::SeatAw => "seat_aw",
+            Metric::HeadRms => "head_rms",
+            Metric::SeatVdv => "seat_vdv",
+            Metric::SeatTravelRms => "seat_travel_rms",
+            Metric::SeatTravelPeak => "seat_travel_peak",
+            Metric::TyreLoadRms => "tyre_load_rms",
+        }
+    }
+
+    /// SI unit.
+    pub fn unit(self) -> &'static str {
+        match self {
+            Metric::SeatAw | Metric::HeadRms => "m/s²",
+            Metric::SeatVdv => "m/s^1.75",
+            Metric::SeatTravelRms | Metric::SeatTravelPeak => "m",
+            Metric::TyreLoadRms => "1",
+        }
+    }
+
+    /// What it is, for people.
+    pub fn describe(self) -> &'static str {
+        match self {
+            Metric::SeatAw => "seat a_w (Wk-weighted r.m.s. acceleration)",
+            Metric::HeadRms => "head r.m.s. acceleration",
+            Metric::SeatVdv => "seat VDV (Wk)",
+            Metric::SeatTravelRms => "seat travel r.m.s. (seat link deflection)",
+            Metric::SeatTravelPeak => "seat travel peak (seat link deflection)",
+            Metric::TyreLoadRms => "dynamic tyre load r.m.s. / static load (worst tyre)",
+        }
+    }
+
+    /// Position in [`Metric::ALL`].
+    pub fn index(self) -> usize {
+        Metric::ALL.iter().position(|&m| m == self).expect("listed")
+    }
+
+    /// Whether a random response (a spectrum) cannot give it: it needs a time series.
+    pub fn needs_series(self) -> bool {
+        matches!(self, Metric::SeatVdv | Metric::SeatTravelPeak)
+    }
+
+    /// Parses a spec name, listing the valid ones when it is unknown.
+    pub fn parse(s: &str) -> Result<Metric> {
+        Metric::ALL.iter().copied().find(|m| m.name() == s.trim()).ok_or_else(|| {
+            let best = Metric::ALL.iter().map(|m| m.name()).min_by_key(|n| strsim::levenshtein(n, s)).filter(|n| strsim::levenshtein(n, s) <= 4);
+            WbvError::Option(format!(
+                "unknown metric '{s}'{}; valid metrics: {}",
+                best.map(|b| format!(" (did you mean '{b}'?)")).unwrap_or_default(),
+                Metric::ALL.iter().map(|m| format!("{} ({}, {})", m.name(), m.describe(), m.unit())).collect::<Vec<_>>().join(", ")
+            ))
+        })
+    }
+}
+
+/// Values of every metric in one scenario (NaN where the scenario's method does not give it).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ScenarioMetrics(pub [f64; 6]);
+
+impl ScenarioMetrics {
+    /// The value of `m`, in its unit.
+    pub fn get(&self, m: Metric) -> f64 {
+        self.0[m.index()]
+    }
+}
+
+/// One objective to minimise.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Objective {
+    /// What is measured.
+    pub metric: Metric,
+    /// Index of the one scenario it is measured in; `None`: the weighted mean over all.
+    pub scenario: Option<usize>,
+    /// Weight in a GA's weighted sum (several objectives), dimensionless.
+    pub weight: Option<f64>,
+}
+
+impl Objective {
+    /// Its value over the scenarios, in the metric's unit.
+    pub fn value(&self, metrics: &[ScenarioMetrics], weights: &[f64]) -> f64 {
+        match self.scenario {
+            Some(s) => metrics[s].get(self.metric),
+            None => {
+                let total: f64 = weights.iter().sum();
+                metrics.iter().zip(weights).map(|(m, w)| w * m.get(self.metric)).sum::<f64>() / total
+            }
+        }
+    }
+
+    /// A label with unit, e.g. `seat_aw [m/s²]` or `seat_aw@field [m/s²]`.
+    pub fn label(&self, scenario_names: &[String]) -> String {
+        match self.scenario {
+            Some(s) => format!("{}@{} [{}]", self.metric.name(), scenario_names[s], self.metric.unit()),
+            None => format!("{} [{}]", self.metric.name(), self.metric.unit()),
+        }
+    }
+}
+
+/// An upper limit on a metric.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Constraint {
+    /// What is limited.
+    pub metric: Metric,
+    /// Index of the one scenario it applies to; `None`: every scenario.
+    pub scenario: Option<usize>,
+    /// Largest allowed value, in the metric's unit (positive).
+    pub max: f64,
+}
+
+impl Constraint {
+    /// Its value: the metric in its scenario, or the worst over all, in the metric's unit.
+    pub fn value(&self, metrics: &[ScenarioMetrics]) -> f64 {
+        match self.scenario {
+            Some(s) => metrics[s].get(self.metric),
+            None => metrics.iter().map(|m| m.get(self.metric)).fold(f64::NEG_INFINITY, |a, b| if b.is_nan() || a.is_nan() { f64::NAN } else { a.max(b) }),
+        }
+    }
+
+    /// Relative excess over the limit, (value − max)/max, or 0 when it holds; ∞ for NaN.
+    pub fn violation(&self, value: f64) -> f64 {
+        if value.is_nan() {
+            return f64::INFINITY;
+        }
+        ((value - self.max) / self.max).max(0.0)
+    }
+
+    /// A label, e.g. `seat_travel_rms ≤ 0.025 m`.
+    pub fn label(&self, scenario_names: &[String]) -> String {
+        let at = self.scenario.map(|s| format!("@{}", scenario_names[s])).unwrap_or_default();
+        format!("{}{at} ≤ {} {}", self.metric.name(), self.max, self.metric.unit())
+    }
+}
