@@ -59,3 +59,24 @@ impl OutputDir {
         Ok(self.target)
     }
 }
+
+/// The shape of every verb that can write a folder: prepare `out` before any work (so a bad
+/// folder fails fast), compute, write the files into the temporary folder, move it into place.
+/// Returns the result and the folder written, if any.
+pub fn with_output<T>(
+    out: Option<&Path>,
+    force: bool,
+    compute: impl FnOnce() -> Result<T>,
+    write: impl FnOnce(&Path, &T) -> Result<()>,
+) -> Result<(T, Option<PathBuf>)> {
+    let dir = out.map(|p| OutputDir::create(p, force)).transpose()?;
+    let value = compute()?;
+    let written = match dir {
+        Some(dir) => {
+            write(dir.path(), &value)?;
+            Some(dir.commit()?)
+        }
+        None => None,
+    };
+    Ok((value, written))
+}

@@ -2,7 +2,7 @@
 //! [--position P] [--purpose health|comfort] [--weighting z=Wk]… [--hours H] [--json] [--out DIR]`:
 //! ISO 2631-1 assessment of a measured record, streamed block by block (constant memory).
 
-use crate::output::OutputDir;
+use crate::output::with_output;
 use crate::table::Table;
 use anyhow::{bail, Context, Result};
 use clap::Args;
@@ -798,15 +798,7 @@ pub fn write_outputs(dir: &Path, s: &Summary) -> Result<()> {
 
 /// Runs `wbv assess`.
 pub fn run(args: &AssessArgs) -> Result<()> {
-    let out = args.out.as_ref().map(|p| OutputDir::create(p, args.force)).transpose()?;
-    let summary = assess(args)?;
-    let written = match out {
-        Some(dir) => {
-            write_outputs(dir.path(), &summary)?;
-            Some(dir.commit()?)
-        }
-        None => None,
-    };
+    let (summary, written) = with_output(args.out.as_deref(), args.force, || assess(args), |dir, v| write_outputs(dir, v))?;
     if args.json {
         println!("{}", serde_json::to_string_pretty(&summary)?);
     } else {

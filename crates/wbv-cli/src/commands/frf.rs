@@ -2,7 +2,7 @@
 //! (transmissibility from the road, link deflection and force, and the occupant's seat-to-head
 //! transmissibility, apparent mass and impedance), as tables, JSON, CSV and SVG plots.
 
-use crate::output::OutputDir;
+use crate::output::with_output;
 use crate::plot::{write_svg, Chart, Scale, Series};
 use crate::table::Table;
 use anyhow::{bail, Context, Result};
@@ -299,15 +299,7 @@ pub fn write_outputs(dir: &Path, s: &FrfSummary) -> Result<()> {
 
 /// Runs `wbv frf`.
 pub fn run(args: &FrfArgs) -> Result<()> {
-    let out = args.out.as_ref().map(|p| OutputDir::create(p, args.force)).transpose()?;
-    let s = compute(args)?;
-    let written = match out {
-        Some(dir) => {
-            write_outputs(dir.path(), &s)?;
-            Some(dir.commit()?)
-        }
-        None => None,
-    };
+    let (s, written) = with_output(args.out.as_deref(), args.force, || compute(args), |dir, v| write_outputs(dir, v))?;
     if args.json {
         println!("{}", serde_json::to_string_pretty(&s)?);
         return Ok(());
