@@ -181,7 +181,7 @@ fn steady_metrics_agree_with_time_simulation() {
     // start-up transient dies out within the 120 s).
     let spec = parse_spec("seat.toml", SEAT_SPEC, None).unwrap();
     let timed = parse_spec("seat.toml", &SEAT_SPEC.replace("road = \"sine\"", "road = \"sine\"\nmethod = \"time\""), None).unwrap();
-    let (a, b) = (optimize::Evaluator::new(&spec).unwrap(), optimize::Evaluator::new(&timed).unwrap());
+    let (a, b) = (optimize::Evaluator::full(&spec).unwrap(), optimize::Evaluator::full(&timed).unwrap());
     let (ma, mb) = (a.metrics(&spec.base).unwrap(), b.metrics(&timed.base).unwrap());
     for m in [optimize::Metric::SeatAw, optimize::Metric::SeatTravelRms, optimize::Metric::HeadRms, optimize::Metric::TyreLoadRms, optimize::Metric::SeatVdv] {
         let (x, y) = (ma[0].get(m), mb[0].get(m));
