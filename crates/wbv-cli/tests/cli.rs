@@ -247,3 +247,29 @@ fn output_folder_that_cannot_be_written() {
         }
     }
 }
+
+#[test]
+fn steady_response_agrees_with_a_long_time_run() {
+    // Two independent routes: the frequency response (no transient) and the exact time
+    // stepping over 300 s, whose start-up transient still adds about 0.5 % to the r.m.s.
+    let d = tempfile::tempdir().unwrap();
+    let json = |extra: &[&str]| {
+        let mut args = vec!["simulate", "saravanan-half-car", "--duration", "300", "--json"];
+        args.extend_from_slice(extra);
+        let o = wbv(&args, d.path());
+        assert!(o.status.success(), "{}", stderr(&o));
+        serde_json::from_slice::<serde_json::Value>(&o.stdout).unwrap()
+    };
+    let (steady, time) = (json(&["--steady"]), json(&[]));
+    assert!(steady["stepper"].as_str().unwrap().starts_with("steady"));
+    for i in 0..8 {
+        let (a, b) = (steady["dofs"][i]["rms_acceleration"].as_f64().unwrap(), time["dofs"][i]["rms_acceleration"].as_f64().unwrap());
+        assert!((a - b).abs() < 0.015 * b, "{}: steady {a} vs time {b}", steady["dofs"][i]["name"]);
+    }
+    let (a, b) = (steady["iso2631"]["aw"].as_f64().unwrap(), time["iso2631"]["aw"].as_f64().unwrap());
+    assert!((a - b).abs() < 0.015 * b, "seat a_w: steady {a} vs time {b}");
+    let crest = steady["iso2631"]["crest_factor"].as_f64().unwrap();
+    assert!((crest - 2f64.sqrt()).abs() < 1e-12);
+    // --steady with a random road or an output folder is a usage error.
+    assert_eq!(wbv(&["simulate", "saravanan-half-car", "--steady", "--road", "iso8608:D"], d.path()).status.code(), Some(2));
+}

@@ -189,6 +189,10 @@ pub struct SimulateArgs {
     /// Override a parameter, e.g. `seat-body.k=3000` (SI units); repeatable.
     #[arg(long = "set", value_name = "PATH=VALUE")]
     pub sets: Vec<String>,
+    /// The exact steady sinusoidal response from the frequency domain instead of a time run:
+    /// no transient; ISO figures of the seat by the sine identities. Sine roads only.
+    #[arg(long, conflicts_with_all = ["out", "road"])]
+    pub steady: bool,
     /// Write timeseries.csv, summary.json and plots to this folder.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
@@ -535,9 +539,106 @@ mod csv_number {
     }
 }
 
+/// The exact steady response to the sine road, from the frequency domain: every r.m.s. is
+/// |Y|/√2, every peak |Y|; the seat's ISO 2631 figures follow from the sine identities
+/// (a_w = |Y||Wk(f)|/√2, VDV = |Y||Wk|(3T/8)^¼, MTVV = a_w, crest factor √2) over a day of it.
+pub fn steady_summary(model: &Model, road_args: &RoadArgs, opts: &RunOptions) -> Result<Summary> {
+    use wbv_iso2631::{exposure, zones};
+    let sys = LinearSystem::assemble(model)?;
+    if !(opts.hours.is_finite() && opts.hours > 0.0 && opts.hours <= 24.0) {
+        anyhow::bail!("--hours must be more than 0 and at most 24, got {} h", opts.hours);
+    }
+    let (_, mut road_summary) = road_args.build(model, opts.duration)?;
+    let road = SineRoad::new(model, road_args.spec())?;
+    let map = sys.outputs();
+    let rms_all = wbv::freq::steady::steady_rms(&sys, &road)?;
+    let rms_of = |name: &str, kind| map.row(name, kind).map_or(0.0, |r| rms_all[r]);
+    let root2 = 2f64.sqrt();
+    let dofs = sys
+        .dofs
+        .iter()
+        .map(|d| DofSummary {
+            name: d.name.clone(),
+            acceleration_unit: if d.unit() == "rad" { "rad/s²" } else { "m/s²" },
+            rms_acceleration: rms_of(&d.name, OutputKind::Acceleration),
+            peak_acceleration: root2 * rms_of(&d.name, OutputKind::Acceleration),
+            rms_velocity: rms_of(&d.name, OutputKind::Velocity),
+            rms_displacement: rms_of(&d.name, OutputKind::Displacement),
+            peak_displacement: root2 * rms_of(&d.name, OutputKind::Displacement),
+        })
+        .collect();
+    let links = sys
+        .links
+        .iter()
+        .map(|l| LinkSummary {
+            name: l.name.clone(),
+            rms_deflection: rms_of(&l.name, OutputKind::Deflection),
+            peak_deflection: root2 * rms_of(&l.name, OutputKind::Deflection),
+            rms_force: rms_of(&l.name, OutputKind::Force),
+            peak_force: root2 * rms_of(&l.name, OutputKind::Force),
+        })
+        .collect();
+    let mut notes = model.model.notes.clone();
+    if road_args.is_default() {
+        notes.push(format!("Assumption (wbv): the paper gives no excitation; wbv's default is PRESETS.md §1: {}.", road.describe()));
+    }
+    road_summary.start_note = "Steady state: the exact response of the frequency domain, without any start-up transient.".into();
+    notes.push(road_summary.start_note.clone());
+    let iso2631 = match model.seat_body() {
+        None => None,
+        Some(seat) => {
+            let aw = wbv::freq::steady::steady_weighted_rms(&sys, seat, &road)?;
+            let day_s = opts.hours * 3600.0;
+            let vdv_day = root2 * aw * (3.0 * day_s / 8.0).powf(0.25);
+            Some(SeatIso {
+                seat: seat.to_string(),
+                weighting: "Wk",
+                aw,
+                vdv: root2 * aw * (3.0 * opts.duration / 8.0).powf(0.25),
+                mtvv: aw,
+                peak: root2 * aw,
+                crest_factor: root2,
+                hours_per_day: opts.hours,
+                a8: exposure::a8(&[exposure::Operation { aw, duration_s: day_s }]),
+                vdv_day,
+                caution_zone_sqrt: zones::health_caution_zone_sqrt(aw, opts.hours),
+                caution_zone_fourth: zones::health_caution_zone_fourth(aw, opts.hours),
+                comfort: zones::comfort_labels(aw),
+                hours_to_action_value: exposure::hours_to_reach_a8(aw, exposure::ACTION_A8),
+                hours_to_limit_value: exposure::hours_to_reach_a8(aw, exposure::LIMIT_A8),
+                hours_to_action_value_vdv: exposure::hours_to_reach_vdv(vdv_day, day_s, exposure::ACTION_VDV),
+                hours_to_limit_value_vdv: exposure::hours_to_reach_vdv(vdv_day, day_s, exposure::LIMIT_VDV),
+                iso2631_5_recommended: false,
+                iso2631_5_dzd: None,
+                warnings: Vec::new(),
+            })
+        }
+    };
+    Ok(Summary {
+        model: model.model.name.clone(),
+        duration_s: opts.duration,
+        rate_hz: opts.rate,
+        stepper: "steady (exact frequency response, no time run)",
+        road: road_summary,
+        dofs,
+        links,
+        iso2631,
+        notes,
+    })
+}
+
 /// Runs `wbv simulate`.
 pub fn run(args: &SimulateArgs) -> Result<()> {
     let model = wbv::model::parts::resolve(&args.model, &args.sets, &args.parts.swaps()?)?;
+    if args.steady {
+        let summary = steady_summary(&model, &args.road, &args.options)?;
+        if args.json {
+            println!("{}", serde_json::to_string_pretty(&summary)?);
+        } else {
+            print_human(&summary, None);
+        }
+        return Ok(());
+    }
     let out = args.out.as_ref().map(|p| OutputDir::create(p, args.force)).transpose()?;
     let outcome = simulate(model, &args.road, &args.options)?;
     let written = match out {
@@ -560,7 +661,8 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
 
 /// Prints the tables and notes of a summary for people.
 pub fn print_human(summary: &Summary, extra: Option<(&str, &dyn Fn(&str) -> Option<String>)>) {
-    println!("Model '{}': {} s at {} Hz ({} exact discretisation)", summary.model, summary.duration_s, summary.rate_hz, summary.stepper);
+    let method = if summary.stepper.starts_with("steady") { summary.stepper.to_string() } else { format!("{} exact discretisation", summary.stepper) };
+    println!("Model '{}': {} s at {} Hz ({method})", summary.model, summary.duration_s, summary.rate_hz);
     println!("Road: {}", summary.road.description);
     println!();
     print!("{}", dof_table(summary, extra));
