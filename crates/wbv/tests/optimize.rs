@@ -9,7 +9,7 @@ fn no_stop() -> AtomicBool {
 }
 
 /// ZDT1: 30 variables in [0, 1]; the Pareto front is f2 = 1 − √f1 with hypervolume
-/// 1.21 − 1/3 − 0.1·… ≈ 0.8767 with respect to (1.1, 1.1).
+/// 1.1² − ∫₀¹ (1 − √x) dx = 1.21 − 1/3 ≈ 0.8767 with respect to (1.1, 1.1).
 fn zdt1(x: &[f64]) -> Fitness {
     let f1 = x[0];
     let g = 1.0 + 9.0 * x[1..].iter().sum::<f64>() / (x.len() - 1) as f64;

@@ -185,13 +185,12 @@ pub fn minimize(
         let (_, rank, crowd) = rank_and_crowd(&pop);
         let pick = |rng: &mut ChaCha8Rng| {
             let (a, b) = (rng.random_range(0..n), rng.random_range(0..n));
-            let better = match rank[a].cmp(&rank[b]) {
+            match rank[a].cmp(&rank[b]) {
                 Ordering::Less => a,
                 Ordering::Greater => b,
                 Ordering::Equal if crowd[b] > crowd[a] => b,
                 Ordering::Equal => a,
-            };
-            better
+            }
         };
         let mut children = Vec::with_capacity(n + 1);
         while children.len() < n {

@@ -45,7 +45,7 @@ use std::path::{Path, PathBuf};
 
 /// Points per decade of the frequency integral inside a search: coarser than the 400 used
 /// elsewhere, for speed; the test suite checks it stays within 0.2 % of 400 on the paper's cars.
-pub const DEFAULT_POINTS_PER_DECADE: usize = 70;
+pub const DEFAULT_POINTS_PER_DECADE: usize = 100;
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
