@@ -117,3 +117,24 @@ fn report_loads_in_headless_chromium() {
         assert!(!log.contains(bad), "browser reported {bad}: {log}");
     }
 }
+
+#[test]
+fn assess_writes_a_report_with_its_sections() {
+    let d = tempfile::tempdir().unwrap();
+    // 20 s, 1 kHz, z = 1.0·sin(2π·4t) m/s², x smaller.
+    let mut csv = String::from("time,ax,ay,az\n");
+    for i in 0..20_000 {
+        let t = i as f64 / 1000.0;
+        let _ = std::fmt::Write::write_fmt(&mut csv, format_args!("{t},{},{},{}\n", 0.2 * (2.0 * std::f64::consts::PI * 2.0 * t).sin(), 0.0, (2.0 * std::f64::consts::PI * 4.0 * t).sin()));
+    }
+    std::fs::write(d.path().join("ride.csv"), csv).unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_wbv")).args(["assess", "ride.csv", "--columns", "x=ax,y=ay,z=az", "--hours", "8", "--out", "out"]).current_dir(d.path()).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let html = std::fs::read_to_string(d.path().join("out/report.html")).unwrap();
+    let opts = roxmltree::ParsingOptions { allow_dtd: true, ..Default::default() };
+    let doc = roxmltree::Document::parse_with_options(&html, opts).expect("well-formed");
+    let ids: Vec<&str> = doc.descendants().filter(|n| n.has_tag_name("section")).filter_map(|n| n.attribute("id")).collect();
+    assert_eq!(ids, ["verdict", "record", "axes", "exposure"]);
+    assert!(html.contains("caution zone") && html.contains("<svg"));
+    roxmltree::Document::parse(&std::fs::read_to_string(d.path().join("out/caution_zone.svg")).unwrap()).unwrap();
+}

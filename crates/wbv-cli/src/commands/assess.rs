@@ -763,6 +763,11 @@ fn num(v: Option<f64>) -> String {
 
 /// Writes summary.json and metrics.csv into `dir`.
 pub fn write_outputs(dir: &Path, s: &Summary) -> Result<()> {
+    let (report, figures) = crate::report::assessment::assessment_report(s, None)?;
+    std::fs::write(dir.join("report.html"), report.render()).context("cannot write report.html")?;
+    for f in &figures {
+        std::fs::write(dir.join(format!("{}.svg", f.file_stem)), &f.svg)?;
+    }
     let json = serde_json::to_string_pretty(s)?;
     std::fs::write(dir.join("summary.json"), json + "\n").context("cannot write summary.json")?;
     let path = dir.join("metrics.csv");
@@ -804,7 +809,7 @@ pub fn run(args: &AssessArgs) -> Result<()> {
     } else {
         print_human(&summary);
         if let Some(p) = written {
-            println!("\nWrote {}/ (summary.json, metrics.csv)", p.display());
+            println!("\nWrote {}/ (report.html, summary.json, metrics.csv)", p.display());
         }
     }
     Ok(())

@@ -1,8 +1,12 @@
 //! The report: one self-contained HTML page (inline SVG and CSS, no scripts, no network) that
 //! tells the whole story of a run, pictures first.
 
+pub mod assessment;
 pub mod schematic;
 pub mod simulation;
+
+use crate::plot::{svg, Chart, Scale, Series};
+use anyhow::Result;
 
 use std::fmt::Write;
 
@@ -92,4 +96,55 @@ impl Report {
         s.push_str(". SI units throughout.</p></footer>\n</body>\n</html>\n");
         s
     }
+}
+
+/// A named chart, inlined in the page and also written as a file.
+pub struct Figure {
+    pub file_stem: String,
+    pub svg: String,
+}
+
+/// Collects the figures of a page; with `png_dir` also renders each as PNG (embedded font).
+pub struct Figures<'p> {
+    pub list: Vec<Figure>,
+    pub png_dir: Option<&'p std::path::Path>,
+}
+
+impl Figures<'_> {
+    /// Renders `chart`, keeps it under `stem`, and returns the SVG for inlining.
+    pub fn add(&mut self, chart: &Chart, stem: &str, width: u32, height: u32) -> Result<String> {
+        let s = svg(chart, width, height)?;
+        if let Some(dir) = self.png_dir {
+            crate::plot::write_png(chart, &dir.join(format!("{stem}.png")), width, height)?;
+        }
+        self.list.push(Figure { file_stem: stem.to_string(), svg: s.clone() });
+        Ok(inline_svg(&s))
+    }
+}
+
+/// The ISO 2631-1 Annex B caution-zone chart (both forms) with this day's point: a_w (m/s²)
+/// against the daily exposure duration (h), log–log.
+pub fn caution_zone_figure(figures: &mut Figures, hours_per_day: f64, aw: f64) -> Result<String> {
+    let hours: Vec<f64> = (0..=60).map(|i| 10f64.powf(-1.0 + i as f64 * (24f64.log10() + 1.0) / 60.0)).collect();
+    let bound = |f: fn(f64) -> (f64, f64), hi: bool| -> Vec<f64> { hours.iter().map(|&x| if hi { f(x).1 } else { f(x).0 }).collect() };
+    let (lo, hi) = (bound(wbv_iso2631::zones::caution_zone_bounds_sqrt, false), bound(wbv_iso2631::zones::caution_zone_bounds_sqrt, true));
+    let (lo4, hi4) = (bound(wbv_iso2631::zones::caution_zone_bounds_fourth, false), bound(wbv_iso2631::zones::caution_zone_bounds_fourth, true));
+    let (day, level) = ([hours_per_day], [aw]);
+    let chart = Chart {
+        title: "ISO 2631-1 Annex B health guidance caution zone",
+        x_label: "daily exposure duration (h)",
+        y_label: "weighted r.m.s. acceleration a_w (m/s²)",
+        x_scale: Scale::Log10,
+        y_scale: Scale::Log10,
+        series: vec![
+            Series { label: "zone lower bound (a_w·T^½)", x: &hours, y: &lo },
+            Series { label: "zone upper bound (a_w·T^½)", x: &hours, y: &hi },
+            Series { label: "zone lower bound (a_w·T^¼)", x: &hours, y: &lo4 },
+            Series { label: "zone upper bound (a_w·T^¼)", x: &hours, y: &hi4 },
+            Series { label: "this day", x: &day, y: &level },
+        ],
+        x_range: Some((0.1, 24.0)),
+        y_range: Some((0.05, 10.0)),
+    };
+    figures.add(&chart, "caution_zone", 900, 450)
 }

@@ -1,8 +1,9 @@
 //! The report of a simulation (`wbv run`, `wbv simulate --out`).
 
-use super::{esc, inline_svg, schematic::schematic_svg, table, Report};
+use super::{caution_zone_figure, esc, inline_svg, schematic::schematic_svg, table, Figures, Report};
+pub use super::Figure;
 use crate::commands::simulate::Outcome;
-use crate::plot::{svg, Chart, Scale, Series};
+use crate::plot::{Chart, Scale, Series};
 use anyhow::Result;
 use wbv::freq::C64 as Complex;
 use std::fmt::Write;
@@ -15,30 +16,6 @@ use wbv::LinearSystem;
 pub struct PaperTable<'a> {
     pub rows: &'a [(&'a str, f64)],
     pub why: &'a str,
-}
-
-/// A named chart, inlined in the page and also written as a file.
-pub struct Figure {
-    pub file_stem: String,
-    pub svg: String,
-}
-
-/// Collects the figures of a page; with `png_dir` also renders each as PNG (embedded font).
-pub struct Figures<'p> {
-    pub list: Vec<Figure>,
-    pub png_dir: Option<&'p std::path::Path>,
-}
-
-impl Figures<'_> {
-    /// Renders `chart`, keeps it under `stem`, and returns the SVG for inlining.
-    pub fn add(&mut self, chart: &Chart, stem: &str, width: u32, height: u32) -> Result<String> {
-        let s = svg(chart, width, height)?;
-        if let Some(dir) = self.png_dir {
-            crate::plot::write_png(chart, &dir.join(format!("{stem}.png")), width, height)?;
-        }
-        self.list.push(Figure { file_stem: stem.to_string(), svg: s.clone() });
-        Ok(inline_svg(&s))
-    }
 }
 
 /// Builds the page and the figures it contains.
@@ -160,30 +137,7 @@ pub fn simulation_report(outcome: &Outcome, paper: Option<PaperTable>, png_dir: 
     // ISO 2631.
     if let Some(iso) = &sum.iso2631 {
         let h = wbv_iso2631::exposure::format_hours;
-        let hours: Vec<f64> = (0..=60).map(|i| 10f64.powf(-1.0 + i as f64 * (24f64.log10() + 1.0) / 60.0)).collect();
-        let lo: Vec<f64> = hours.iter().map(|&x| wbv_iso2631::zones::caution_zone_bounds_sqrt(x).0).collect();
-        let hi: Vec<f64> = hours.iter().map(|&x| wbv_iso2631::zones::caution_zone_bounds_sqrt(x).1).collect();
-        let lo4: Vec<f64> = hours.iter().map(|&x| wbv_iso2631::zones::caution_zone_bounds_fourth(x).0).collect();
-        let hi4: Vec<f64> = hours.iter().map(|&x| wbv_iso2631::zones::caution_zone_bounds_fourth(x).1).collect();
-        let day = [iso.hours_per_day];
-        let aw = [iso.aw];
-        let chart = Chart {
-            title: "ISO 2631-1 Annex B health guidance caution zone",
-            x_label: "daily exposure duration (h)",
-            y_label: "weighted r.m.s. acceleration a_w (m/s²)",
-            x_scale: Scale::Log10,
-            y_scale: Scale::Log10,
-            series: vec![
-                Series { label: "zone lower bound (a_w·T^½)", x: &hours, y: &lo },
-                Series { label: "zone upper bound (a_w·T^½)", x: &hours, y: &hi },
-                Series { label: "zone lower bound (a_w·T^¼)", x: &hours, y: &lo4 },
-                Series { label: "zone upper bound (a_w·T^¼)", x: &hours, y: &hi4 },
-                Series { label: "this driver's day", x: &day, y: &aw },
-            ],
-            x_range: Some((0.1, 24.0)),
-            y_range: Some((0.05, 10.0)),
-        };
-        let zone_svg = figures.add(&chart, "caution_zone", 900, 450)?;
+        let zone_svg = caution_zone_figure(&mut figures, iso.hours_per_day, iso.aw)?;
         let mut b = table(
             &["quantity", "value", "unit"],
             &[
