@@ -417,3 +417,66 @@ fn negative_hours() {
     let p = three_axis_csv(d.path(), 1.5);
     refused(&wbv(&["assess", p.to_str().unwrap(), "--hours", "-2"]), 1, &["--hours", "-2"]);
 }
+
+/// A 30 s vertical record at 500 Hz: a small 3 Hz sine with a sharp 30 m/s² jolt every 5 s
+/// on top of `offset` (e.g. gravity), so the crest factor is well above 9.
+fn jolts_csv(dir: &std::path::Path, offset: f64) -> std::path::PathBuf {
+    let mut s = String::from("t,az\n");
+    for i in 0..15_000 {
+        let t = i as f64 / 500.0;
+        let mut a = offset + 0.05 * (2.0 * std::f64::consts::PI * 3.0 * t).sin();
+        let phase = t % 5.0;
+        if (2.0..2.04).contains(&phase) {
+            a += 30.0 * (std::f64::consts::PI * (phase - 2.0) / 0.04).sin();
+        }
+        s += &format!("{t},{a}\n");
+    }
+    let p = dir.join(format!("jolts-{offset}.csv"));
+    std::fs::write(&p, s).unwrap();
+    p
+}
+
+#[test]
+fn iso2631_5_is_computed_when_the_crest_factor_calls_for_it() {
+    let d = tempfile::tempdir().unwrap();
+    let dose = |offset: f64| {
+        let f = jolts_csv(d.path(), offset);
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_wbv")).args(["assess", f.to_str().unwrap(), "--axis", "z", "--hours", "8", "--json"]).output().unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        serde_json::from_slice::<serde_json::Value>(&o.stdout).unwrap()
+    };
+    let v = dose(9.81);
+    assert!(v["axes"][0]["crest_factor"].as_f64().unwrap() > 9.0);
+    let sh = &v["iso2631_5"];
+    assert_eq!(sh["recommended"], true);
+    let (dz, dzd) = (sh["dz"].as_f64().unwrap(), sh["dzd"].as_f64().unwrap());
+    // The daily dose scales the record's by (8 h / 30 s)^(1/6), whatever the coefficients.
+    assert!((dzd / dz - (8.0 * 3600.0 / 30.0f64).powf(1.0 / 6.0)).abs() < 1e-9, "{dz} {dzd}");
+    assert!(sh["peaks"].as_u64().unwrap() >= 6);
+    // The mean is removed before the spinal model: gravity does not change the dose.
+    let without_gravity = dose(0.0)["iso2631_5"]["dz"].as_f64().unwrap();
+    assert!((dz - without_gravity).abs() < 1e-6 * dz, "with 1 g {dz}, without {without_gravity}");
+}
+
+#[test]
+fn iso2631_5_is_left_out_of_a_smooth_record_unless_asked() {
+    let d = tempfile::tempdir().unwrap();
+    let p = d.path().join("smooth.csv");
+    let mut s = String::from("t,az\n");
+    for i in 0..10_000 {
+        let t = i as f64 / 500.0;
+        s += &format!("{t},{}\n", (2.0 * std::f64::consts::PI * 4.0 * t).sin());
+    }
+    std::fs::write(&p, s).unwrap();
+    let run = |extra: &[&str]| {
+        let mut args = vec!["assess", p.to_str().unwrap(), "--axis", "z", "--json"];
+        args.extend_from_slice(extra);
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_wbv")).args(&args).output().unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        serde_json::from_slice::<serde_json::Value>(&o.stdout).unwrap()
+    };
+    assert!(run(&[])["iso2631_5"].is_null());
+    let v = run(&["--shock"]);
+    assert_eq!(v["iso2631_5"]["recommended"], false);
+    assert!(v["iso2631_5"]["dz"].as_f64().unwrap() > 0.0);
+}

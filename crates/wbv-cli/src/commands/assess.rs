@@ -63,6 +63,10 @@ pub struct AssessArgs {
     /// (default: the record's own length).
     #[arg(long, value_name = "H", allow_hyphen_values = true)]
     pub hours: Option<f64>,
+    /// Also compute the ISO 2631-5 spinal dose of the vertical axis (it is computed anyway when
+    /// the crest factor is above 9, where the standard calls for it).
+    #[arg(long)]
+    pub shock: bool,
     /// Write summary.json and metrics.csv (one row per axis) to this folder.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
@@ -157,6 +161,23 @@ pub struct ZoneSummary {
     pub meaning: &'static str,
 }
 
+/// ISO 2631-5:2018 vertical multiple-shock assessment of the seat.
+#[derive(Serialize)]
+pub struct ShockSummary {
+    /// Whether the crest factor (> 9) calls for it.
+    pub recommended: bool,
+    /// Acceleration dose D_z of the record, m/s².
+    pub dz: f64,
+    /// Daily dose D_zd for the working day, m/s².
+    pub dzd: f64,
+    /// Daily compressive stress S_ed, MPa.
+    pub sed_mpa: f64,
+    /// Number of spinal response peaks counted.
+    pub peaks: u64,
+    /// What the figures rest on.
+    pub basis: &'static str,
+}
+
 /// Everything `wbv assess` reports.
 #[derive(Serialize)]
 pub struct Summary {
@@ -177,6 +198,9 @@ pub struct Summary {
     pub exposure: Option<ExposureSummary>,
     /// Null for the comfort purpose or without a translational axis.
     pub zones: Option<ZoneSummary>,
+    /// ISO 2631-5 spinal dose of the seat's vertical axis, when called for (crest factor > 9)
+    /// or asked for (--shock); null otherwise.
+    pub iso2631_5: Option<ShockSummary>,
     /// The judgement in plain language.
     pub verdict: String,
     /// Warnings of every axis and of the exposure.
@@ -419,6 +443,8 @@ pub fn assess(args: &AssessArgs) -> Result<Summary> {
     // Stream the record through the filters, block by block.
     let mut bufs: Vec<Vec<f64>> = (0..src.axes().len()).map(|_| Vec::with_capacity(BLOCK)).collect();
     let mut samples: u64 = 0;
+    let z_slot = slots.iter().position(|s| s.axis == Axis::Z);
+    let mut z_sum = 0.0;
     loop {
         let n = src.next_block(&mut bufs, BLOCK)?;
         if n == 0 {
@@ -426,6 +452,9 @@ pub fn assess(args: &AssessArgs) -> Result<Summary> {
         }
         for s in slots.iter_mut() {
             s.proc.push_block(&bufs[s.index]);
+        }
+        if let Some(z) = z_slot {
+            z_sum += bufs[slots[z].index].iter().sum::<f64>();
         }
         samples += n as u64;
     }
@@ -563,7 +592,19 @@ pub fn assess(args: &AssessArgs) -> Result<Summary> {
     };
     let comfort = (purpose == Purpose::Comfort).then(|| zones::comfort_labels(total_value));
     let verdict = verdict(exposure.as_ref(), zones.as_ref(), comfort.as_deref(), total_value);
+    let iso2631_5 = match z_slot {
+        Some(z) if position == Position::Seat => {
+            let recommended = axes[z].crest_factor > 9.0;
+            if (recommended || args.shock) && samples > 0 {
+                spinal_dose(args, units, slots[z].index, z_sum / samples as f64, hours * 3600.0, recommended, &mut notes)?
+            } else {
+                None
+            }
+        }
+        _ => None,
+    };
     Ok(Summary {
+        iso2631_5,
         file,
         format,
         rate_hz: rate,
@@ -580,6 +621,50 @@ pub fn assess(args: &AssessArgs) -> Result<Summary> {
         warnings,
         notes,
     })
+}
+
+/// ISO 2631-5 needs the record without its mean (gravity, sensor offset), which is known only
+/// after the first pass: so the vertical axis is streamed a second time, still in constant memory.
+fn spinal_dose(args: &AssessArgs, units: Units, index: usize, mean: f64, day_s: f64, recommended: bool, notes: &mut Vec<String>) -> Result<Option<ShockSummary>> {
+    let file = args.file.display();
+    let mut src = match open_record(args, units, &mut Vec::new()) {
+        Ok((src, ..)) => src,
+        Err(e) => return Err(e).context(format!("{file}: second pass for ISO 2631-5")),
+    };
+    let rate = src.rate_hz();
+    if rate < wbv_iso2631::shock::MIN_RATE_HZ {
+        notes.push(format!(
+            "ISO 2631-5 not computed: its spinal model needs at least {} Hz, the record has {rate} Hz.",
+            wbv_iso2631::shock::MIN_RATE_HZ
+        ));
+        return Ok(None);
+    }
+    let mut p = AxisProcessor::new(Weighting::Wk, rate, false, true).with_context(|| format!("{file}: ISO 2631-5"))?;
+    let mut bufs: Vec<Vec<f64>> = (0..src.axes().len()).map(|_| Vec::with_capacity(BLOCK)).collect();
+    let mut centred = Vec::with_capacity(BLOCK);
+    loop {
+        let n = src.next_block(&mut bufs, BLOCK)?;
+        if n == 0 {
+            break;
+        }
+        centred.clear();
+        centred.extend(bufs[index].iter().map(|v| v - mean));
+        p.push_block(&centred);
+    }
+    let dose = match p.shock_dose() {
+        Some(Ok(d)) => d,
+        Some(Err(e)) => return Err(e).with_context(|| format!("{file}: ISO 2631-5")),
+        None => return Ok(None),
+    };
+    let dzd = dose.daily(day_s).with_context(|| format!("{file}: ISO 2631-5"))?;
+    Ok(Some(ShockSummary {
+        recommended,
+        dz: dose.dz,
+        dzd,
+        sed_mpa: wbv_iso2631::shock::daily_stress(dzd),
+        peaks: dose.peaks,
+        basis: "ISO 2631-5:2018 structure; the spinal transfer function and dose coefficients come from a public implementation and are not yet checked against the standard's text (assumption)",
+    }))
 }
 
 /// "after 3 h 10 min a day" / "never" / "not within a 24 h day".
@@ -694,6 +779,17 @@ pub fn print_human(s: &Summary) {
     println!("ISO 2631-1, {} at the {}", s.purpose, s.position);
     println!();
     print!("{}", axis_table(s));
+    if let Some(sh) = &s.iso2631_5 {
+        println!(
+            "\nISO 2631-5 (vertical multiple shocks{}): D_z = {:.3} m/s², daily dose D_zd = {:.3} m/s², S_ed = {:.3} MPa ({} peaks).\n  Basis: {}.",
+            if sh.recommended { ", called for by the crest factor above 9" } else { ", asked for" },
+            sh.dz,
+            sh.dzd,
+            sh.sed_mpa,
+            sh.peaks,
+            sh.basis
+        );
+    }
     println!();
     println!("Vibration total value a_v = √Σ(k·a_w)² = {:.4} m/s²", s.total_value);
     if let Some(c) = &s.comfort {
