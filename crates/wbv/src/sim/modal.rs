@@ -37,16 +37,12 @@ impl Modes {
             C64::new(x.re, x.im)
         });
         let vinv = v.clone().try_inverse()?;
-        // Reconstruction check: V Λ V⁻¹ must give A back.
-        let mut vl = v.clone();
-        for j in 0..ns {
-            for i in 0..ns {
-                vl[(i, j)] *= lam[j];
-            }
-        }
-        let back = &vl * &vinv;
-        let err = (0..ns * ns).map(|k| (back[k] - C64::new(a[k], 0.0)).norm()).fold(0.0, f64::max);
-        if !(err <= 1e-9 * a.amax().max(1.0)) {
+        // A defective or nearly defective A (repeated roots, critical damping) shows as a
+        // nearly singular V: refuse when its condition number (Frobenius) passes 1e8, so that
+        // rounding amplified by it stays far below the accuracy the tests ask (1e-6).
+        let norm = |m: &DMatrix<C64>| m.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
+        let cond = norm(&v) * norm(&vinv);
+        if !(cond.is_finite() && cond < 1e8) {
             return None;
         }
         let scale: f64 = lam.iter().map(|l| l.norm()).fold(0.0, f64::max).max(1.0);
