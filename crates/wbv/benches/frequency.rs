@@ -1,5 +1,5 @@
 //! Speed of the frequency-domain fast paths: the frequency response at 1000 frequencies (target
-//! under 1 ms) for the paper's 8-DOF half car and a synthetic 12-DOF full car, and one
+//! under 1 ms) for the paper's 8-DOF half car and the paper's 12-DOF full car, and one
 //! random-road evaluation by the Lyapunov equation (target under 2 ms).
 
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -8,145 +8,14 @@ use wbv::assembly::OutputKind;
 use wbv::freq::frf::{log_grid, FrfEvaluator};
 use wbv::freq::random::{random_response_integral, random_response_lyapunov, DelayModel, FrequencyGrid, RandomRoad, RoadGeometry, RoadSpectrum, TrackCorrelation};
 use wbv::freq::C64;
-use wbv::model::{parse_model, ModelSource};
 use wbv::road::iso8608::{Iso8608, RoadClass};
-use wbv::{presets, LinearSystem, Model};
+use wbv::{presets, LinearSystem};
 
-/// The half car's occupant and seat on a body with heave, pitch and roll and four wheels
-/// (PRESETS.md §2 numbers): 12 DOF, 4 contacts.
-const FULL_CAR: &str = r#"
-[model]
-name = "synthetic-full-car"
-seat = "seat"
-[[body]]
-name = "head"
-mass = 4.17
-[[body]]
-name = "upper_torso"
-mass = 15.0
-[[body]]
-name = "viscera"
-mass = 5.15
-[[body]]
-name = "lower_torso"
-mass = 36.0
-[[body]]
-name = "seat"
-mass = 4.537
-[[body]]
-name = "body"
-mass = 1794.0
-pitch_inertia = 3443.05
-roll_inertia = 760.0
-[[body]]
-name = "fl"
-mass = 43.575
-[[body]]
-name = "fr"
-mass = 43.575
-[[body]]
-name = "rl"
-mass = 70.2
-[[body]]
-name = "rr"
-mass = 70.2
-[[contact]]
-name = "front_left"
-x = 1.146
-track = "left"
-[[contact]]
-name = "front_right"
-x = 1.146
-track = "right"
-[[contact]]
-name = "rear_left"
-x = -0.764
-track = "left"
-[[contact]]
-name = "rear_right"
-x = -0.764
-track = "right"
-[[link]]
-upper = "head"
-lower = "upper_torso"
-k = 134400.0
-c = 250.0
-[[link]]
-upper = "upper_torso"
-lower = "viscera"
-k = 10000.0
-c = 200.0
-[[link]]
-upper = "upper_torso"
-lower = "lower_torso"
-k = 192000.0
-c = 909.1
-[[link]]
-upper = "viscera"
-lower = "lower_torso"
-k = 20000.0
-c = 330.0
-[[link]]
-upper = "lower_torso"
-lower = "seat"
-k = 49340.0
-c = 2475.0
-[[link]]
-upper = "seat"
-lower = "body"
-lower_at = { x = -0.3, y = 0.0 }
-k = 2943.0
-c = 184.8
-[[link]]
-upper = "body"
-lower = "fl"
-upper_at = { x = 1.146, y = 0.785 }
-k = 33412.2
-c = 595.0
-[[link]]
-upper = "body"
-lower = "fr"
-upper_at = { x = 1.146, y = -0.785 }
-k = 33412.2
-c = 595.0
-[[link]]
-upper = "body"
-lower = "rl"
-upper_at = { x = -0.764, y = 0.985 }
-k = 9307.5
-c = 500.0
-[[link]]
-upper = "body"
-lower = "rr"
-upper_at = { x = -0.764, y = -0.985 }
-k = 9307.5
-c = 500.0
-[[link]]
-upper = "fl"
-lower = "front_left"
-k = 50557.5
-[[link]]
-upper = "fr"
-lower = "front_right"
-k = 50557.5
-[[link]]
-upper = "rl"
-lower = "rear_left"
-k = 50557.5
-[[link]]
-upper = "rr"
-lower = "rear_right"
-k = 50557.5
-"#;
-
-fn full_car() -> Model {
-    parse_model(&ModelSource { name: "bench".into(), text: FULL_CAR.into() }, &[]).unwrap()
-}
 
 fn frf(c: &mut Criterion) {
     let f = log_grid(0.1, 100.0, 1000).unwrap();
     let half = presets::load("saravanan-half-car", &[]).unwrap();
-    for (label, model) in [("8-DOF half car", half), ("12-DOF synthetic full car", full_car())] {
+    for (label, model) in [("8-DOF half car", half), ("12-DOF full car (saravanan-full-car)", presets::load("saravanan-full-car", &[]).unwrap())] {
         let sys = LinearSystem::assemble(&model).unwrap();
         assert!(sys.n() == 8 || sys.n() == 12);
         let map = sys.outputs();
@@ -169,7 +38,7 @@ fn frf(c: &mut Criterion) {
 fn random(c: &mut Criterion) {
     for (label, model, tracks) in [
         ("8-DOF half car", presets::load("saravanan-half-car", &[]).unwrap(), TrackCorrelation::Identical),
-        ("12-DOF synthetic full car, independent tracks", full_car(), TrackCorrelation::Independent),
+        ("12-DOF full car (saravanan-full-car), independent tracks", presets::load("saravanan-full-car", &[]).unwrap(), TrackCorrelation::Independent),
     ] {
         let sys = LinearSystem::assemble(&model).unwrap();
         let map = sys.outputs();
