@@ -38,6 +38,8 @@ enum Command {
     Modes(commands::modes::ModesArgs),
     /// Frequency response: road-to-DOF transmissibility, link deflection and force, occupant figures.
     Frf(commands::frf::FrfArgs),
+    /// r.m.s. response to an ISO 8608 random road, without a time run (frequency integral or Lyapunov).
+    Random(commands::random::RandomArgs),
     /// Optimise seat and suspension parameters for the occupant's exposure (GA or NSGA-II).
     Optimize(commands::optimize::OptimizeArgs),
     /// Generate a road profile for inspection: heights (CSV), PSD against the ISO 8608 classes (SVG) and r.m.s. height
@@ -61,6 +63,7 @@ fn main() -> ExitCode {
         Command::Exposure(a) => commands::exposure::run(a),
         Command::Modes(a) => commands::modes::run(a),
         Command::Frf(a) => commands::frf::run(a),
+        Command::Random(a) => commands::random::run(a),
         Command::Optimize(a) => commands::optimize::run(a),
         Command::Road(a) => commands::road::run(a),
     };

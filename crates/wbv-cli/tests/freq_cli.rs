@@ -164,3 +164,35 @@ fn usage_errors_exit_2() {
     refused(&wbv(&["frf", "saravanan-half-car", "--to", "seat", "--points", "many"], d.path()), 2, &["many"]);
     refused(&wbv(&["modes"], d.path()), 2, &["MODEL"]);
 }
+
+#[test]
+fn random_response_by_integral_and_lyapunov_agree_without_delay() {
+    // One contact: no wheelbase delay, so both routes model the same rational road exactly.
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_wbv"))
+        .args(["random", "quarter-car", "--class", "C", "--speed", "5", "--method", "both", "--json"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let outs = v["outputs"].as_array().unwrap();
+    assert!(!outs.is_empty());
+    for r in outs {
+        let (a, b) = (r["rms"].as_f64().unwrap(), r["rms_lyapunov"].as_f64().unwrap());
+        assert!((a - b).abs() <= 1e-4 * a.abs().max(1e-12), "{} {}: integral {a} vs Lyapunov {b}", r["name"], r["quantity"]);
+    }
+    assert!(v["method"].as_str().unwrap().contains("Lyapunov"));
+}
+
+#[test]
+fn random_response_bad_input() {
+    let run = |args: &[&str]| std::process::Command::new(env!("CARGO_BIN_EXE_wbv")).args(args).output().unwrap();
+    let o = run(&["random", "saravanan-half-car", "--class", "Z"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&o.stderr).contains('Z'));
+    let o = run(&["random", "saravanan-half-car", "--class", "C", "--speed", "0"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--speed must be positive"));
+    let o = run(&["random", "saravanan-half-car"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--class"));
+}

@@ -7,6 +7,7 @@ pub mod frf;
 pub mod modes;
 pub mod optimize;
 pub mod presets;
+pub mod random;
 pub mod road;
 pub mod run;
 pub mod simulate;

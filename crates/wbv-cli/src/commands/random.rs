@@ -1,0 +1,207 @@
+//! `wbv random MODEL --class D --speed 3`: the r.m.s. response to an ISO 8608 random road,
+//! from the frequency domain (no time run), by the frequency integral or a Lyapunov equation.
+
+use crate::table::Table;
+use anyhow::{bail, Context, Result};
+use clap::{Args, ValueEnum};
+use serde::Serialize;
+use wbv::assembly::OutputKind;
+use wbv::freq::random::{random_response_integral, random_response_lyapunov, DelayModel, FrequencyGrid, RandomResponse, RandomRoad, RoadGeometry, RoadSpectrum, TrackCorrelation};
+use wbv::road::iso8608::{Iso8608, RoadClass};
+use wbv::LinearSystem;
+
+/// How the variances are computed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Method {
+    /// ∫|H|²·S_road df over the ISO 8608 band, front/rear delays exact.
+    Integral,
+    /// Lyapunov equation on the model with a road shaping filter, the Wk filter and the
+    /// wheelbase delay as a Padé approximant (spectrum Gd(n0)·n0²/(n² + n_min²)).
+    Lyapunov,
+    /// Both, on the same rational road spectrum, and their difference.
+    Both,
+}
+
+/// Relation of the left and right tracks.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Tracks {
+    /// Left and right tracks identical (no roll input).
+    Identical,
+    /// Left and right tracks independent.
+    Independent,
+}
+
+/// The r.m.s. response to an ISO 8608 random road, without a time run.
+#[derive(Args)]
+#[command(after_help = "Examples:\n  wbv random saravanan-half-car --class C --speed 2\n  wbv random saravanan-full-car --class D --speed 3 --tracks independent --method both\n  wbv random my-tractor.toml --gd 2e-4 --speed 4 --json")]
+pub struct RandomArgs {
+    /// A preset name or a model file (TOML).
+    pub model: String,
+    /// ISO 8608 class A–H (geometric mean Gd(n0) of the class).
+    #[arg(long, value_name = "A-H", conflicts_with = "gd")]
+    pub class: Option<String>,
+    /// Explicit Gd(n0) at n0 = 0.1 cycles/m, m³.
+    #[arg(long, value_name = "M3")]
+    pub gd: Option<f64>,
+    /// Forward speed, m/s.
+    #[arg(long, value_name = "M/S", default_value_t = 2.0, allow_hyphen_values = true)]
+    pub speed: f64,
+    /// Left and right tracks.
+    #[arg(long, value_enum, default_value_t = Tracks::Identical)]
+    pub tracks: Tracks,
+    /// Method of the variances.
+    #[arg(long, value_enum, default_value_t = Method::Integral)]
+    pub method: Method,
+    /// Order of the Padé approximant of the wheelbase delay (Lyapunov).
+    #[arg(long, value_name = "N", default_value_t = 6)]
+    pub pade: usize,
+    /// Hours of such driving per working day, for A(8).
+    #[arg(long, value_name = "H", default_value_t = 8.0, allow_hyphen_values = true)]
+    pub hours: f64,
+    /// Override a parameter, e.g. `seat-body.k=3000` (SI units); repeatable.
+    #[arg(long = "set", value_name = "PATH=VALUE")]
+    pub sets: Vec<String>,
+    /// Print one JSON object on stdout instead of tables.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// One output's r.m.s. (its SI unit), by each method computed.
+#[derive(Serialize)]
+struct Row {
+    name: String,
+    quantity: &'static str,
+    unit: &'static str,
+    rms: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    rms_lyapunov: Option<f64>,
+}
+
+#[derive(Serialize)]
+struct Report {
+    model: String,
+    road: String,
+    speed_mps: f64,
+    method: String,
+    outputs: Vec<Row>,
+    /// Seat Wk-weighted r.m.s., m/s².
+    seat_aw: Option<f64>,
+    seat_aw_lyapunov: Option<f64>,
+    hours_per_day: f64,
+    a8: Option<f64>,
+    hours_to_action_value: Option<f64>,
+    hours_to_limit_value: Option<f64>,
+}
+
+fn kind_name(k: OutputKind) -> &'static str {
+    match k {
+        OutputKind::Displacement => "displacement",
+        OutputKind::Velocity => "velocity",
+        OutputKind::Acceleration => "acceleration",
+        OutputKind::Deflection => "deflection",
+        OutputKind::Force => "force",
+    }
+}
+
+/// Runs `wbv random`.
+pub fn run(args: &RandomArgs) -> Result<()> {
+    let model = wbv::resolve_model(&args.model, &args.sets)?;
+    let sys = LinearSystem::assemble(&model)?;
+    let profile = match (&args.class, args.gd) {
+        (Some(c), None) => Iso8608::class(c.parse::<RoadClass>()?),
+        (None, Some(gd)) => Iso8608 { gd_n0_m3: gd, ..Iso8608::class(RoadClass::A) },
+        _ => bail!("give the road as --class A–H or --gd Gd(n0) in m³"),
+    };
+    profile.check()?;
+    if !(args.speed.is_finite() && args.speed > 0.0) {
+        bail!("--speed must be positive and finite, got {} m/s", args.speed);
+    }
+    if !(args.hours.is_finite() && args.hours > 0.0 && args.hours <= 24.0) {
+        bail!("--hours must be more than 0 and at most 24, got {} h", args.hours);
+    }
+    let map = sys.outputs();
+    let rows: Vec<usize> = map.rows_of(OutputKind::Acceleration).chain(map.rows_of(OutputKind::Displacement)).chain(map.rows_of(OutputKind::Deflection)).collect();
+    let seat = model.seat_body().and_then(|s| map.row(s, OutputKind::Acceleration));
+    let weighted = seat.map(|r| rows.iter().position(|&x| x == r).expect("seat acceleration is selected"));
+    let tracks = match args.tracks {
+        Tracks::Identical => TrackCorrelation::Identical,
+        Tracks::Independent => TrackCorrelation::Independent,
+    };
+    let geometry = RoadGeometry::new(&model, args.speed)?;
+    let road = |spectrum| RandomRoad { profile, speed_mps: args.speed, tracks, spectrum };
+    let integral = |spectrum| -> Result<RandomResponse> {
+        let r = road(spectrum);
+        let grid = FrequencyGrid::default_for(&r, &sys);
+        Ok(random_response_integral(&sys, &map, &rows, weighted.map(|w| rows[w]), r, geometry.clone(), DelayModel::Exact, grid)?)
+    };
+    let lyap = || -> Result<RandomResponse> { Ok(random_response_lyapunov(&sys, &map, &rows, weighted.map(|w| rows[w]), road(RoadSpectrum::FirstOrder), &geometry, args.pade)?) };
+    let (main, second) = match args.method {
+        Method::Integral => (integral(RoadSpectrum::IsoBand)?, None),
+        Method::Lyapunov => (lyap()?, None),
+        Method::Both => (integral(RoadSpectrum::FirstOrder)?, Some(lyap()?)),
+    };
+    let mut method = main.method.clone();
+    if let Some(s) = &second {
+        method = format!("{method}; and {}", s.method);
+    }
+    let outputs: Vec<Row> = (0..rows.len())
+        .map(|i| Row { name: main.names[i].clone(), quantity: kind_name(main.kinds[i]), unit: main.units[i], rms: main.rms[i], rms_lyapunov: second.as_ref().map(|s| s.rms[i]) })
+        .collect();
+    let aw = main.weighted_rms;
+    let h = wbv_iso2631::exposure::hours_to_reach_a8;
+    let report = Report {
+        model: model.model.name.clone(),
+        road: format!("ISO 8608, Gd(n0) = {:.4e} m³, w = {}, {}–{} cycles/m, tracks {:?}", profile.gd_n0_m3, profile.waviness, profile.n_min, profile.n_max, args.tracks).to_lowercase().replace("iso 8608", "ISO 8608").replace("gd(n0)", "Gd(n0)"),
+        speed_mps: args.speed,
+        method,
+        seat_aw: aw,
+        seat_aw_lyapunov: second.as_ref().and_then(|s| s.weighted_rms),
+        hours_per_day: args.hours,
+        a8: aw.map(|a| wbv_iso2631::exposure::a8(&[wbv_iso2631::exposure::Operation { aw: a, duration_s: args.hours * 3600.0 }])),
+        hours_to_action_value: aw.map(|a| h(a, wbv_iso2631::exposure::ACTION_A8)),
+        hours_to_limit_value: aw.map(|a| h(a, wbv_iso2631::exposure::LIMIT_A8)),
+        outputs,
+    };
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&report).context("JSON")?);
+        return Ok(());
+    }
+    println!("Random response of '{}' to {} at {} m/s", report.model, report.road, report.speed_mps);
+    println!("Method: {}\n", report.method);
+    let mut header = vec!["output", "quantity", "r.m.s.", "unit"];
+    if second.is_some() {
+        header.push("r.m.s. (Lyapunov)");
+    }
+    let mut t = Table::new(header);
+    for r in &report.outputs {
+        let mut row = vec![r.name.clone(), r.quantity.to_string(), format!("{:.4e}", r.rms), r.unit.to_string()];
+        if let Some(l) = r.rms_lyapunov {
+            row.push(format!("{l:.4e}"));
+        }
+        t.row(row);
+    }
+    print!("{}", t.render());
+    if second.is_some() {
+        let tau = geometry.delays_s.iter().cloned().fold(0.0, f64::max);
+        if tau > 0.0 {
+            let wt = 2.0 * std::f64::consts::PI * wbv::sim::highest_mode_hz(&sys) * tau;
+            println!(
+                "\nThe Lyapunov route replaces the wheelbase delay ({tau:.3} s) by a Padé [{n}/{n}] approximant, close for ωτ up to about {n}; \
+                 at the highest mode ωτ = {wt:.0}, so outputs driven at high frequency (wheels) differ most. The integral's delays are exact.",
+                n = args.pade
+            );
+        }
+    }
+    if let Some(a) = aw {
+        let f = wbv_iso2631::exposure::format_hours;
+        println!(
+            "\nSeat (Wk): a_w = {a:.3} m/s²{}; for {} h a day A(8) = {:.3} m/s²; the action value is reached after {}, the limit value after {}.",
+            report.seat_aw_lyapunov.map(|l| format!(" (Lyapunov {l:.3})")).unwrap_or_default(),
+            args.hours,
+            report.a8.unwrap_or(f64::NAN),
+            f(report.hours_to_action_value.unwrap_or(f64::INFINITY)),
+            f(report.hours_to_limit_value.unwrap_or(f64::INFINITY))
+        );
+    }
+    Ok(())
+}
