@@ -500,16 +500,18 @@ pub fn write_outputs(dir: &Path, outcome: &Outcome, paper: Option<PaperTable>, p
         write!(w, ",{} {} [{}]", r.names[i], kind_name(r.kinds[i]), r.units[i])?;
     }
     writeln!(w)?;
-    let mut buf = csv_number::Buffer::default();
+    let mut line = Vec::with_capacity(32 * (r.names.len() + 1));
     for k in 0..r.samples {
-        buf.push(r.time(k));
-        w.write_all(buf.take().as_bytes())?;
+        line.clear();
+        // Time keeps every digit (shortest round-trip text): 7 digits would lose the
+        // millisecond after 10 000 s.
+        let _ = write!(line, "{}", r.time(k));
         for i in 0..r.names.len() {
-            w.write_all(b",")?;
-            buf.push(r.series(i)[k]);
-            w.write_all(buf.take().as_bytes())?;
+            line.push(b',');
+            csv_number::push(&mut line, r.series(i)[k]);
         }
-        w.write_all(b"\n")?;
+        line.push(b'\n');
+        w.write_all(&line)?;
     }
     w.flush()?;
     let json = serde_json::to_string_pretty(&outcome.summary)?;
@@ -522,19 +524,73 @@ pub fn write_outputs(dir: &Path, outcome: &Outcome, paper: Option<PaperTable>, p
     Ok(())
 }
 
-/// Number formatting for the CSV: 7 significant digits, far below any model's uncertainty
-/// and half the size of round-trip text.
+/// Number formatting for the CSV: 7 significant digits in scientific notation (`-1.234567e-3`),
+/// far below any model's uncertainty. Written by hand because the standard formatter's exact
+/// decimal expansion took three quarters of `wbv run` (5 million numbers).
 mod csv_number {
-    use std::fmt::Write;
-    #[derive(Default)]
-    pub struct Buffer(String);
-    impl Buffer {
-        pub fn push(&mut self, v: f64) {
-            self.0.clear();
-            let _ = if v == 0.0 { write!(self.0, "0") } else { write!(self.0, "{v:.6e}") };
+    /// Appends `v` to `out`.
+    pub fn push(out: &mut Vec<u8>, v: f64) {
+        if v == 0.0 {
+            out.push(b'0');
+            return;
         }
-        pub fn take(&self) -> &str {
-            &self.0
+        if !v.is_finite() {
+            out.extend_from_slice(if v.is_nan() { b"NaN" } else if v > 0.0 { b"inf" } else { b"-inf" });
+            return;
+        }
+        if v < 0.0 {
+            out.push(b'-');
+        }
+        let a = v.abs();
+        let mut e = a.log10().floor() as i32;
+        let mut m = (a / 10f64.powi(e) * 1e6).round() as u64;
+        // log10 and the scaling can be off by one ulp at a power of ten: renormalise.
+        if m >= 10_000_000 {
+            m = (m + 5) / 10;
+            e += 1;
+        } else if m < 1_000_000 {
+            m = (a / 10f64.powi(e - 1) * 1e6).round() as u64;
+            e -= 1;
+        }
+        let mut digits = [0u8; 7];
+        for d in digits.iter_mut().rev() {
+            *d = b'0' + (m % 10) as u8;
+            m /= 10;
+        }
+        out.push(digits[0]);
+        out.push(b'.');
+        out.extend_from_slice(&digits[1..]);
+        out.push(b'e');
+        if e < 0 {
+            out.push(b'-');
+        }
+        let e = e.unsigned_abs();
+        if e >= 100 {
+            out.push(b'0' + (e / 100) as u8);
+        }
+        if e >= 10 {
+            out.push(b'0' + (e / 10 % 10) as u8);
+        }
+        out.push(b'0' + (e % 10) as u8);
+    }
+
+    #[cfg(test)]
+    mod tests {
+        #[test]
+        fn seven_significant_digits_round_trip() {
+            for &v in &[1.0, -1.0, 0.1, 123456789.0, 1.2345675e-7, 9.9999996, 9.99999949, -3.3e-300, 2.5e300, 0.001234567, std::f64::consts::PI] {
+                let mut b = Vec::new();
+                super::push(&mut b, v);
+                let s = String::from_utf8(b).unwrap();
+                let back: f64 = s.parse().unwrap();
+                assert!((back - v).abs() <= 5e-7 * v.abs(), "{v} → {s}");
+                let mantissa = s.trim_start_matches('-').split('e').next().unwrap();
+                assert_eq!(mantissa.len(), 8, "{v} → {s}");
+                assert!(mantissa.as_bytes()[0] != b'0', "{v} → {s}");
+            }
+            let mut b = Vec::new();
+            super::push(&mut b, 0.001234567);
+            assert_eq!(String::from_utf8(b).unwrap(), format!("{:.6e}", 0.001234567));
         }
     }
 }
