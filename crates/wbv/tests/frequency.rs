@@ -2,7 +2,9 @@
 //! published occupant figures (PRESETS.md §3), and the two random-road methods against each
 //! other and against a long random run.
 
-use nalgebra::Complex;
+mod support;
+
+use support::{amplitude, model, Step};
 use std::f64::consts::PI;
 use wbv::assembly::OutputKind;
 use wbv::freq::frf::{log_grid, FrfEvaluator};
@@ -13,15 +15,10 @@ use wbv::freq::random::{
 };
 use wbv::freq::steady::{sine_amplitudes, steady_acceleration_series, steady_rms, steady_weighted_rms};
 use wbv::freq::C64;
-use wbv::model::{parse_model, ModelSource};
 use wbv::road::iso8608::{Iso8608, RoadClass};
 use wbv::road::{RoadInput, SineRoad, SineSpec};
 use wbv::sim::{rms, Simulator};
 use wbv::{presets, LinearSystem, Model};
-
-fn model(text: &str) -> Model {
-    parse_model(&ModelSource { name: "test".into(), text: text.into() }, &[]).unwrap()
-}
 
 fn half_car() -> (Model, LinearSystem) {
     let m = presets::load("saravanan-half-car", &[]).unwrap();
@@ -126,21 +123,6 @@ fn half_car_damped_modes_are_the_state_matrix_eigenvalues() {
     assert_eq!(an.undamped_hz.len(), 8);
 }
 
-/// Road held at a height from t = 0: the free decay from the old equilibrium.
-struct Step(f64, usize);
-impl RoadInput for Step {
-    fn contacts(&self) -> usize {
-        self.1
-    }
-    fn fill(&mut self, _k0: usize, _dt: f64, len: usize, u: &mut [f64], udot: &mut [f64]) {
-        u[..len * self.1].fill(self.0);
-        udot[..len * self.1].fill(0.0);
-    }
-    fn describe(&self) -> String {
-        "step".into()
-    }
-}
-
 /// |DFT| of x at f (Hz), x sampled at rate.
 fn dft(x: &[f64], rate: f64, f: f64) -> f64 {
     let (d, mut re, mut im) = (2.0 * PI * f / rate, 0.0, 0.0);
@@ -191,23 +173,6 @@ fn half_car_free_decay_spectrum_peaks_at_the_modes() {
         let nearest = an.modes.iter().min_by(|a, b| (a.frequency_hz - fbest).abs().total_cmp(&(b.frequency_hz - fbest).abs())).unwrap();
         assert_eq!(nearest.frequency_hz, f0, "{dof}: the peak is nearest another mode");
     }
-}
-
-/// Complex amplitude X of x(t) ≈ Im(X e^{iωt}) over the last `periods` periods (least squares).
-fn amplitude(x: &[f64], rate: f64, omega: f64, periods: f64) -> Complex<f64> {
-    let n = (periods * 2.0 * PI / omega * rate).round() as usize;
-    let start = x.len() - n;
-    let (mut ss, mut sc, mut cc, mut xs, mut xc) = (0.0, 0.0, 0.0, 0.0, 0.0);
-    for (i, xi) in x[start..].iter().enumerate() {
-        let (s, c) = (omega * (start + i) as f64 / rate).sin_cos();
-        ss += s * s;
-        sc += s * c;
-        cc += c * c;
-        xs += xi * s;
-        xc += xi * c;
-    }
-    let det = ss * cc - sc * sc;
-    Complex::new((xs * cc - xc * sc) / det, (xc * ss - xs * sc) / det)
 }
 
 #[test]

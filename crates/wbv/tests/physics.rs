@@ -1,15 +1,13 @@
 //! The simulation against closed forms, conservation of energy and the frequency domain.
 
+mod support;
+
 use nalgebra::Complex;
+use support::{amplitude, model, Step};
 use wbv::assembly::OutputKind;
-use wbv::model::{parse_model, ModelSource};
 use wbv::road::{RoadInput, SineRoad, SineSpec};
 use wbv::sim::{rms, SimOptions, Simulator};
-use wbv::{freq, presets, LinearSystem, Model};
-
-fn model(text: &str) -> Model {
-    parse_model(&ModelSource { name: "test".into(), text: text.into() }, &[]).unwrap()
-}
+use wbv::{freq, presets, LinearSystem};
 
 const SINGLE: &str = r#"
 [[body]]
@@ -23,22 +21,6 @@ lower = "ground"
 k = 4000.0
 c = 40.0
 "#;
-
-/// Road held at a constant height from t = 0 (u̇ = 0): the model starts at rest away from
-/// its new equilibrium, i.e. a free decay.
-struct Step(f64, usize);
-impl RoadInput for Step {
-    fn contacts(&self) -> usize {
-        self.1
-    }
-    fn fill(&mut self, _k0: usize, _dt: f64, len: usize, u: &mut [f64], udot: &mut [f64]) {
-        u[..len * self.1].fill(self.0);
-        udot[..len * self.1].fill(0.0);
-    }
-    fn describe(&self) -> String {
-        "step".into()
-    }
-}
 
 #[test]
 fn single_mass_free_decay_matches_closed_form() {
@@ -58,24 +40,6 @@ fn single_mass_free_decay_matches_closed_form() {
     }
     // Exact discretisation: only rounding error remains.
     assert!(worst < 1e-10 * h, "worst error {worst} m");
-}
-
-/// Complex amplitude X of the sinusoid at omega in the last `periods` periods of x, with
-/// x(t) ≈ Im(X e^{iωt}) = X.re·sin ωt + X.im·cos ωt, by least squares (exact for a pure sine).
-fn amplitude(x: &[f64], rate: f64, omega: f64, periods: f64) -> Complex<f64> {
-    let n = (periods * 2.0 * std::f64::consts::PI / omega * rate).round() as usize;
-    let start = x.len() - n;
-    let (mut ss, mut sc, mut cc, mut xs, mut xc) = (0.0, 0.0, 0.0, 0.0, 0.0);
-    for (i, xi) in x[start..].iter().enumerate() {
-        let (s, c) = (omega * (start + i) as f64 / rate).sin_cos();
-        ss += s * s;
-        sc += s * c;
-        cc += c * c;
-        xs += xi * s;
-        xc += xi * c;
-    }
-    let det = ss * cc - sc * sc;
-    Complex::new((xs * cc - xc * sc) / det, (xc * ss - xs * sc) / det)
 }
 
 #[test]
