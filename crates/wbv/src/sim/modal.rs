@@ -5,7 +5,7 @@
 //! modes come in conjugate pairs; only one of each is stepped and its output counted twice.
 
 use super::discrete::Discrete;
-use nalgebra::{Complex, DMatrix};
+use nalgebra::{Complex, DMatrix, DVector};
 
 type C64 = Complex<f64>;
 
@@ -70,66 +70,146 @@ impl Modes {
     }
 }
 
-/// Modes are stepped in groups of this many lanes (one AVX2 register).
-pub(crate) const LANES: usize = 4;
+/// Modes are stepped in groups of this many lanes (one AVX-512 register, two AVX2 ones).
+pub(crate) const LANES: usize = 8;
 
 /// One group of modes.
 pub(crate) type Lanes = [f64; LANES];
 
-/// The discrete system in modal coordinates, ready to step. Real and imaginary parts are
-/// stored apart and the modes padded to whole groups of [`LANES`] (padding modes are zero), so
-/// one step is a few vector operations.
+/// What one lane of the stepped coordinates holds in its re and im places.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Slot {
+    /// A conjugate pair (kept mode k): Re z_k and Im z_k.
+    Pair(usize),
+    /// Real modes (kept modes k₁ and, if any, k₂), one in each place: two real roots share a
+    /// lane, so an overdamped root does not leave half a lane stepping zeros.
+    Reals(usize, Option<usize>),
+    /// Padding after the last mode.
+    Empty,
+}
+
+/// The discrete system in modal coordinates, ready to step. Each lane l of a group holds two
+/// real coordinates (re, im): z_re ← a·z_re + b·z_im + f_re and z_im ← c·z_im + d·z_re + f_im,
+/// which is the complex product e^{λh} z for a conjugate pair (a = c = Re e^{λh},
+/// d = −b = Im e^{λh}) and two independent decays for two real roots (b = d = 0). Lanes are
+/// padded to whole groups of [`LANES`] (padding is zero), so one step is a few vector
+/// operations.
 #[derive(Debug, Clone)]
 pub struct ModalStepper {
-    /// e^{λh} per kept mode, by group.
-    pub(crate) decay_re: Vec<Lanes>,
-    pub(crate) decay_im: Vec<Lanes>,
-    /// V⁻¹Γ0 by contact then group: [contact·groups + group].
+    /// The step's coefficients by group: a, b, c, d above.
+    pub(crate) a: Vec<Lanes>,
+    pub(crate) b: Vec<Lanes>,
+    pub(crate) c: Vec<Lanes>,
+    pub(crate) d: Vec<Lanes>,
+    /// V⁻¹Γ0 of each lane's re and im places, by contact then group: [contact·groups + group].
     pub(crate) g0_re: Vec<Lanes>,
     pub(crate) g0_im: Vec<Lanes>,
     /// V⁻¹Γ1, same layout.
     pub(crate) g1_re: Vec<Lanes>,
     pub(crate) g1_im: Vec<Lanes>,
-    pub(crate) modes: Modes,
+    /// The lanes, group by group.
+    slots: Vec<Slot>,
+    /// Modes with real roots' eigenvectors turned real (a unit phase moved from V to V⁻¹).
+    modes: Modes,
 }
 
 impl ModalStepper {
     /// Builds the stepper from the modes and the exact discretisation.
-    pub fn new(modes: Modes, d: &Discrete) -> ModalStepper {
+    pub fn new(mut modes: Modes, d: &Discrete) -> ModalStepper {
+        let nk = modes.lambda.len();
+        let (pairs, reals): (Vec<usize>, Vec<usize>) = (0..nk).partition(|&k| modes.weight[k] == 2.0);
+        for &k in &reals {
+            // V⁻¹ row of a real root may come with any unit phase; remove it so its modal
+            // coordinate is real and only its real part need be stepped.
+            let big = (0..modes.w.ncols()).max_by(|&i, &j| modes.w[(k, i)].norm().total_cmp(&modes.w[(k, j)].norm())).unwrap_or(0);
+            let p = modes.w[(k, big)];
+            if p.norm() > 0.0 {
+                let unit = p / p.norm();
+                modes.w.row_mut(k).iter_mut().for_each(|x| *x /= unit);
+                modes.v.column_mut(k).iter_mut().for_each(|x| *x *= unit);
+            }
+        }
+        let mut slots: Vec<Slot> = pairs.iter().map(|&k| Slot::Pair(k)).collect();
+        slots.extend(reals.chunks(2).map(|r| Slot::Reals(r[0], r.get(1).copied())));
+        let groups = slots.len().div_ceil(LANES).max(1);
+        slots.resize(groups * LANES, Slot::Empty);
         let to_c = |m: &DMatrix<f64>| m.map(|x| C64::new(x, 0.0));
         let g0 = &modes.w * to_c(&d.gamma0);
         let g1 = &modes.w * to_c(&d.gamma1);
-        let nk = modes.lambda.len();
-        let groups = nk.div_ceil(LANES);
         let nc = d.gamma0.ncols();
-        let decay: Vec<C64> = modes.lambda.iter().map(|l| (l * d.dt).exp()).collect();
-        let lanes = |f: &dyn Fn(usize) -> f64, g: usize| -> Lanes {
-            let mut a = [0.0; LANES];
-            for (l, v) in a.iter_mut().enumerate() {
-                let k = g * LANES + l;
-                if k < nk {
-                    *v = f(k);
-                }
+        let e: Vec<C64> = modes.lambda.iter().map(|l| (l * d.dt).exp()).collect();
+        let by_group = |f: &dyn Fn(Slot) -> f64| -> Vec<Lanes> { (0..groups).map(|g| std::array::from_fn(|l| f(slots[g * LANES + l]))).collect() };
+        let by_contact = |f: &dyn Fn(Slot, usize) -> f64| -> Vec<Lanes> { (0..nc).flat_map(|j| by_group(&|s| f(s, j))).collect() };
+        // The re and im places of V⁻¹Γ's row for each lane.
+        fn re_place(m: &DMatrix<C64>, s: Slot, j: usize) -> f64 {
+            match s {
+                Slot::Pair(k) | Slot::Reals(k, _) => m[(k, j)].re,
+                Slot::Empty => 0.0,
             }
-            a
-        };
-        let per_mode = |f: &dyn Fn(usize) -> f64| (0..groups).map(|g| lanes(f, g)).collect::<Vec<_>>();
-        let per_input = |m: &DMatrix<C64>, re: bool| {
-            (0..nc).flat_map(|j| (0..groups).map(move |g| (j, g))).map(|(j, g)| lanes(&|k| if re { m[(k, j)].re } else { m[(k, j)].im }, g)).collect::<Vec<_>>()
-        };
+        }
+        fn im_place(m: &DMatrix<C64>, s: Slot, j: usize) -> f64 {
+            match s {
+                Slot::Pair(k) => m[(k, j)].im,
+                Slot::Reals(_, Some(k)) => m[(k, j)].re,
+                _ => 0.0,
+            }
+        }
         ModalStepper {
-            decay_re: per_mode(&|k| decay[k].re),
-            decay_im: per_mode(&|k| decay[k].im),
-            g0_re: per_input(&g0, true),
-            g0_im: per_input(&g0, false),
-            g1_re: per_input(&g1, true),
-            g1_im: per_input(&g1, false),
+            a: by_group(&|s| match s {
+                Slot::Pair(k) | Slot::Reals(k, _) => e[k].re,
+                Slot::Empty => 0.0,
+            }),
+            b: by_group(&|s| if let Slot::Pair(k) = s { -e[k].im } else { 0.0 }),
+            c: by_group(&|s| match s {
+                Slot::Pair(k) | Slot::Reals(_, Some(k)) => e[k].re,
+                _ => 0.0,
+            }),
+            d: by_group(&|s| if let Slot::Pair(k) = s { e[k].im } else { 0.0 }),
+            g0_re: by_contact(&|s, j| re_place(&g0, s, j)),
+            g0_im: by_contact(&|s, j| im_place(&g0, s, j)),
+            g1_re: by_contact(&|s, j| re_place(&g1, s, j)),
+            g1_im: by_contact(&|s, j| im_place(&g1, s, j)),
+            slots,
             modes,
         }
     }
 
     /// Number of lane groups.
     pub(crate) fn groups(&self) -> usize {
-        self.decay_re.len()
+        self.a.len()
+    }
+
+    /// Number of stepped real coordinates: the re places of every lane, then the im places.
+    pub(crate) fn width(&self) -> usize {
+        2 * self.slots.len()
+    }
+
+    /// The stepped coordinates of the state x.
+    pub(crate) fn coordinates(&self, x: &DVector<f64>) -> Vec<f64> {
+        let z = &self.modes.w * x.map(|v| C64::new(v, 0.0));
+        let n = self.slots.len();
+        let mut out = vec![0.0; 2 * n];
+        for (l, s) in self.slots.iter().enumerate() {
+            match *s {
+                Slot::Pair(k) => (out[l], out[n + l]) = (z[k].re, z[k].im),
+                Slot::Reals(k1, k2) => (out[l], out[n + l]) = (z[k1].re, k2.map_or(0.0, |k| z[k].re)),
+                Slot::Empty => {}
+            }
+        }
+        out
+    }
+
+    /// Weight of each stepped coordinate (rows, as [`ModalStepper::coordinates`]) in each
+    /// output y = C x (columns).
+    pub(crate) fn output_weights(&self, c: &DMatrix<f64>) -> DMatrix<f64> {
+        let cv = c.map(|x| C64::new(x, 0.0)) * &self.modes.v;
+        let n = self.slots.len();
+        // A pair contributes 2 Re(c_k z_k) = 2 (Re c_k · Re z_k − Im c_k · Im z_k).
+        DMatrix::from_fn(2 * n, c.nrows(), |col, r| match (self.slots[col % n], col < n) {
+            (Slot::Pair(k), true) => 2.0 * cv[(r, k)].re,
+            (Slot::Pair(k), false) => -2.0 * cv[(r, k)].im,
+            (Slot::Reals(k, _), true) | (Slot::Reals(_, Some(k)), false) => cv[(r, k)].re,
+            _ => 0.0,
+        })
     }
 }

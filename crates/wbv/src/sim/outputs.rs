@@ -1,0 +1,278 @@
+//! Outputs of a block of samples from its history: y_r(t_i) = Σ_c W[c, r]·h_c(t_i), where the
+//! h_c are the stepped coordinates (recorded row by row) and the road's u and u̇.
+//!
+//! The product is vectorised over outputs (eight to a register): each coordinate's sample is
+//! broadcast against its row of weights, a tile of eight samples is transposed in registers,
+//! and each output series is written straight where it belongs (the caller's column-major
+//! result). Coordinates whose weight is zero for every selected output (padding modes) are
+//! never read.
+
+/// Outputs are formed this many at a time (one AVX-512 register).
+const GROUP: usize = 8;
+
+/// One block of history.
+pub(crate) struct History<'a> {
+    /// The stepped coordinates, row i at `state[i·width..]`.
+    pub(crate) state: &'a [f64],
+    /// Coordinates per row.
+    pub(crate) width: usize,
+    /// Road displacement of contact j at `u[j·stride + i]`, m.
+    pub(crate) u: &'a [f64],
+    /// Road velocity of contact j at `ud[j·stride + i]`, m/s.
+    pub(crate) ud: &'a [f64],
+    /// Spacing of the contacts' series in `u` and `ud`.
+    pub(crate) stride: usize,
+    /// Number of contacts.
+    pub(crate) contacts: usize,
+    /// Samples in the block.
+    pub(crate) len: usize,
+}
+
+impl History<'_> {
+    /// Coordinate c (state, then u, then u̇ of each contact) as (its slice from sample 0, the
+    /// step between samples), after checking that all `len` samples lie in it.
+    fn series(&self, c: usize) -> (&[f64], usize) {
+        let (w, nc) = (self.width, self.contacts);
+        let (s, step): (&[f64], usize) = match c {
+            c if c < w => (&self.state[c..], w),
+            c if c < w + nc => (&self.u[(c - w) * self.stride..], 1),
+            c => (&self.ud[(c - w - nc) * self.stride..], 1),
+        };
+        assert!(self.len == 0 || (self.len - 1) * step < s.len(), "history shorter than the block");
+        (s, step)
+    }
+}
+
+/// The weights of the selected outputs on the coordinates they use.
+#[derive(Debug, Clone)]
+pub(crate) struct OutputWeights {
+    /// History coordinate of each used row.
+    coords: Vec<usize>,
+    /// By group of [`GROUP`] outputs, then used coordinate: the group's weights padded with
+    /// zeros, w[(g·coords + c)·GROUP + r].
+    w: Vec<f64>,
+    outputs: usize,
+}
+
+impl OutputWeights {
+    /// Keeps the rows of `weight(coordinate, output)` that are not all zero.
+    pub(crate) fn new(coordinates: usize, outputs: usize, weight: impl Fn(usize, usize) -> f64) -> OutputWeights {
+        let coords: Vec<usize> = (0..coordinates).filter(|&c| (0..outputs).any(|r| weight(c, r) != 0.0)).collect();
+        let mut w = Vec::new();
+        for g in 0..outputs.div_ceil(GROUP) {
+            for &c in &coords {
+                w.extend((0..GROUP).map(|l| g * GROUP + l).map(|r| if r < outputs { weight(c, r) } else { 0.0 }));
+            }
+        }
+        OutputWeights { coords, w, outputs }
+    }
+
+    /// Writes output r of sample i at `dst[r·ld + i]`, i < h.len.
+    pub(crate) fn apply(&self, h: &History, dst: &mut [f64], ld: usize) {
+        assert!(self.outputs == 0 || h.len == 0 || (ld >= h.len && dst.len() >= (self.outputs - 1) * ld + h.len), "destination too short");
+        // Each coordinate's series as (start, step), bounds checked once here for the whole
+        // block: the vector copies below read sample i of coordinate c at start + i·step.
+        let src: Vec<(*const f64, usize)> = self.coords.iter().map(|&c| h.series(c)).map(|(s, step)| (s.as_ptr(), step)).collect();
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx512f") {
+                // SAFETY: the CPU has the features; `src` and `dst` were bounds checked above.
+                unsafe { apply_avx512(self, &src, h.len, dst, ld) };
+                return;
+            }
+            if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+                // SAFETY: as above.
+                unsafe { apply_avx2(self, &src, h.len, dst, ld) };
+                return;
+            }
+        }
+        // SAFETY: `src` and `dst` were bounds checked above.
+        unsafe { apply_plain(self, &src, h.len, dst, ld) }
+    }
+
+    /// The padded weights of group g, coordinate by coordinate.
+    fn group(&self, g: usize) -> &[f64] {
+        let n = self.coords.len() * GROUP;
+        &self.w[g * n..(g + 1) * n]
+    }
+}
+
+/// Samples from..len of the outputs of group g, one at a time: the tiles' remainder, and the
+/// whole product on CPUs without the vector extensions.
+///
+/// # Safety
+/// Every `src` series holds `len` samples at its step; `dst` holds (outputs−1)·ld + len.
+#[inline(always)]
+unsafe fn tail(ow: &OutputWeights, src: &[(*const f64, usize)], g: usize, from: usize, len: usize, dst: &mut [f64], ld: usize) {
+    let w = ow.group(g);
+    for l in 0..GROUP.min(ow.outputs - g * GROUP) {
+        let r = g * GROUP + l;
+        for i in from..len {
+            let mut y = 0.0;
+            for (c, &(p, step)) in src.iter().enumerate() {
+                y += w[c * GROUP + l] * *p.add(i * step);
+            }
+            dst[r * ld + i] = y;
+        }
+    }
+}
+
+/// # Safety
+/// As [`tail`].
+unsafe fn apply_plain(ow: &OutputWeights, src: &[(*const f64, usize)], len: usize, dst: &mut [f64], ld: usize) {
+    for g in 0..ow.outputs.div_ceil(GROUP) {
+        tail(ow, src, g, 0, len, dst, ld);
+    }
+}
+
+/// # Safety
+/// As [`tail`], on a CPU with AVX-512F.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx2,fma")]
+unsafe fn apply_avx512(ow: &OutputWeights, src: &[(*const f64, usize)], len: usize, dst: &mut [f64], ld: usize) {
+    use std::arch::x86_64::*;
+    const TILE: usize = 8;
+    for g in 0..ow.outputs.div_ceil(GROUP) {
+        let w = ow.group(g).as_ptr();
+        let outputs = GROUP.min(ow.outputs - g * GROUP);
+        let mut i = 0;
+        while i + TILE <= len {
+            // a[s]: the group's eight outputs at sample i + s.
+            let mut a = [_mm512_setzero_pd(); TILE];
+            for (c, &(p, step)) in src.iter().enumerate() {
+                let wc = _mm512_loadu_pd(w.add(c * GROUP));
+                let q = p.add(i * step);
+                for (s, acc) in a.iter_mut().enumerate() {
+                    *acc = _mm512_fmadd_pd(_mm512_set1_pd(*q.add(s * step)), wc, *acc);
+                }
+            }
+            // Transpose the 8 × 8 tile: y[l] = output l at samples i..i+8.
+            let t: [__m512d; 8] = std::array::from_fn(|k| if k % 2 == 0 { _mm512_unpacklo_pd(a[k], a[k + 1]) } else { _mm512_unpackhi_pd(a[k - 1], a[k]) });
+            let v = [
+                _mm512_shuffle_f64x2::<0x88>(t[0], t[2]),
+                _mm512_shuffle_f64x2::<0xDD>(t[0], t[2]),
+                _mm512_shuffle_f64x2::<0x88>(t[1], t[3]),
+                _mm512_shuffle_f64x2::<0xDD>(t[1], t[3]),
+                _mm512_shuffle_f64x2::<0x88>(t[4], t[6]),
+                _mm512_shuffle_f64x2::<0xDD>(t[4], t[6]),
+                _mm512_shuffle_f64x2::<0x88>(t[5], t[7]),
+                _mm512_shuffle_f64x2::<0xDD>(t[5], t[7]),
+            ];
+            let y = [
+                _mm512_shuffle_f64x2::<0x88>(v[0], v[4]),
+                _mm512_shuffle_f64x2::<0x88>(v[2], v[6]),
+                _mm512_shuffle_f64x2::<0x88>(v[1], v[5]),
+                _mm512_shuffle_f64x2::<0x88>(v[3], v[7]),
+                _mm512_shuffle_f64x2::<0xDD>(v[0], v[4]),
+                _mm512_shuffle_f64x2::<0xDD>(v[2], v[6]),
+                _mm512_shuffle_f64x2::<0xDD>(v[1], v[5]),
+                _mm512_shuffle_f64x2::<0xDD>(v[3], v[7]),
+            ];
+            for (l, yl) in y.iter().enumerate().take(outputs) {
+                _mm512_storeu_pd(dst.as_mut_ptr().add((g * GROUP + l) * ld + i), *yl);
+            }
+            i += TILE;
+        }
+        tail(ow, src, g, i, len, dst, ld);
+    }
+}
+
+/// # Safety
+/// As [`tail`], on a CPU with AVX2 and FMA.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn apply_avx2(ow: &OutputWeights, src: &[(*const f64, usize)], len: usize, dst: &mut [f64], ld: usize) {
+    use std::arch::x86_64::*;
+    const TILE: usize = 4;
+    for g in 0..ow.outputs.div_ceil(GROUP) {
+        let w = ow.group(g).as_ptr();
+        let outputs = GROUP.min(ow.outputs - g * GROUP);
+        let mut i = 0;
+        while i + TILE <= len {
+            // lo[s], hi[s]: the group's outputs 0–3 and 4–7 at sample i + s.
+            let mut lo = [_mm256_setzero_pd(); TILE];
+            let mut hi = [_mm256_setzero_pd(); TILE];
+            for (c, &(p, step)) in src.iter().enumerate() {
+                let (wl, wh) = (_mm256_loadu_pd(w.add(c * GROUP)), _mm256_loadu_pd(w.add(c * GROUP + 4)));
+                let q = p.add(i * step);
+                for s in 0..TILE {
+                    let x = _mm256_set1_pd(*q.add(s * step));
+                    lo[s] = _mm256_fmadd_pd(x, wl, lo[s]);
+                    hi[s] = _mm256_fmadd_pd(x, wh, hi[s]);
+                }
+            }
+            for (half, a) in [lo, hi].iter().enumerate() {
+                // Transpose the 4 × 4 tile: y[l] = output 4·half + l at samples i..i+4.
+                let (t0, t1) = (_mm256_unpacklo_pd(a[0], a[1]), _mm256_unpackhi_pd(a[0], a[1]));
+                let (t2, t3) = (_mm256_unpacklo_pd(a[2], a[3]), _mm256_unpackhi_pd(a[2], a[3]));
+                let y = [
+                    _mm256_permute2f128_pd::<0x20>(t0, t2),
+                    _mm256_permute2f128_pd::<0x20>(t1, t3),
+                    _mm256_permute2f128_pd::<0x31>(t0, t2),
+                    _mm256_permute2f128_pd::<0x31>(t1, t3),
+                ];
+                for (l, yl) in y.iter().enumerate() {
+                    if 4 * half + l < outputs {
+                        _mm256_storeu_pd(dst.as_mut_ptr().add((g * GROUP + 4 * half + l) * ld + i), *yl);
+                    }
+                }
+            }
+            i += TILE;
+        }
+        tail(ow, src, g, i, len, dst, ld);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    type Apply = unsafe fn(&OutputWeights, &[(*const f64, usize)], usize, &mut [f64], usize);
+
+    /// Every copy of the product this CPU can run.
+    fn paths() -> Vec<(&'static str, Apply)> {
+        let mut p: Vec<(&'static str, Apply)> = vec![("plain", apply_plain)];
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+                p.push(("avx2", apply_avx2));
+            }
+            if std::arch::is_x86_feature_detected!("avx512f") {
+                p.push(("avx512", apply_avx512));
+            }
+        }
+        p
+    }
+
+    /// The tiled products against the plain double sum, for sizes that exercise every group
+    /// size, a tail of samples, state and road coordinates, and a dropped all-zero coordinate.
+    #[test]
+    fn every_path_equals_the_plain_sum() {
+        let (width, contacts, len, stride, ld) = (5, 2, 37, 39, 40);
+        let coords = width + 2 * contacts;
+        let weight = |c: usize, r: usize| if c == 3 { 0.0 } else { ((c * 31 + r * 17) % 13) as f64 - 6.0 };
+        let value = |c: usize, i: usize| ((c * 7 + i * 3) % 11) as f64 * 0.25 - 1.0;
+        let state: Vec<f64> = (0..len * width).map(|k| value(k % width, k / width)).collect();
+        let road = |off: usize| -> Vec<f64> { (0..contacts * stride).map(|k| value(width + off + k / stride, k % stride)).collect() };
+        let (u, ud) = (road(0), road(contacts));
+        let h = History { state: &state, width, u: &u, ud: &ud, stride, contacts, len };
+        for outputs in 1..=19 {
+            let ow = OutputWeights::new(coords, outputs, weight);
+            assert_eq!(ow.coords, vec![0, 1, 2, 4, 5, 6, 7, 8]);
+            let src: Vec<(*const f64, usize)> = ow.coords.iter().map(|&c| h.series(c)).map(|(s, step)| (s.as_ptr(), step)).collect();
+            for (path, apply) in paths() {
+                let mut dst = vec![f64::NAN; outputs * ld];
+                // SAFETY: the features were detected; the series and dst are long enough.
+                unsafe { apply(&ow, &src, len, &mut dst, ld) };
+                for r in 0..outputs {
+                    for i in 0..len {
+                        let want: f64 = (0..coords).map(|c| weight(c, r) * value(c, i)).sum();
+                        // Small integers times quarters: exact in any order of summation.
+                        assert_eq!(dst[r * ld + i], want, "{path}: output {r}, sample {i}");
+                    }
+                    assert!(dst[r * ld + len..(r + 1) * ld].iter().all(|x| x.is_nan()), "{path}: wrote past the series");
+                }
+            }
+        }
+    }
+}
