@@ -5,7 +5,7 @@ use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use std::hint::black_box;
 use wbv::assembly::OutputKind;
 use wbv::road::{SineRoad, SineSpec};
-use wbv::sim::{peak, rms, Simulator, BLOCK_LEN};
+use wbv::sim::{peak, rms, RmsPeak, Simulator, BLOCK_LEN};
 use wbv::{presets, LinearSystem};
 
 fn half_car(c: &mut Criterion) {
@@ -39,18 +39,14 @@ fn half_car(c: &mut Criterion) {
         g.bench_with_input(BenchmarkId::new("streamed 8 DOF accelerations, r.m.s. and peak", format!("{secs} s")), &n, |b, &n| {
             b.iter(|| {
                 let mut road = SineRoad::new(&model, SineSpec::PAPER_DEFAULT).unwrap();
-                let mut sq = vec![0.0; acc.len()];
-                let mut pk = vec![0.0f64; acc.len()];
+                let mut stats = vec![RmsPeak::default(); acc.len()];
                 sim.run_blocks(&mut road, n, &acc, &mut |_, len, block| {
-                    for r in 0..sq.len() {
-                        for v in &block[r * BLOCK_LEN..r * BLOCK_LEN + len] {
-                            sq[r] += v * v;
-                            pk[r] = pk[r].max(v.abs());
-                        }
+                    for (r, s) in stats.iter_mut().enumerate() {
+                        s.add(&block[r * BLOCK_LEN..r * BLOCK_LEN + len]);
                     }
                 })
                 .unwrap();
-                black_box((sq, pk))
+                black_box(stats)
             })
         });
     }

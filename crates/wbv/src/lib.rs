@@ -5,6 +5,7 @@
 //! [`sim`] (exact discretisation) with a [`road`] input → responses → ISO 2631 (`wbv_iso2631`).
 
 pub mod assembly;
+mod cpu;
 pub mod equations;
 pub mod error;
 pub mod freq;

@@ -37,8 +37,8 @@ pub struct SineRoad {
     omega: f64,
     /// Phase of each contact, rad: −ω τ_j + φ_track.
     phase: Vec<f64>,
-    /// (sin, cos) of ω·i·dt for i within a block, for the dt it was made for.
-    table: (f64, Vec<(f64, f64)>),
+    /// sin and cos of ω·i·dt for i within a block, for the dt they were made for.
+    table: SinCosTable,
 }
 
 impl SineRoad {
@@ -61,7 +61,7 @@ impl SineRoad {
             .zip(&delays)
             .map(|(c, tau)| -omega * tau + if c.track == Track::Right { spec.right_phase_rad } else { 0.0 })
             .collect();
-        Ok(SineRoad { spec, omega, phase, table: (0.0, Vec::new()) })
+        Ok(SineRoad { spec, omega, phase, table: SinCosTable::default() })
     }
 
     /// The spec it was built from.
@@ -89,18 +89,16 @@ impl RoadInput for SineRoad {
         let a = self.spec.amplitude_m;
         // sin(α + ωih) = sin α·cos ωih + cos α·sin ωih with a table of the second factors:
         // exact to rounding, no dependency between samples, so the loop vectorises.
-        if self.table.0 != dt || self.table.1.len() < len {
-            self.table = (dt, (0..len.max(1025)).map(|i| (self.omega * i as f64 * dt).sin_cos()).collect());
+        if self.table.dt != dt || self.table.sin.len() < len {
+            let (sin, cos) = (0..len.max(1025)).map(|i| (self.omega * i as f64 * dt).sin_cos()).unzip();
+            self.table = SinCosTable { dt, sin, cos };
         }
-        let table = &self.table.1[..len];
+        let (ts, tc) = (&self.table.sin[..len], &self.table.cos[..len]);
         for (j, &ph) in self.phase.iter().enumerate() {
             let (s0, c0) = (self.omega * k0 as f64 * dt + ph).sin_cos();
             let (uj, vj) = (&mut u[j * len..(j + 1) * len], &mut udot[j * len..(j + 1) * len]);
             let aw = a * self.omega;
-            for ((ui, vi), &(si, ci)) in uj.iter_mut().zip(vj.iter_mut()).zip(table) {
-                *ui = a * (s0 * ci + c0 * si);
-                *vi = aw * (c0 * ci - s0 * si);
-            }
+            shifted_sine(a, aw, s0, c0, ts, tc, uj, vj);
         }
     }
 
@@ -114,6 +112,26 @@ impl RoadInput for SineRoad {
             self.spec.right_phase_rad.to_degrees()
         )
     }
+}
+
+crate::cpu::multiversion! {
+    /// u_i = a·sin(α + ωih), u̇_i = aω·cos(α + ωih) from s0 = sin α, c0 = cos α and the
+    /// tables ts, tc of sin ωih, cos ωih.
+    #[allow(clippy::too_many_arguments)]
+    fn shifted_sine(a: f64, aw: f64, s0: f64, c0: f64, ts: &[f64], tc: &[f64], u: &mut [f64], udot: &mut [f64]) -> () {
+        for (((ui, vi), &si), &ci) in u.iter_mut().zip(udot.iter_mut()).zip(ts).zip(tc) {
+            *ui = a * (s0 * ci + c0 * si);
+            *vi = aw * (c0 * ci - s0 * si);
+        }
+    }
+}
+
+/// sin and cos of ω·i·dt, i = 0, 1, …
+#[derive(Debug, Clone, Default)]
+struct SinCosTable {
+    dt: f64,
+    sin: Vec<f64>,
+    cos: Vec<f64>,
 }
 
 /// One sinusoid as a profile of distance: h(s) = A·sin(2π s/λ + φ_track). Several of them

@@ -11,12 +11,13 @@ pub use discrete::Discrete;
 pub use modal::{ModalStepper, Modes};
 use outputs::{History, OutputWeights};
 use stepping::{step_dense, step_modal};
-pub use response::{peak, rms, TimeResponse};
+pub use response::{peak, rms, RmsPeak, TimeResponse};
 
 use crate::assembly::{LinearSystem, OutputMap};
 use crate::error::{Result, WbvError};
 use crate::road::RoadInput;
 use nalgebra::{DMatrix, DVector};
+use std::mem::MaybeUninit;
 
 /// Length and sampling of a run.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -97,8 +98,10 @@ pub struct Simulator {
     w: DMatrix<f64>,
 }
 
-/// Samples per block: the history of one block stays in the L2 cache.
-const BLOCK: usize = 1024;
+/// Samples per block: the road is filled, the state stepped and the outputs formed this many
+/// at a time, so a block's road and history (16 coordinates for the half car, 32 KiB) stay in
+/// the L1 cache from one stage to the next.
+const BLOCK: usize = 256;
 
 /// Leading dimension of the blocks `Simulator::run_blocks` hands out.
 pub const BLOCK_LEN: usize = BLOCK;
@@ -151,10 +154,13 @@ impl Simulator {
     /// Runs `samples` steps from rest and records the outputs in `rows` (indices into
     /// [`Simulator::output_map`]).
     pub fn run(&self, road: &mut dyn RoadInput, samples: usize, rows: &[usize]) -> Result<TimeResponse> {
-        // Zeroed by the allocator (fresh pages), not by a pass over memory; every element is
-        // then written once, by the output product, in place.
-        let mut data = vec![0.0; samples * rows.len()];
-        self.drive(road, samples, rows, Destination::Whole(&mut data))?;
+        let n = samples * rows.len();
+        let mut data: Vec<f64> = Vec::with_capacity(n);
+        // Written in place, once: the output product fills every element of every block, so
+        // the result is never zeroed first (a pass over memory as long as the run itself).
+        self.drive(road, samples, rows, Destination::Whole(&mut data.spare_capacity_mut()[..n]))?;
+        // SAFETY: `drive` returned Ok, so it wrote all n elements (OutputWeights::apply).
+        unsafe { data.set_len(n) };
         Ok(TimeResponse::new(
             self.dt,
             samples,
@@ -179,12 +185,12 @@ impl Simulator {
         let (nc, width) = (self.nc, self.width);
         let weights = OutputWeights::new(width + 2 * nc, rows.len(), |c, r| self.w[(c, rows[r])]);
         let mut block = match dest {
-            Destination::Blocks(_) => vec![0.0; BLOCK * rows.len()],
+            Destination::Blocks(_) => vec![MaybeUninit::new(0.0); BLOCK * rows.len()],
             Destination::Whole(_) => Vec::new(),
         };
         let mut u = vec![0.0; nc * (BLOCK + 1)];
         let mut ud = vec![0.0; nc * (BLOCK + 1)];
-        // History: the stepped coordinates of sample i at hist[i·width..].
+        // History of one block: the stepped coordinates of sample i at hist[i·width..].
         let mut hist = vec![0.0; BLOCK * width];
         let mut state = Vec::new();
         let mut k0 = 0;
@@ -205,7 +211,9 @@ impl Simulator {
                 Destination::Whole(data) => weights.apply(&h, &mut data[k0..], samples),
                 Destination::Blocks(sink) => {
                     weights.apply(&h, &mut block, BLOCK);
-                    sink(k0, len, &block);
+                    // SAFETY: initialised when made, and only ever written with values since.
+                    let ready = unsafe { std::slice::from_raw_parts(block.as_ptr().cast::<f64>(), block.len()) };
+                    sink(k0, len, ready);
                 }
             }
             k0 += len;
@@ -231,8 +239,8 @@ impl Simulator {
 
 /// Where the outputs of a run go.
 enum Destination<'a> {
-    /// The whole column-major result, samples × outputs.
-    Whole(&'a mut [f64]),
+    /// The whole column-major result, samples × outputs, not yet initialised.
+    Whole(&'a mut [MaybeUninit<f64>]),
     /// A block at a time, to a sink.
     Blocks(&'a mut dyn FnMut(usize, usize, &[f64])),
 }

@@ -7,6 +7,8 @@
 //! result). Coordinates whose weight is zero for every selected output (padding modes) are
 //! never read.
 
+use std::mem::MaybeUninit;
+
 /// Outputs are formed this many at a time (one AVX-512 register).
 const GROUP: usize = 8;
 
@@ -28,18 +30,34 @@ pub(crate) struct History<'a> {
     pub(crate) len: usize,
 }
 
+/// A block's coordinates as the kernels read them: state coordinate `state_coords[k]` of
+/// sample i at `state[i·width + state_coords[k]]`, road coordinate k of sample i at
+/// `road[k] + i`; all bounds checked when made.
+struct Sources<'a> {
+    state: *const f64,
+    width: usize,
+    state_coords: &'a [usize],
+    road: Vec<*const f64>,
+}
+
 impl History<'_> {
-    /// Coordinate c (state, then u, then u̇ of each contact) as (its slice from sample 0, the
-    /// step between samples), after checking that all `len` samples lie in it.
-    fn series(&self, c: usize) -> (&[f64], usize) {
+    /// The used coordinates `coords` (ascending: state, then u, then u̇ of each contact) of
+    /// this block, after checking that all `len` samples of each lie in the history.
+    fn sources<'c>(&self, coords: &'c [usize]) -> Sources<'c> {
         let (w, nc) = (self.width, self.contacts);
-        let (s, step): (&[f64], usize) = match c {
-            c if c < w => (&self.state[c..], w),
-            c if c < w + nc => (&self.u[(c - w) * self.stride..], 1),
-            c => (&self.ud[(c - w - nc) * self.stride..], 1),
-        };
-        assert!(self.len == 0 || (self.len - 1) * step < s.len(), "history shorter than the block");
-        (s, step)
+        let ns = coords.partition_point(|&c| c < w);
+        if let (Some(&last), true) = (coords[..ns].last(), self.len > 0) {
+            assert!((self.len - 1) * w + last < self.state.len(), "history shorter than the block");
+        }
+        let road = coords[ns..]
+            .iter()
+            .map(|&c| {
+                let s = if c < w + nc { &self.u[(c - w) * self.stride..] } else { &self.ud[(c - w - nc) * self.stride..] };
+                assert!(s.len() >= self.len, "road series shorter than the block");
+                s.as_ptr()
+            })
+            .collect();
+        Sources { state: self.state.as_ptr(), width: w, state_coords: &coords[..ns], road }
     }
 }
 
@@ -67,12 +85,12 @@ impl OutputWeights {
         OutputWeights { coords, w, outputs }
     }
 
-    /// Writes output r of sample i at `dst[r·ld + i]`, i < h.len.
-    pub(crate) fn apply(&self, h: &History, dst: &mut [f64], ld: usize) {
+    /// Writes output r of sample i at `dst[r·ld + i]`, i < h.len: every one of those elements
+    /// is written (so `dst` may start uninitialised), no other.
+    pub(crate) fn apply(&self, h: &History, dst: &mut [MaybeUninit<f64>], ld: usize) {
         assert!(self.outputs == 0 || h.len == 0 || (ld >= h.len && dst.len() >= (self.outputs - 1) * ld + h.len), "destination too short");
-        // Each coordinate's series as (start, step), bounds checked once here for the whole
-        // block: the vector copies below read sample i of coordinate c at start + i·step.
-        let src: Vec<(*const f64, usize)> = self.coords.iter().map(|&c| h.series(c)).map(|(s, step)| (s.as_ptr(), step)).collect();
+        // Bounds checked once here for the whole block.
+        let src = h.sources(&self.coords);
         #[cfg(target_arch = "x86_64")]
         {
             if std::arch::is_x86_feature_detected!("avx512f") {
@@ -101,25 +119,30 @@ impl OutputWeights {
 /// whole product on CPUs without the vector extensions.
 ///
 /// # Safety
-/// Every `src` series holds `len` samples at its step; `dst` holds (outputs−1)·ld + len.
+/// Every `src` series holds `len` samples; `dst` holds (outputs−1)·ld + len.
 #[inline(always)]
-unsafe fn tail(ow: &OutputWeights, src: &[(*const f64, usize)], g: usize, from: usize, len: usize, dst: &mut [f64], ld: usize) {
+unsafe fn tail(ow: &OutputWeights, src: &Sources, g: usize, from: usize, len: usize, dst: &mut [MaybeUninit<f64>], ld: usize) {
     let w = ow.group(g);
     for l in 0..GROUP.min(ow.outputs - g * GROUP) {
         let r = g * GROUP + l;
         for i in from..len {
             let mut y = 0.0;
-            for (c, &(p, step)) in src.iter().enumerate() {
-                y += w[c * GROUP + l] * *p.add(i * step);
+            let row = src.state.add(i * src.width);
+            for (k, &c) in src.state_coords.iter().enumerate() {
+                y += w[k * GROUP + l] * *row.add(c);
             }
-            dst[r * ld + i] = y;
+            let ns = src.state_coords.len();
+            for (k, &p) in src.road.iter().enumerate() {
+                y += w[(ns + k) * GROUP + l] * *p.add(i);
+            }
+            dst[r * ld + i].write(y);
         }
     }
 }
 
 /// # Safety
 /// As [`tail`].
-unsafe fn apply_plain(ow: &OutputWeights, src: &[(*const f64, usize)], len: usize, dst: &mut [f64], ld: usize) {
+unsafe fn apply_plain(ow: &OutputWeights, src: &Sources, len: usize, dst: &mut [MaybeUninit<f64>], ld: usize) {
     for g in 0..ow.outputs.div_ceil(GROUP) {
         tail(ow, src, g, 0, len, dst, ld);
     }
@@ -129,7 +152,7 @@ unsafe fn apply_plain(ow: &OutputWeights, src: &[(*const f64, usize)], len: usiz
 /// As [`tail`], on a CPU with AVX-512F.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx2,fma")]
-unsafe fn apply_avx512(ow: &OutputWeights, src: &[(*const f64, usize)], len: usize, dst: &mut [f64], ld: usize) {
+unsafe fn apply_avx512(ow: &OutputWeights, src: &Sources, len: usize, dst: &mut [MaybeUninit<f64>], ld: usize) {
     use std::arch::x86_64::*;
     const TILE: usize = 8;
     for g in 0..ow.outputs.div_ceil(GROUP) {
@@ -139,11 +162,20 @@ unsafe fn apply_avx512(ow: &OutputWeights, src: &[(*const f64, usize)], len: usi
         while i + TILE <= len {
             // a[s]: the group's eight outputs at sample i + s.
             let mut a = [_mm512_setzero_pd(); TILE];
-            for (c, &(p, step)) in src.iter().enumerate() {
-                let wc = _mm512_loadu_pd(w.add(c * GROUP));
-                let q = p.add(i * step);
+            // One pointer per sample row, so each state coordinate is one indexed load per row.
+            let rows: [*const f64; TILE] = std::array::from_fn(|s| src.state.add((i + s) * src.width));
+            for (k, &c) in src.state_coords.iter().enumerate() {
+                let wc = _mm512_loadu_pd(w.add(k * GROUP));
                 for (s, acc) in a.iter_mut().enumerate() {
-                    *acc = _mm512_fmadd_pd(_mm512_set1_pd(*q.add(s * step)), wc, *acc);
+                    *acc = _mm512_fmadd_pd(_mm512_set1_pd(*rows[s].add(c)), wc, *acc);
+                }
+            }
+            let ns = src.state_coords.len();
+            for (k, &p) in src.road.iter().enumerate() {
+                let wc = _mm512_loadu_pd(w.add((ns + k) * GROUP));
+                let q = p.add(i);
+                for (s, acc) in a.iter_mut().enumerate() {
+                    *acc = _mm512_fmadd_pd(_mm512_set1_pd(*q.add(s)), wc, *acc);
                 }
             }
             // Transpose the 8 × 8 tile: y[l] = output l at samples i..i+8.
@@ -169,7 +201,7 @@ unsafe fn apply_avx512(ow: &OutputWeights, src: &[(*const f64, usize)], len: usi
                 _mm512_shuffle_f64x2::<0xDD>(v[3], v[7]),
             ];
             for (l, yl) in y.iter().enumerate().take(outputs) {
-                _mm512_storeu_pd(dst.as_mut_ptr().add((g * GROUP + l) * ld + i), *yl);
+                _mm512_storeu_pd(dst.as_mut_ptr().add((g * GROUP + l) * ld + i).cast(), *yl);
             }
             i += TILE;
         }
@@ -181,7 +213,7 @@ unsafe fn apply_avx512(ow: &OutputWeights, src: &[(*const f64, usize)], len: usi
 /// As [`tail`], on a CPU with AVX2 and FMA.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-unsafe fn apply_avx2(ow: &OutputWeights, src: &[(*const f64, usize)], len: usize, dst: &mut [f64], ld: usize) {
+unsafe fn apply_avx2(ow: &OutputWeights, src: &Sources, len: usize, dst: &mut [MaybeUninit<f64>], ld: usize) {
     use std::arch::x86_64::*;
     const TILE: usize = 4;
     for g in 0..ow.outputs.div_ceil(GROUP) {
@@ -192,11 +224,21 @@ unsafe fn apply_avx2(ow: &OutputWeights, src: &[(*const f64, usize)], len: usize
             // lo[s], hi[s]: the group's outputs 0–3 and 4–7 at sample i + s.
             let mut lo = [_mm256_setzero_pd(); TILE];
             let mut hi = [_mm256_setzero_pd(); TILE];
-            for (c, &(p, step)) in src.iter().enumerate() {
-                let (wl, wh) = (_mm256_loadu_pd(w.add(c * GROUP)), _mm256_loadu_pd(w.add(c * GROUP + 4)));
-                let q = p.add(i * step);
+            let rows: [*const f64; TILE] = std::array::from_fn(|s| src.state.add((i + s) * src.width));
+            for (k, &c) in src.state_coords.iter().enumerate() {
+                let (wl, wh) = (_mm256_loadu_pd(w.add(k * GROUP)), _mm256_loadu_pd(w.add(k * GROUP + 4)));
                 for s in 0..TILE {
-                    let x = _mm256_set1_pd(*q.add(s * step));
+                    let x = _mm256_set1_pd(*rows[s].add(c));
+                    lo[s] = _mm256_fmadd_pd(x, wl, lo[s]);
+                    hi[s] = _mm256_fmadd_pd(x, wh, hi[s]);
+                }
+            }
+            let ns = src.state_coords.len();
+            for (k, &p) in src.road.iter().enumerate() {
+                let (wl, wh) = (_mm256_loadu_pd(w.add((ns + k) * GROUP)), _mm256_loadu_pd(w.add((ns + k) * GROUP + 4)));
+                let q = p.add(i);
+                for s in 0..TILE {
+                    let x = _mm256_set1_pd(*q.add(s));
                     lo[s] = _mm256_fmadd_pd(x, wl, lo[s]);
                     hi[s] = _mm256_fmadd_pd(x, wh, hi[s]);
                 }
@@ -213,7 +255,7 @@ unsafe fn apply_avx2(ow: &OutputWeights, src: &[(*const f64, usize)], len: usize
                 ];
                 for (l, yl) in y.iter().enumerate() {
                     if 4 * half + l < outputs {
-                        _mm256_storeu_pd(dst.as_mut_ptr().add((g * GROUP + 4 * half + l) * ld + i), *yl);
+                        _mm256_storeu_pd(dst.as_mut_ptr().add((g * GROUP + 4 * half + l) * ld + i).cast(), *yl);
                     }
                 }
             }
@@ -227,7 +269,7 @@ unsafe fn apply_avx2(ow: &OutputWeights, src: &[(*const f64, usize)], len: usize
 mod tests {
     use super::*;
 
-    type Apply = unsafe fn(&OutputWeights, &[(*const f64, usize)], usize, &mut [f64], usize);
+    type Apply = unsafe fn(&OutputWeights, &Sources, usize, &mut [MaybeUninit<f64>], usize);
 
     /// Every copy of the product this CPU can run.
     fn paths() -> Vec<(&'static str, Apply)> {
@@ -259,11 +301,13 @@ mod tests {
         for outputs in 1..=19 {
             let ow = OutputWeights::new(coords, outputs, weight);
             assert_eq!(ow.coords, vec![0, 1, 2, 4, 5, 6, 7, 8]);
-            let src: Vec<(*const f64, usize)> = ow.coords.iter().map(|&c| h.series(c)).map(|(s, step)| (s.as_ptr(), step)).collect();
+            let src = h.sources(&ow.coords);
             for (path, apply) in paths() {
-                let mut dst = vec![f64::NAN; outputs * ld];
+                let mut dst = vec![MaybeUninit::new(f64::NAN); outputs * ld];
                 // SAFETY: the features were detected; the series and dst are long enough.
                 unsafe { apply(&ow, &src, len, &mut dst, ld) };
+                // SAFETY: initialised (NaN) from the start.
+                let dst: Vec<f64> = dst.iter().map(|x| unsafe { x.assume_init() }).collect();
                 for r in 0..outputs {
                     for i in 0..len {
                         let want: f64 = (0..coords).map(|c| weight(c, r) * value(c, i)).sum();

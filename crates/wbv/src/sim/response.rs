@@ -50,15 +50,110 @@ impl TimeResponse {
     }
 }
 
+/// Running sum of squares and peak of a series fed in pieces (a streamed run's blocks).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct RmsPeak {
+    sum_sq: f64,
+    peak: f64,
+    n: usize,
+}
+
+impl RmsPeak {
+    /// Takes in the next samples.
+    pub fn add(&mut self, x: &[f64]) {
+        let (sq, pk) = lane_sums(x);
+        self.sum_sq += sq.iter().sum::<f64>();
+        self.peak = pk.iter().fold(self.peak, |m, &p| m.max(p));
+        self.n += x.len();
+    }
+
+    /// Root mean square so far (0 before any sample), unit of the series.
+    pub fn rms(&self) -> f64 {
+        if self.n == 0 { 0.0 } else { (self.sum_sq / self.n as f64).sqrt() }
+    }
+
+    /// Largest absolute value so far, unit of the series.
+    pub fn peak(&self) -> f64 {
+        self.peak
+    }
+}
+
+/// Eight running sums of squares and maxima of |x|: eight lanes, so the loop vectorises (one
+/// sum would chain every add) and the sum is split into eight shorter ones (no less accurate).
+fn lane_sums(x: &[f64]) -> ([f64; 8], [f64; 8]) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx512f") {
+        // SAFETY: the CPU has AVX-512F.
+        return unsafe { lane_sums_avx512(x) };
+    }
+    let (mut sq, mut pk) = ([0.0; 8], [0.0f64; 8]);
+    for (i, v) in x.iter().enumerate() {
+        sq[i % 8] += v * v;
+        pk[i % 8] = pk[i % 8].max(v.abs());
+    }
+    (sq, pk)
+}
+
+/// The same sums, lane i % 8 for sample i, by AVX-512 (the compiler's own vectorisation of
+/// the plain loop shuffles needlessly).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+unsafe fn lane_sums_avx512(x: &[f64]) -> ([f64; 8], [f64; 8]) {
+    use std::arch::x86_64::*;
+    let (mut sq, mut pk) = (_mm512_setzero_pd(), _mm512_setzero_pd());
+    let chunks = x.chunks_exact(8);
+    let rest = chunks.remainder();
+    for c in chunks {
+        // SAFETY: c holds 8 values.
+        let v = _mm512_loadu_pd(c.as_ptr());
+        sq = _mm512_fmadd_pd(v, v, sq);
+        // max(a, b) returns b when a is NaN: a NaN sample leaves the peak as it was.
+        pk = _mm512_max_pd(_mm512_abs_pd(v), pk);
+    }
+    let (mut s, mut p) = ([0.0; 8], [0.0; 8]);
+    _mm512_storeu_pd(s.as_mut_ptr(), sq);
+    _mm512_storeu_pd(p.as_mut_ptr(), pk);
+    for (l, v) in rest.iter().enumerate() {
+        s[l] += v * v;
+        p[l] = p[l].max(v.abs());
+    }
+    (s, p)
+}
+
 /// Root mean square of a series (same unit as the series).
 pub fn rms(x: &[f64]) -> f64 {
-    if x.is_empty() {
-        return 0.0;
-    }
-    (x.iter().map(|v| v * v).sum::<f64>() / x.len() as f64).sqrt()
+    let mut a = RmsPeak::default();
+    a.add(x);
+    a.rms()
 }
 
 /// Largest absolute value of a series.
 pub fn peak(x: &[f64]) -> f64 {
-    x.iter().fold(0.0f64, |m, v| m.max(v.abs()))
+    let mut a = RmsPeak::default();
+    a.add(x);
+    a.peak()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rms_and_peak_of_pieces_equal_those_of_the_whole() {
+        let x: Vec<f64> = (0..1003).map(|i| ((i * 37) % 101) as f64 - 50.0).collect();
+        let want_rms = (x.iter().map(|v| v * v).sum::<f64>() / x.len() as f64).sqrt();
+        assert!((rms(&x) - want_rms).abs() < 1e-12 * want_rms);
+        assert_eq!(peak(&x), 50.0);
+        let mut a = RmsPeak::default();
+        for piece in x.chunks(97) {
+            a.add(piece);
+        }
+        assert!((a.rms() - want_rms).abs() < 1e-12 * want_rms);
+        assert_eq!(a.peak(), 50.0);
+        assert_eq!((rms(&[]), peak(&[])), (0.0, 0.0));
+        // A NaN sample does not hide the peak.
+        let mut y = x.clone();
+        y[5] = f64::NAN;
+        assert_eq!(peak(&y), 50.0);
+    }
 }
