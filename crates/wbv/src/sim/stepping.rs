@@ -166,3 +166,52 @@ pub(crate) fn step_dense(d: &Discrete, x: &mut [f64], u: &[f64], stride: usize, 
     }
     x.copy_from_slice(cur.as_slice());
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim::{Discrete, Modes};
+
+    /// Every compiled copy of the modal kernel (AVX-512, AVX2, baseline; fixed sizes and the
+    /// general one) records the same history, on the half car (one group, two contacts) and
+    /// the full car (two groups, four contacts). The copies differ only in fused or separate
+    /// multiply-adds, i.e. by rounding.
+    #[test]
+    fn every_kernel_copy_steps_alike() {
+        for preset in ["saravanan-half-car", "saravanan-full-car"] {
+            let sys = crate::LinearSystem::assemble(&crate::presets::load(preset, &[]).unwrap()).unwrap();
+            let ss = sys.state_space();
+            let d = Discrete::new(&ss, 1e-3);
+            let m = ModalStepper::new(Modes::new(&ss.a).unwrap(), &d);
+            let nc = sys.contacts.len();
+            let len = 300;
+            let stride = len + 1;
+            let u: Vec<f64> = (0..nc * stride).map(|k| 0.01 * ((k % stride) as f64 * 0.05 + (k / stride) as f64).sin()).collect();
+            let z0: Vec<f64> = (0..m.width()).map(|k| 1e-3 * (k as f64 + 1.0).cos()).collect();
+            let run = |kernel: &dyn Fn(&mut [f64], &mut [f64])| {
+                let (mut z, mut h) = (z0.clone(), vec![0.0; len * m.width()]);
+                kernel(&mut z, &mut h);
+                h.extend(z);
+                h
+            };
+            let reference = run(&|z, h| modal_kernel_any::<false>(&m, z, &u, stride, len, nc, h));
+            let scale = reference.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+            let mut copies: Vec<(&str, Vec<f64>)> = vec![("baseline", run(&|z, h| modal_kernel::<false>(&m, z, &u, stride, len, nc, h)))];
+            #[cfg(target_arch = "x86_64")]
+            {
+                if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+                    // SAFETY: the features were just detected.
+                    copies.push(("avx2", run(&|z, h| unsafe { step_modal_avx2(&m, z, &u, stride, len, nc, h) })));
+                }
+                if std::arch::is_x86_feature_detected!("avx512f") {
+                    // SAFETY: as above.
+                    copies.push(("avx512", run(&|z, h| unsafe { step_modal_avx512(&m, z, &u, stride, len, nc, h) })));
+                }
+            }
+            for (name, h) in copies {
+                let err = h.iter().zip(&reference).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+                assert!(err <= 1e-12 * scale, "{preset}, {name}: {err} of {scale}");
+            }
+        }
+    }
+}
