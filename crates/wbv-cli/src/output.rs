@@ -2,13 +2,15 @@
 //! renamed into place at the end.
 
 use anyhow::{bail, Context, Result};
+use clap::{Arg, Args};
+use serde::Serialize;
 use std::path::{Path, PathBuf};
 
 /// The marker file that says a folder was written by wbv (and may be replaced by it).
 pub const MARKER: &str = ".wbv-output";
 
 /// A folder being written.
-pub struct OutputDir {
+struct OutputDir {
     target: PathBuf,
     temp: tempfile::TempDir,
 }
@@ -17,7 +19,7 @@ impl OutputDir {
     /// Prepares to write `target`. An existing folder is replaced only if wbv wrote it (or with
     /// `force`); a file in the way, or a parent that cannot be written, is an error now, before
     /// any work is done.
-    pub fn create(target: &Path, force: bool) -> Result<OutputDir> {
+    fn create(target: &Path, force: bool) -> Result<OutputDir> {
         if target.exists() {
             if !target.is_dir() {
                 bail!("output folder '{}' exists and is not a folder", target.display());
@@ -45,12 +47,12 @@ impl OutputDir {
     }
 
     /// The folder to write files into now.
-    pub fn path(&self) -> &Path {
+    fn path(&self) -> &Path {
         self.temp.path()
     }
 
     /// Moves the finished folder into place and returns its final path.
-    pub fn commit(self) -> Result<PathBuf> {
+    fn commit(self) -> Result<PathBuf> {
         let temp = self.temp.keep();
         if self.target.exists() {
             std::fs::remove_dir_all(&self.target).with_context(|| format!("cannot replace '{}'", self.target.display()))?;
@@ -60,16 +62,45 @@ impl OutputDir {
     }
 }
 
-/// The shape of every verb that can write a folder: prepare `out` before any work (so a bad
+/// `--out DIR`, `--force` and `--json`, flattened into every verb that writes a folder so that
+/// the flags, their help and their meaning are the same everywhere.
+///
+/// What the folder holds differs by verb, so each verb replaces the help of `--out` with
+/// [`out_help`] (an optional folder) or [`out_default`] (a folder always written), as
+/// `#[command(mut_arg("out", out_help("…")))]`.
+#[derive(Args, Clone, Debug)]
+pub struct OutputArgs {
+    /// Write the results to this folder (each verb says which files).
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Replace an existing output folder that wbv did not write.
+    #[arg(long)]
+    pub force: bool,
+    /// Print one JSON object on stdout instead of tables.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// The help of an optional `--out` (for `#[command(mut_arg("out", …))]`; no final full stop,
+/// as clap shows a one-line doc comment).
+pub fn out_help(help: &'static str) -> impl FnOnce(Arg) -> Arg {
+    move |a| a.help(help)
+}
+
+/// The help and the default folder of a verb that always writes one (`wbv run`, `wbv road`).
+pub fn out_default(help: &'static str, folder: &'static str) -> impl FnOnce(Arg) -> Arg {
+    move |a| a.help(help).default_value(folder)
+}
+
+/// The shape of every verb that can write a folder: prepare `--out` before any work (so a bad
 /// folder fails fast), compute, write the files into the temporary folder, move it into place.
-/// Returns the result and the folder written, if any.
+/// Returns the result and the folder written, if any; on any error nothing is left behind.
 pub fn with_output<T>(
-    out: Option<&Path>,
-    force: bool,
+    output: &OutputArgs,
     compute: impl FnOnce() -> Result<T>,
     write: impl FnOnce(&Path, &T) -> Result<()>,
 ) -> Result<(T, Option<PathBuf>)> {
-    let dir = out.map(|p| OutputDir::create(p, force)).transpose()?;
+    let dir = output.out.as_deref().map(|p| OutputDir::create(p, output.force)).transpose()?;
     let value = compute()?;
     let written = match dir {
         Some(dir) => {
@@ -79,4 +110,15 @@ pub fn with_output<T>(
         None => None,
     };
     Ok((value, written))
+}
+
+/// Prints `value` as one pretty JSON object on stdout (the `--json` form of every verb).
+pub fn print_json(value: &impl Serialize) -> Result<()> {
+    println!("{}", serde_json::to_string_pretty(value)?);
+    Ok(())
+}
+
+/// Tells people where the results went: `Wrote DIR/ (what)`, after a blank line.
+pub fn print_written(folder: &Path, what: &str) {
+    println!("\nWrote {}/ ({what})", folder.display());
 }

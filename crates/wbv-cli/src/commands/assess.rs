@@ -2,7 +2,7 @@
 //! [--position P] [--purpose health|comfort] [--weighting z=Wk]… [--hours H] [--json] [--out DIR]`:
 //! ISO 2631-1 assessment of a measured record, streamed block by block (constant memory).
 
-use crate::output::with_output;
+use crate::output::{out_help, print_json, print_written, with_output, OutputArgs};
 use crate::table::Table;
 use anyhow::{bail, Context, Result};
 use clap::Args;
@@ -27,6 +27,7 @@ const BLOCK: usize = 4096;
 /// samples normalised to ±1 full scale and multiplied by --scale.
 #[derive(Args)]
 #[command(after_help = "Examples:\n  wbv assess ride.csv\n  wbv assess ride.csv --columns x=acc_fwd,y=acc_lat,z=acc_vert --units g --hours 6\n  wbv assess seat_z.csv --axis z --rate 1000 --json\n  wbv assess ride.wav --scale 49.05 --out ride-report/\n  wbv assess backrest.csv --position seat-back --purpose comfort --weighting x=Wc")]
+#[command(mut_arg("out", out_help("Write summary.json and metrics.csv (one row per axis) to this folder")))]
 pub struct AssessArgs {
     /// The record: a CSV file, or a WAV file (by its .wav extension).
     pub file: PathBuf,
@@ -67,15 +68,8 @@ pub struct AssessArgs {
     /// the crest factor is above 9, where the standard calls for it).
     #[arg(long)]
     pub shock: bool,
-    /// Write summary.json and metrics.csv (one row per axis) to this folder.
-    #[arg(long, value_name = "DIR")]
-    pub out: Option<PathBuf>,
-    /// Replace an existing output folder that wbv did not write.
-    #[arg(long)]
-    pub force: bool,
-    /// Print one JSON object on stdout instead of tables.
-    #[arg(long)]
-    pub json: bool,
+    #[command(flatten)]
+    pub output: OutputArgs,
 }
 
 /// The metrics of one axis, SI units (rad/s² for rotational axes).
@@ -899,13 +893,13 @@ pub fn write_outputs(dir: &Path, s: &Summary) -> Result<()> {
 
 /// Runs `wbv assess`.
 pub fn run(args: &AssessArgs) -> Result<()> {
-    let (summary, written) = with_output(args.out.as_deref(), args.force, || assess(args), |dir, v| write_outputs(dir, v))?;
-    if args.json {
-        println!("{}", serde_json::to_string_pretty(&summary)?);
+    let (summary, written) = with_output(&args.output, || assess(args), |dir, v| write_outputs(dir, v))?;
+    if args.output.json {
+        print_json(&summary)?;
     } else {
         print_human(&summary);
         if let Some(p) = written {
-            println!("\nWrote {}/ (report.html, summary.json, metrics.csv)", p.display());
+            print_written(&p, "report.html, summary.json, metrics.csv");
         }
     }
     Ok(())

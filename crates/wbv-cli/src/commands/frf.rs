@@ -2,7 +2,7 @@
 //! (transmissibility from the road, link deflection and force, and the occupant's seat-to-head
 //! transmissibility, apparent mass and impedance), as tables, JSON, CSV and SVG plots.
 
-use crate::output::with_output;
+use crate::output::{out_help, print_json, print_written, with_output, OutputArgs};
 use crate::plot::{write_svg, Chart, Scale, Series};
 use crate::table::Table;
 use anyhow::{bail, Context, Result};
@@ -10,7 +10,7 @@ use clap::{Args, ValueEnum};
 use serde::Serialize;
 use std::f64::consts::PI;
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use wbv::assembly::OutputKind;
 use wbv::freq::frf::{log_grid, FrfEvaluator};
 use wbv::freq::occupant::occupant_response;
@@ -30,6 +30,7 @@ pub enum Quantity {
 /// Frequency response from the road (or the seat) to DOFs and links.
 #[derive(Args)]
 #[command(after_help = "Examples:\n  wbv frf saravanan-half-car --to seat,head\n  wbv frf saravanan-half-car --from front --to body,seat-body --fmax 30 --out frf/\n  wbv frf saravanan-half-car --seat-to-head --json")]
+#[command(mut_arg("out", out_help("Write frf.csv and magnitude/phase plots to this folder")))]
 pub struct FrfArgs {
     /// A preset name or a model file (TOML).
     pub model: String,
@@ -62,15 +63,8 @@ pub struct FrfArgs {
     /// Override a parameter, e.g. `seat-body.k=3000` (SI units); repeatable.
     #[arg(long = "set", value_name = "PATH=VALUE")]
     pub sets: Vec<String>,
-    /// Write frf.csv and magnitude/phase plots to this folder.
-    #[arg(long, value_name = "DIR")]
-    pub out: Option<PathBuf>,
-    /// Replace an existing output folder that wbv did not write.
-    #[arg(long)]
-    pub force: bool,
-    /// Print one JSON object on stdout instead of tables.
-    #[arg(long)]
-    pub json: bool,
+    #[command(flatten)]
+    pub output: OutputArgs,
 }
 
 /// One response function on the grid.
@@ -299,10 +293,9 @@ pub fn write_outputs(dir: &Path, s: &FrfSummary) -> Result<()> {
 
 /// Runs `wbv frf`.
 pub fn run(args: &FrfArgs) -> Result<()> {
-    let (s, written) = with_output(args.out.as_deref(), args.force, || compute(args), |dir, v| write_outputs(dir, v))?;
-    if args.json {
-        println!("{}", serde_json::to_string_pretty(&s)?);
-        return Ok(());
+    let (s, written) = with_output(&args.output, || compute(args), |dir, v| write_outputs(dir, v))?;
+    if args.output.json {
+        return print_json(&s);
     }
     println!("Frequency response of '{}' from {} ({}), {} points {}–{} Hz", s.model, s.from, s.quantity, s.frequencies_hz.len(), args.fmin, args.fmax);
     println!();
@@ -331,7 +324,7 @@ pub fn run(args: &FrfArgs) -> Result<()> {
         println!("Note: {n}");
     }
     if let Some(p) = written {
-        println!("\nWrote {}/ (frf.csv, frf_magnitude*.svg, frf_phase*.svg)", p.display());
+        print_written(&p, "frf.csv, frf_magnitude*.svg, frf_phase*.svg");
     }
     Ok(())
 }

@@ -6,7 +6,7 @@
 //! least-violating design marked infeasible, so the run is not mistaken for a success); 130
 //! when interrupted by Ctrl-C (the best so far is written first); 2 for usage errors (clap).
 
-use crate::output::OutputDir;
+use crate::output::{out_help, print_json, print_written, with_output, OutputArgs};
 use crate::plot::{svg, Chart, Scale, Series};
 use crate::report::{esc, inline_svg, table, Report};
 use crate::table::Table;
@@ -25,18 +25,12 @@ static STOP: AtomicBool = AtomicBool::new(false);
 /// Optimise seat and suspension parameters of a model for the occupant's exposure.
 #[derive(Args)]
 #[command(after_help = "The spec (TOML) names the base model, scenarios (roads), design variables with bounds, objectives, constraints and the algorithm; see examples/optimize-paper-seat.toml.\n\nExamples:\n  wbv optimize examples/optimize-paper-seat.toml --out results/seat\n  wbv optimize examples/optimize-paper-pareto.toml --json --threads 2\n\nExit codes: 0 success; 1 bad input, or no design met the constraints (outputs still written); 130 interrupted (best so far written); 2 usage.")]
+#[command(mut_arg("out", out_help("Write the optimised model, tables, convergence, Pareto front and report.html here")))]
 pub struct OptimizeArgs {
     /// The optimisation spec (TOML).
     pub spec: PathBuf,
-    /// Print one JSON object on stdout instead of tables.
-    #[arg(long)]
-    pub json: bool,
-    /// Write the optimised model, tables, convergence, Pareto front and report.html here.
-    #[arg(long, value_name = "DIR")]
-    pub out: Option<PathBuf>,
-    /// Replace an existing output folder that wbv did not write.
-    #[arg(long)]
-    pub force: bool,
+    #[command(flatten)]
+    pub output: OutputArgs,
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
@@ -560,41 +554,37 @@ pub fn run(args: &OptimizeArgs) -> Result<()> {
     if let Some(t) = args.threads {
         spec.settings.threads = t;
     }
-    let dir = args.out.as_ref().map(|p| OutputDir::create(p, args.force)).transpose()?;
-    // Ctrl-C asks the search to stop after the current generation; a second one is not
-    // caught twice (the handler only sets the flag), so the user can still kill the process.
-    let _ = ctrlc::set_handler(|| STOP.store(true, Ordering::SeqCst));
-    let show = !args.quiet && std::io::stderr().is_terminal();
-    let bar = if show {
-        let b = indicatif::ProgressBar::new(spec.settings.generations as u64 + 1);
-        b.set_style(
-            indicatif::ProgressStyle::with_template("{bar:30} generation {pos}/{len}  best {msg}  elapsed {elapsed}  left {eta}")
-                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-        );
-        b
-    } else {
-        indicatif::ProgressBar::hidden()
+    let compute = || {
+        // Ctrl-C asks the search to stop after the current generation; a second one is not
+        // caught twice (the handler only sets the flag), so the user can still kill the process.
+        let _ = ctrlc::set_handler(|| STOP.store(true, Ordering::SeqCst));
+        let show = !args.quiet && std::io::stderr().is_terminal();
+        let bar = if show {
+            let b = indicatif::ProgressBar::new(spec.settings.generations as u64 + 1);
+            b.set_style(
+                indicatif::ProgressStyle::with_template("{bar:30} generation {pos}/{len}  best {msg}  elapsed {elapsed}  left {eta}")
+                    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+            );
+            b
+        } else {
+            indicatif::ProgressBar::hidden()
+        };
+        let outcome = optimize::optimize(&spec, &STOP, &mut |g| {
+            bar.set_position(g.generation as u64 + 1);
+            let f = &g.best.fitness;
+            bar.set_message(format!("{}{}", num(f.objectives[0]), if f.feasible() { "" } else { " (infeasible)" }));
+        })?;
+        bar.finish_and_clear();
+        let summary = summarise(&spec, &outcome);
+        Ok((outcome, summary))
     };
-    let outcome = optimize::optimize(&spec, &STOP, &mut |g| {
-        bar.set_position(g.generation as u64 + 1);
-        let f = &g.best.fitness;
-        bar.set_message(format!("{}{}", num(f.objectives[0]), if f.feasible() { "" } else { " (infeasible)" }));
-    })?;
-    bar.finish_and_clear();
-    let summary = summarise(&spec, &outcome);
-    let written = match dir {
-        Some(d) => {
-            write_outputs(d.path(), &spec, &summary, &outcome)?;
-            Some(d.commit()?)
-        }
-        None => None,
-    };
-    if args.json {
-        println!("{}", serde_json::to_string_pretty(&summary)?);
+    let ((outcome, summary), written) = with_output(&args.output, compute, |dir, (outcome, summary)| write_outputs(dir, &spec, summary, outcome))?;
+    if args.output.json {
+        print_json(&summary)?;
     } else {
         print!("{}", human(&summary));
         match &written {
-            Some(p) => println!("\nWrote {}/ (optimised-model.toml, report.html, summary.json, convergence.csv/.svg{})", p.display(), if summary.pareto.is_empty() { "" } else { ", pareto.csv/.svg" }),
+            Some(p) => print_written(p, &format!("optimised-model.toml, report.html, summary.json, convergence.csv/.svg{}", if summary.pareto.is_empty() { "" } else { ", pareto.csv/.svg" })),
             None => println!("\nAdd --out DIR for the optimised model (TOML for `wbv simulate`), the report and the plots."),
         }
     }

@@ -1,16 +1,16 @@
 //! `wbv road SPEC [--length M] [--step M] [--out DIR] [--json]`: a road profile for inspection.
 
-use crate::output::OutputDir;
+use crate::output::{out_default, print_json, print_written, with_output, OutputArgs};
 use crate::plot::{write_svg, Chart, Scale, Series};
 use crate::table::Table;
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use serde::Serialize;
 use std::io::Write;
-use std::path::PathBuf;
+use std::path::Path;
 use wbv::model::Track;
 use wbv::road::iso8608::{Iso8608, RoadClass};
-use wbv::road::spectrum::welch;
+use wbv::road::spectrum::{welch, Psd};
 use wbv::road::{RoadDefaults, RoadSpec, Term};
 
 /// Most samples `wbv road` writes (the CSV would pass 1 GB beyond).
@@ -42,6 +42,8 @@ Examples:
   wbv road bump:height=0.05,length=0.5,at=10
   wbv road 'iso8608:C,seed=3+pothole:depth=0.04,length=0.6,at=50,track=left'
   wbv road sine:amplitude=0.025,wavelength=1")]
+#[command(mut_arg("out", out_default("Folder for profile.csv, psd.csv, psd.svg, profile.svg and summary.json", "wbv-road")))]
+#[command(mut_arg("json", |a| a.help("Print one JSON object on stdout instead of a table")))]
 pub struct RoadArgs {
     /// The road (see below).
     pub spec: String,
@@ -59,15 +61,8 @@ pub struct RoadArgs {
     /// exponential:rho=R,width=B.
     #[arg(long, value_name = "RELATION")]
     pub tracks: Option<String>,
-    /// Folder for profile.csv, psd.csv, psd.svg, profile.svg and summary.json.
-    #[arg(long, value_name = "DIR", default_value = "wbv-road")]
-    pub out: PathBuf,
-    /// Replace an existing output folder that wbv did not write.
-    #[arg(long)]
-    pub force: bool,
-    /// Print one JSON object on stdout instead of a table.
-    #[arg(long)]
-    pub json: bool,
+    #[command(flatten)]
+    pub output: OutputArgs,
 }
 
 /// One track's figures.
@@ -146,6 +141,14 @@ fn default_length(spec: &RoadSpec) -> Result<f64> {
     Ok(len)
 }
 
+/// A generated profile with its spectra, ready to write.
+struct Generated {
+    distance: Vec<f64>,
+    heights: [Vec<f64>; 2],
+    psd: [Psd; 2],
+    summary: Summary,
+}
+
 /// Runs `wbv road`.
 pub fn run(args: &RoadArgs) -> Result<()> {
     let mut defaults = RoadDefaults::default();
@@ -173,20 +176,82 @@ pub fn run(args: &RoadArgs) -> Result<()> {
     }
     let mut profile = spec.profile()?;
     profile.check_span(0.0, length, length)?;
-    let out = OutputDir::create(&args.out, args.force)?;
-    let dir = out.path();
+    let isos = spec.iso_psds();
+    // The class lines over the (first) ISO band, or ISO 8608's own.
+    let band = isos.first().copied().unwrap_or(Iso8608::class(RoadClass::A));
 
-    let mut heights = [vec![0.0; samples], vec![0.0; samples]];
-    let mut slope = vec![0.0; samples];
-    for (t, track) in [Track::Left, Track::Right].into_iter().enumerate() {
-        // In blocks, as a simulation draws it.
-        for start in (0..samples).step_by(4096) {
-            let end = (start + 4096).min(samples);
-            profile.fill(track, start as f64 * args.step, args.step, &mut heights[t][start..end], &mut slope[start..end]);
+    let generate = || -> Result<Generated> {
+        let mut heights = [vec![0.0; samples], vec![0.0; samples]];
+        let mut slope = vec![0.0; samples];
+        for (t, track) in [Track::Left, Track::Right].into_iter().enumerate() {
+            // In blocks, as a simulation draws it.
+            for start in (0..samples).step_by(4096) {
+                let end = (start + 4096).min(samples);
+                profile.fill(track, start as f64 * args.step, args.step, &mut heights[t][start..end], &mut slope[start..end]);
+            }
         }
+        let distance: Vec<f64> = (0..samples).map(|i| i as f64 * args.step).collect();
+        // Welch: the longest power-of-two segment giving at least 8 averages.
+        let mut segment = 16usize;
+        while samples >= 9 * segment {
+            segment *= 2;
+        }
+        let psd = [welch(&heights[0], args.step, segment)?, welch(&heights[1], args.step, segment)?];
+        let stats = |name: &'static str, h: &[f64]| TrackSummary {
+            track: name,
+            rms_height_m: (h.iter().map(|v| v * v).sum::<f64>() / h.len() as f64).sqrt(),
+            max_height_m: h.iter().cloned().fold(f64::NEG_INFINITY, f64::max),
+            min_height_m: h.iter().cloned().fold(f64::INFINITY, f64::min),
+        };
+        let summary = Summary {
+            kind: spec.kind(),
+            description: profile.describe(),
+            spec: spec.canonical(),
+            length_m: distance[samples - 1],
+            step_m: args.step,
+            samples,
+            tracks: vec![stats("left", &heights[0]), stats("right", &heights[1])],
+            iso8608_expected_rms_m: (!isos.is_empty()).then(|| isos.iter().map(|p| p.rms_height_m().powi(2)).sum::<f64>().sqrt()),
+            psd_segment_m: segment as f64 * args.step,
+            psd_resolution_cycles_per_m: psd[0].frequency[1],
+            psd_averages: psd[0].segments,
+            output_folder: String::new(),
+        };
+        Ok(Generated { distance, heights, psd, summary })
+    };
+    let (generated, written) = with_output(&args.output, generate, |dir, g| write_outputs(dir, g, &band))?;
+    let mut summary = generated.summary;
+    // summary.json inside the folder keeps it empty: the folder may be moved.
+    summary.output_folder = written.as_deref().map(|p| p.display().to_string()).unwrap_or_default();
+    if args.output.json {
+        return print_json(&summary);
     }
-    let distance: Vec<f64> = (0..samples).map(|i| i as f64 * args.step).collect();
+    println!("Road: {}", summary.description);
+    println!("Spec: {}", summary.spec);
+    println!("{} m every {} m ({} samples)\n", summary.length_m, summary.step_m, summary.samples);
+    let mut t = Table::new(["track", "r.m.s. height (mm)", "max (mm)", "min (mm)"]);
+    for s in &summary.tracks {
+        t.row([s.track.to_string(), format!("{:.3}", s.rms_height_m * 1e3), format!("{:.3}", s.max_height_m * 1e3), format!("{:.3}", s.min_height_m * 1e3)]);
+    }
+    print!("{}", t.render());
+    if let Some(e) = summary.iso8608_expected_rms_m {
+        println!("\nISO 8608 r.m.s. height over the band (closed form): {:.3} mm", e * 1e3);
+    }
+    println!(
+        "PSD: Welch, Hann, {} m segments ({:.4} cycles/m resolution, {} averages)",
+        summary.psd_segment_m, summary.psd_resolution_cycles_per_m, summary.psd_averages
+    );
+    if let Some(p) = written {
+        print_written(&p, "profile.csv, psd.csv, psd.svg, profile.svg, summary.json");
+    }
+    Ok(())
+}
 
+/// Writes profile.csv, psd.csv, psd.svg (against the class lines over `band`), profile.svg and
+/// summary.json into `dir`.
+fn write_outputs(dir: &Path, g: &Generated, band: &Iso8608) -> Result<()> {
+    let Generated { distance, heights, psd, summary } = g;
+    let samples = distance.len();
     let path = dir.join("profile.csv");
     let mut w = std::io::BufWriter::new(std::fs::File::create(&path).with_context(|| format!("cannot write {}", path.display()))?);
     writeln!(w, "distance [m],left height [m],right height [m]")?;
@@ -195,12 +260,6 @@ pub fn run(args: &RoadArgs) -> Result<()> {
     }
     w.flush()?;
 
-    // Welch: the longest power-of-two segment giving at least 8 averages.
-    let mut segment = 16usize;
-    while samples >= 9 * segment {
-        segment *= 2;
-    }
-    let psd = [welch(&heights[0], args.step, segment)?, welch(&heights[1], args.step, segment)?];
     let path = dir.join("psd.csv");
     let mut w = std::io::BufWriter::new(std::fs::File::create(&path).with_context(|| format!("cannot write {}", path.display()))?);
     writeln!(w, "spatial frequency [cycles/m],left PSD [m^3],right PSD [m^3]")?;
@@ -209,9 +268,7 @@ pub fn run(args: &RoadArgs) -> Result<()> {
     }
     w.flush()?;
 
-    // The class lines over the (first) ISO band, or ISO 8608's own.
-    let isos = spec.iso_psds();
-    let band = isos.first().copied().unwrap_or(Iso8608::class(RoadClass::A));
+    let band = *band;
     let grid: Vec<f64> = (0..=100).map(|i| band.n_min * (band.n_max / band.n_min).powf(i as f64 / 100.0)).collect();
     let lines: Vec<(String, Vec<f64>)> = RoadClass::ALL
         .iter()
@@ -241,7 +298,6 @@ pub fn run(args: &RoadArgs) -> Result<()> {
         // leakage floor outside the band is not the road.
         y_range: Some((RoadClass::A.gd_n0() * (band.n_max / 0.1f64).powi(-2) * 1e-3, RoadClass::H.gd_n0() * (band.n_min / 0.1f64).powi(-2) * 10.0)),
     };
-    let _ = fmax;
     write_svg(&chart, &dir.join("psd.svg"), 900, 560)?;
     let stride = (samples / 20_000).max(1);
     let xs: Vec<f64> = distance.iter().step_by(stride).copied().collect();
@@ -253,50 +309,6 @@ pub fn run(args: &RoadArgs) -> Result<()> {
     }
     let chart = Chart { title: "Road profile", x_label: "distance (m)", y_label: "height (m)", x_scale: Scale::Linear, y_scale: Scale::Linear, series, x_range: None, y_range: None };
     write_svg(&chart, &dir.join("profile.svg"), 900, 420)?;
-
-    let stats = |name: &'static str, h: &[f64]| TrackSummary {
-        track: name,
-        rms_height_m: (h.iter().map(|v| v * v).sum::<f64>() / h.len() as f64).sqrt(),
-        max_height_m: h.iter().cloned().fold(f64::NEG_INFINITY, f64::max),
-        min_height_m: h.iter().cloned().fold(f64::INFINITY, f64::min),
-    };
-    let expected = (!isos.is_empty()).then(|| isos.iter().map(|p| p.rms_height_m().powi(2)).sum::<f64>().sqrt());
-    let mut summary = Summary {
-        kind: spec.kind(),
-        description: profile.describe(),
-        spec: spec.canonical(),
-        length_m: distance[samples - 1],
-        step_m: args.step,
-        samples,
-        tracks: vec![stats("left", &heights[0]), stats("right", &heights[1])],
-        iso8608_expected_rms_m: expected,
-        psd_segment_m: segment as f64 * args.step,
-        psd_resolution_cycles_per_m: psd[0].frequency[1],
-        psd_averages: psd[0].segments,
-        output_folder: String::new(),
-    };
-    std::fs::write(dir.join("summary.json"), serde_json::to_string_pretty(&summary)? + "\n")?;
-    let written = out.commit()?;
-    summary.output_folder = written.display().to_string();
-    if args.json {
-        println!("{}", serde_json::to_string_pretty(&summary)?);
-        return Ok(());
-    }
-    println!("Road: {}", summary.description);
-    println!("Spec: {}", summary.spec);
-    println!("{} m every {} m ({} samples)\n", summary.length_m, summary.step_m, summary.samples);
-    let mut t = Table::new(["track", "r.m.s. height (mm)", "max (mm)", "min (mm)"]);
-    for s in &summary.tracks {
-        t.row([s.track.to_string(), format!("{:.3}", s.rms_height_m * 1e3), format!("{:.3}", s.max_height_m * 1e3), format!("{:.3}", s.min_height_m * 1e3)]);
-    }
-    print!("{}", t.render());
-    if let Some(e) = expected {
-        println!("\nISO 8608 r.m.s. height over the band (closed form): {:.3} mm", e * 1e3);
-    }
-    println!(
-        "PSD: Welch, Hann, {} m segments ({:.4} cycles/m resolution, {} averages)",
-        summary.psd_segment_m, summary.psd_resolution_cycles_per_m, summary.psd_averages
-    );
-    println!("\nWrote {}/ (profile.csv, psd.csv, psd.svg, profile.svg, summary.json)", written.display());
+    std::fs::write(dir.join("summary.json"), serde_json::to_string_pretty(summary)? + "\n")?;
     Ok(())
 }

@@ -1,11 +1,11 @@
 //! `wbv run`: the main job, the paper's half car over wbv's default road, beside Table 2.
 
 use super::simulate::{print_human, simulate, write_outputs, RoadArgs, RunOptions};
-use crate::output::OutputDir;
+use crate::output::{out_default, print_json, print_written, with_output, OutputArgs};
 use crate::report::simulation::PaperTable;
-use anyhow::Result;
+use anyhow::{Context, Result};
 use clap::Args;
-use std::path::PathBuf;
+use std::path::Path;
 
 /// The paper's Table 2: r.m.s. accelerations (m/s²) of each mass over 120 s, as printed.
 /// It cannot be reproduced by any single sinusoid (ERRATA.md); shown for comparison only.
@@ -29,16 +29,10 @@ moves more than its upper torso, the opposite of Table 2 (ERRATA.md). wbv is not
 /// The main job: the paper's 8-DOF half car, 120 s over wbv's default road, judged by ISO 2631.
 #[derive(Args)]
 #[command(after_help = "Examples:\n  wbv run\n  wbv run --out results/ --hours 6\n  wbv run --json\n  wbv run --road iso8608:C --speed 3 --seed 7")]
+#[command(mut_arg("out", out_default("Folder for the results", "wbv-out")))]
 pub struct RunArgs {
-    /// Folder for the results.
-    #[arg(long, value_name = "DIR", default_value = "wbv-out")]
-    pub out: PathBuf,
-    /// Replace an existing output folder that wbv did not write.
-    #[arg(long)]
-    pub force: bool,
-    /// Print one JSON object on stdout instead of tables.
-    #[arg(long)]
-    pub json: bool,
+    #[command(flatten)]
+    pub output: OutputArgs,
     /// Also write PNG copies of the plots.
     #[arg(long)]
     pub png: bool,
@@ -51,20 +45,23 @@ pub struct RunArgs {
 /// Runs `wbv run`.
 pub fn run(args: &RunArgs) -> Result<()> {
     let model = wbv::presets::load("saravanan-half-car", &[])?;
-    let out = OutputDir::create(&args.out, args.force)?;
-    let mut outcome = simulate(model, &args.road, &args.options)?;
-    outcome.summary.notes.push(WHY_DIFFERENT.into());
-    write_outputs(out.path(), &outcome, Some(PaperTable { rows: &PAPER_TABLE_2, why: WHY_DIFFERENT }), args.png)?;
-    let written = out.commit()?;
-    if args.json {
+    let compute = || {
+        let mut outcome = simulate(model, &args.road, &args.options)?;
+        outcome.summary.notes.push(WHY_DIFFERENT.into());
+        Ok(outcome)
+    };
+    let write = |dir: &Path, outcome: &_| write_outputs(dir, outcome, Some(PaperTable { rows: &PAPER_TABLE_2, why: WHY_DIFFERENT }), args.png);
+    let (outcome, written) = with_output(&args.output, compute, write)?;
+    let written = written.context("wbv run always writes its folder")?;
+    if args.output.json {
         let mut v = serde_json::to_value(&outcome.summary)?;
         v["paper_table_2_rms_acceleration"] = serde_json::json!(PAPER_TABLE_2.iter().map(|(n, a)| (n.to_string(), *a)).collect::<std::collections::BTreeMap<_, _>>());
         v["output_folder"] = serde_json::json!(written.display().to_string());
-        println!("{}", serde_json::to_string_pretty(&v)?);
+        print_json(&v)?;
     } else {
         let paper = |name: &str| PAPER_TABLE_2.iter().find(|(n, _)| *n == name).map(|(_, a)| format!("{a:.2}"));
         print_human(&outcome.summary, Some(("paper Table 2 r.m.s. (m/s²)", &paper)));
-        println!("\nWrote {}/ (timeseries.csv, summary.json, *.svg)", written.display());
+        print_written(&written, "timeseries.csv, summary.json, *.svg");
         println!("Report: {}", written.join("report.html").display());
     }
     Ok(())

@@ -1,13 +1,13 @@
 //! `wbv simulate MODEL [road] [--duration S] [--rate HZ] [--set P=V]… [--out DIR] [--json]`.
 
-use crate::output::OutputDir;
+use crate::output::{out_help, print_json, print_written, with_output, OutputArgs};
 use crate::report::simulation::{simulation_report, PaperTable};
 use crate::table::Table;
 use anyhow::{Context, Result};
 use clap::Args;
 use serde::Serialize;
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use wbv::assembly::OutputKind;
 use wbv::model::Swaps;
 use wbv::road::{contact_delays, RoadDefaults, RoadInput, RoadSpec, SineRoad, SineSpec};
@@ -177,6 +177,7 @@ pub struct RunOptions {
 /// ISO 2631-1 assessment of the seat.
 #[derive(Args)]
 #[command(after_help = "Examples:\n  wbv simulate saravanan-half-car\n  wbv simulate my-tractor.toml --speed 3 --wavelength 2 --duration 60 --json\n  wbv simulate saravanan-half-car --set seat-body.k=3000 --out results/\n  wbv simulate saravanan-full-car --road iso8608:D --speed 3 --tracks independent --seed 7\n  wbv simulate saravanan-full-car --occupant boileau-rakheja-4dof --road bump:height=0.05,length=0.5,at=10 --duration 20\n  wbv simulate saravanan-full-car --road iso8608:D --tracks exponential:rho=2,width=1.8")]
+#[command(mut_arg("out", out_help("Write timeseries.csv, summary.json and plots to this folder")))]
 pub struct SimulateArgs {
     /// A preset name or a model file (TOML; a parts file composes a vehicle, seat and occupant).
     pub model: String,
@@ -193,15 +194,8 @@ pub struct SimulateArgs {
     /// no transient; ISO figures of the seat by the sine identities. Sine roads only.
     #[arg(long, conflicts_with_all = ["out", "road"])]
     pub steady: bool,
-    /// Write timeseries.csv, summary.json and plots to this folder.
-    #[arg(long, value_name = "DIR")]
-    pub out: Option<PathBuf>,
-    /// Replace an existing output folder that wbv did not write.
-    #[arg(long)]
-    pub force: bool,
-    /// Print one JSON object on stdout instead of tables.
-    #[arg(long)]
-    pub json: bool,
+    #[command(flatten)]
+    pub output: OutputArgs,
     /// With --out, also write PNG copies of the plots.
     #[arg(long, requires = "out")]
     pub png: bool,
@@ -688,28 +682,20 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
     let model = wbv::model::parts::resolve(&args.model, &args.sets, &args.parts.swaps()?)?;
     if args.steady {
         let summary = steady_summary(&model, &args.road, &args.options)?;
-        if args.json {
-            println!("{}", serde_json::to_string_pretty(&summary)?);
+        if args.output.json {
+            print_json(&summary)?;
         } else {
             print_human(&summary, None);
         }
         return Ok(());
     }
-    let out = args.out.as_ref().map(|p| OutputDir::create(p, args.force)).transpose()?;
-    let outcome = simulate(model, &args.road, &args.options)?;
-    let written = match out {
-        Some(dir) => {
-            write_outputs(dir.path(), &outcome, None, args.png)?;
-            Some(dir.commit()?)
-        }
-        None => None,
-    };
-    if args.json {
-        println!("{}", serde_json::to_string_pretty(&outcome.summary)?);
+    let (outcome, written) = with_output(&args.output, || simulate(model, &args.road, &args.options), |dir, o| write_outputs(dir, o, None, args.png))?;
+    if args.output.json {
+        print_json(&outcome.summary)?;
     } else {
         print_human(&outcome.summary, None);
         if let Some(p) = written {
-            println!("\nWrote {}/ (report.html, timeseries.csv, summary.json, *.svg)", p.display());
+            print_written(&p, "report.html, timeseries.csv, summary.json, *.svg");
         }
     }
     Ok(())
