@@ -141,6 +141,19 @@ fn default_length(spec: &RoadSpec) -> Result<f64> {
     Ok(len)
 }
 
+/// `--seed` and `--tracks` as the defaults of a spec's random terms (`wbv road` and every verb
+/// that takes `--road`).
+pub fn road_defaults(seed: Option<u64>, tracks: Option<&str>) -> Result<RoadDefaults> {
+    let mut d = RoadDefaults::default();
+    if let Some(s) = seed {
+        d.seed = s;
+    }
+    if let Some(t) = tracks {
+        d.tracks = wbv::road::spec::parse_tracks(t, None, None).map_err(|e| anyhow::anyhow!("--tracks: {e}"))?;
+    }
+    Ok(d)
+}
+
 /// A generated profile with its spectra, ready to write.
 struct Generated {
     distance: Vec<f64>,
@@ -151,14 +164,7 @@ struct Generated {
 
 /// Runs `wbv road`.
 pub fn run(args: &RoadArgs) -> Result<()> {
-    let mut defaults = RoadDefaults::default();
-    if let Some(s) = args.seed {
-        defaults.seed = s;
-    }
-    if let Some(t) = &args.tracks {
-        defaults.tracks = wbv::road::spec::parse_tracks(t, None, None).map_err(|e| anyhow::anyhow!("--tracks: {e}"))?;
-    }
-    let spec = RoadSpec::parse(&args.spec, &defaults)?;
+    let spec = RoadSpec::parse(&args.spec, &road_defaults(args.seed, args.tracks.as_deref())?)?;
     if !(args.step.is_finite() && args.step > 0.0) {
         bail!("--step must be positive and finite, got {} m", args.step);
     }

@@ -119,14 +119,7 @@ impl RoadArgs {
 
     /// `--seed` and `--tracks` as defaults of the spec's random terms.
     pub fn defaults(&self) -> Result<RoadDefaults> {
-        let mut d = RoadDefaults::default();
-        if let Some(s) = self.seed {
-            d.seed = s;
-        }
-        if let Some(t) = &self.tracks {
-            d.tracks = wbv::road::spec::parse_tracks(t, None, None).map_err(|e| anyhow::anyhow!("--tracks: {e}"))?;
-        }
-        Ok(d)
+        super::road::road_defaults(self.seed, self.tracks.as_deref())
     }
 }
 
