@@ -75,7 +75,7 @@ pub fn check_options(sys: &LinearSystem, opts: &SimOptions) -> Result<()> {
 
 /// The state stepper: modal when possible, dense otherwise.
 enum Stepper {
-    Modal(ModalStepper),
+    Modal(Box<ModalStepper>),
     Dense(Discrete),
 }
 
@@ -130,7 +130,7 @@ impl Simulator {
             Some(modes) => {
                 let m = ModalStepper::new(modes, &d);
                 let (width, coef) = (m.width(), m.output_weights(&map.c));
-                (Stepper::Modal(m), width, coef)
+                (Stepper::Modal(Box::new(m)), width, coef)
             }
             None => (Stepper::Dense(d), 2 * sys.n(), map.c.transpose()),
         };
