@@ -11,7 +11,7 @@ use std::path::Path;
 use wbv::assembly::OutputKind;
 use wbv::model::Swaps;
 use wbv::road::{contact_delays, RoadDefaults, RoadInput, RoadSpec, SineRoad, SineSpec};
-use wbv::sim::{peak, rms, SimOptions, TimeResponse};
+use wbv::sim::{RmsPeak, SimOptions, TimeResponse};
 use wbv::{LinearSystem, Model};
 use wbv_iso2631::SeatAssessment;
 
@@ -357,7 +357,14 @@ pub fn simulate(model: Model, road_args: &RoadArgs, opts: &RunOptions) -> Result
     let rows: Vec<usize> = (0..sim.output_map().names.len()).collect();
     let samples = (opts.duration * opts.rate).round() as usize;
     let response = sim.run(road.as_mut(), samples, &rows)?;
-    let stats = |name: &str, kind| response.get(name, kind).map(|x| (rms(x), peak(x))).unwrap_or((0.0, 0.0));
+    // One pass per series: the whole response is several times the size of the caches.
+    let stats = |name: &str, kind| {
+        response.get(name, kind).map_or((0.0, 0.0), |x| {
+            let mut a = RmsPeak::default();
+            a.add(x);
+            (a.rms(), a.peak())
+        })
+    };
     let dofs = sys
         .dofs
         .iter()
