@@ -5,7 +5,7 @@ use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use std::hint::black_box;
 use wbv::assembly::OutputKind;
 use wbv::road::{SineRoad, SineSpec};
-use wbv::sim::{peak, rms, RmsPeak, Simulator, BLOCK_LEN};
+use wbv::sim::{RmsPeak, Simulator, BLOCK_LEN};
 use wbv::{presets, LinearSystem};
 
 fn half_car(c: &mut Criterion) {
@@ -23,8 +23,14 @@ fn half_car(c: &mut Criterion) {
         b.iter(|| {
             let mut road = SineRoad::new(&model, SineSpec::PAPER_DEFAULT).unwrap();
             let r = sim.run(&mut road, samples, &acc).unwrap();
-            let s: f64 = (0..acc.len()).map(|i| rms(r.series(i)) + peak(r.series(i))).sum();
-            black_box(s)
+            let stats: Vec<RmsPeak> = (0..acc.len())
+                .map(|i| {
+                    let mut s = RmsPeak::default();
+                    s.add(r.series(i));
+                    s
+                })
+                .collect();
+            black_box((r, stats))
         })
     });
     g.bench_function("120 s, all 44 outputs stored (disp., vel., accel., link deflection, force)", |b| {
