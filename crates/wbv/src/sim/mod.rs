@@ -124,7 +124,6 @@ impl Simulator {
         let map = sys.outputs();
         let nc = sys.contacts.len();
         let ny = map.names.len();
-        // Output rows as functions of the stepped coordinates (re/im parts for modes).
         // Output rows as functions of the stepped coordinates.
         let (stepper, width, coef) = match Modes::new(&ss.a).filter(|_| modal) {
             Some(modes) => {
