@@ -1,9 +1,12 @@
-//! Output folders that appear whole or not at all: written into a temporary sibling folder,
-//! renamed into place at the end.
+//! What the verbs put out, the same way in each: output folders that appear whole or not at
+//! all (written into a temporary sibling folder, renamed into place at the end), the flags that
+//! ask for them, and JSON on stdout.
 
 use anyhow::{bail, Context, Result};
 use clap::{Arg, Args};
 use serde::Serialize;
+use std::fs::File;
+use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 
 /// The marker file that says a folder was written by wbv (and may be replaced by it).
@@ -110,6 +113,18 @@ pub fn with_output<T>(
         None => None,
     };
     Ok((value, written))
+}
+
+/// A buffered new file `name` in `dir`; the error names it.
+pub fn create_file(dir: &Path, name: &str) -> Result<BufWriter<File>> {
+    let path = dir.join(name);
+    let file = File::create(&path).with_context(|| format!("cannot write {}", path.display()))?;
+    Ok(BufWriter::new(file))
+}
+
+/// Writes `value` as pretty JSON with a final newline to `name` in `dir` (summary.json).
+pub fn write_json(dir: &Path, name: &str, value: &impl Serialize) -> Result<()> {
+    std::fs::write(dir.join(name), serde_json::to_string_pretty(value)? + "\n").with_context(|| format!("cannot write {name}"))
 }
 
 /// Prints `value` as one pretty JSON object on stdout (the `--json` form of every verb).

@@ -2,7 +2,7 @@
 //! [--position P] [--purpose health|comfort] [--weighting z=Wk]… [--hours H] [--json] [--out DIR]`:
 //! ISO 2631-1 assessment of a measured record, streamed block by block (constant memory).
 
-use crate::output::{out_help, print_json, print_written, with_output, OutputArgs};
+use crate::output::{create_file, out_help, print_json, print_written, with_output, write_json, OutputArgs};
 use crate::table::Table;
 use anyhow::{bail, Context, Result};
 use clap::Args;
@@ -858,10 +858,8 @@ pub fn write_outputs(dir: &Path, s: &Summary) -> Result<()> {
     for f in &figures {
         std::fs::write(dir.join(format!("{}.svg", f.file_stem)), &f.svg)?;
     }
-    let json = serde_json::to_string_pretty(s)?;
-    std::fs::write(dir.join("summary.json"), json + "\n").context("cannot write summary.json")?;
-    let path = dir.join("metrics.csv");
-    let mut w = std::io::BufWriter::new(std::fs::File::create(&path).with_context(|| format!("cannot write {}", path.display()))?);
+    write_json(dir, "summary.json", s)?;
+    let mut w = create_file(dir, "metrics.csv")?;
     writeln!(
         w,
         "axis,source,weighting,k,unit,aw,mtvv,mtvv_exponential,vdv [m/s^1.75],msdv [m/s^1.5],peak,crest_factor,mtvv_ratio,vdv_ratio"

@@ -1,6 +1,7 @@
 //! `wbv exposure --op AW:DURATION… [--vdv VDV:MEASURED:EXPOSURE…] [--json]`: a working day
 //! of several operations combined into A(8) (and the daily VDV), against Directive 2002/44/EC.
 
+use crate::output::print_json;
 use crate::table::Table;
 use anyhow::{bail, Context, Result};
 use clap::Args;
@@ -365,7 +366,7 @@ pub fn print_human(s: &Summary) {
 pub fn run(args: &ExposureArgs) -> Result<()> {
     let s = combine(args)?;
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&s)?);
+        print_json(&s)?;
     } else {
         print_human(&s);
     }

@@ -2,7 +2,7 @@
 //! (transmissibility from the road, link deflection and force, and the occupant's seat-to-head
 //! transmissibility, apparent mass and impedance), as tables, JSON, CSV and SVG plots.
 
-use crate::output::{out_help, print_json, print_written, with_output, OutputArgs};
+use crate::output::{create_file, out_help, print_json, print_written, with_output, OutputArgs};
 use crate::plot::{write_svg, Chart, Scale, Series};
 use crate::table::Table;
 use anyhow::{bail, Context, Result};
@@ -240,8 +240,7 @@ pub fn compute(args: &FrfArgs) -> Result<FrfSummary> {
 
 /// Writes frf.csv, frf_magnitude.svg and frf_phase.svg.
 pub fn write_outputs(dir: &Path, s: &FrfSummary) -> Result<()> {
-    let path = dir.join("frf.csv");
-    let mut w = std::io::BufWriter::new(std::fs::File::create(&path).with_context(|| format!("cannot write {}", path.display()))?);
+    let mut w = create_file(dir, "frf.csv")?;
     write!(w, "frequency [Hz]")?;
     for c in &s.outputs {
         write!(w, ",{} magnitude [{}],{} phase [deg]", c.name, c.unit, c.name)?;

@@ -11,3 +11,33 @@ pub mod random;
 pub mod road;
 pub mod run;
 pub mod simulate;
+
+use anyhow::{bail, Result};
+use wbv::assembly::OutputKind;
+
+/// Checks `--hours` (hours of such driving a day): more than 0, at most a day.
+pub fn check_hours(hours: f64) -> Result<()> {
+    if !(hours.is_finite() && hours > 0.0 && hours <= 24.0) {
+        bail!("--hours must be more than 0 and at most 24, got {hours} h");
+    }
+    Ok(())
+}
+
+/// Checks `--speed` (forward speed, m/s): positive and finite.
+pub fn check_speed(speed: f64) -> Result<()> {
+    if !(speed.is_finite() && speed > 0.0) {
+        bail!("--speed must be positive and finite, got {speed} m/s");
+    }
+    Ok(())
+}
+
+/// The quantity an output row measures, in words (CSV headers, JSON).
+pub fn kind_name(k: OutputKind) -> &'static str {
+    match k {
+        OutputKind::Displacement => "displacement",
+        OutputKind::Velocity => "velocity",
+        OutputKind::Acceleration => "acceleration",
+        OutputKind::Deflection => "deflection",
+        OutputKind::Force => "force",
+    }
+}

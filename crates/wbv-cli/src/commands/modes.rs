@@ -1,6 +1,7 @@
 //! `wbv modes MODEL [--json] [--set P=V]…`: damped modes with shapes, overdamped roots and the
 //! undamped natural frequencies.
 
+use crate::output::print_json;
 use crate::table::Table;
 use anyhow::Result;
 use clap::Args;
@@ -104,8 +105,7 @@ pub fn run(args: &ModesArgs) -> Result<()> {
                 .collect(),
             undamped_hz: an.undamped_hz.clone(),
         };
-        println!("{}", serde_json::to_string_pretty(&out)?);
-        return Ok(());
+        return print_json(&out);
     }
     println!("Modes of '{}' ({} DOF)", model.model.name, sys.n());
     println!();

@@ -6,7 +6,7 @@
 //! least-violating design marked infeasible, so the run is not mistaken for a success); 130
 //! when interrupted by Ctrl-C (the best so far is written first); 2 for usage errors (clap).
 
-use crate::output::{out_help, print_json, print_written, with_output, OutputArgs};
+use crate::output::{out_help, print_json, print_written, with_output, write_json, OutputArgs};
 use crate::plot::{svg, Chart, Scale, Series};
 use crate::report::{esc, inline_svg, table, Report};
 use crate::table::Table;
@@ -535,7 +535,7 @@ fn report(s: &Summary, figs: &[(String, String)]) -> String {
 fn write_outputs(dir: &Path, spec: &Spec, s: &Summary, out: &Outcome) -> Result<()> {
     let w = |name: &str, text: &str| std::fs::write(dir.join(name), text).with_context(|| format!("cannot write {name}"));
     w("optimised-model.toml", &s.optimised_model)?;
-    w("summary.json", &(serde_json::to_string_pretty(s)? + "\n"))?;
+    write_json(dir, "summary.json", s)?;
     w("convergence.csv", &convergence_csv(spec, s))?;
     if !s.pareto.is_empty() {
         w("pareto.csv", &pareto_csv(spec, s))?;

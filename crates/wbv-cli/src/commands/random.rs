@@ -1,8 +1,10 @@
 //! `wbv random MODEL --class D --speed 3`: the r.m.s. response to an ISO 8608 random road,
 //! from the frequency domain (no time run), by the frequency integral or a Lyapunov equation.
 
+use super::{check_hours, check_speed, kind_name};
+use crate::output::print_json;
 use crate::table::Table;
-use anyhow::{bail, Context, Result};
+use anyhow::{bail, Result};
 use clap::{Args, ValueEnum};
 use serde::Serialize;
 use wbv::assembly::OutputKind;
@@ -93,16 +95,6 @@ struct Report {
     hours_to_limit_value: Option<f64>,
 }
 
-fn kind_name(k: OutputKind) -> &'static str {
-    match k {
-        OutputKind::Displacement => "displacement",
-        OutputKind::Velocity => "velocity",
-        OutputKind::Acceleration => "acceleration",
-        OutputKind::Deflection => "deflection",
-        OutputKind::Force => "force",
-    }
-}
-
 /// Runs `wbv random`.
 pub fn run(args: &RandomArgs) -> Result<()> {
     let model = wbv::resolve_model(&args.model, &args.sets)?;
@@ -113,12 +105,8 @@ pub fn run(args: &RandomArgs) -> Result<()> {
         _ => bail!("give the road as --class A–H or --gd Gd(n0) in m³"),
     };
     profile.check()?;
-    if !(args.speed.is_finite() && args.speed > 0.0) {
-        bail!("--speed must be positive and finite, got {} m/s", args.speed);
-    }
-    if !(args.hours.is_finite() && args.hours > 0.0 && args.hours <= 24.0) {
-        bail!("--hours must be more than 0 and at most 24, got {} h", args.hours);
-    }
+    check_speed(args.speed)?;
+    check_hours(args.hours)?;
     let map = sys.outputs();
     let rows: Vec<usize> = map.rows_of(OutputKind::Acceleration).chain(map.rows_of(OutputKind::Displacement)).chain(map.rows_of(OutputKind::Deflection)).collect();
     let seat = model.seat_body().and_then(|s| map.row(s, OutputKind::Acceleration));
@@ -163,8 +151,7 @@ pub fn run(args: &RandomArgs) -> Result<()> {
         outputs,
     };
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&report).context("JSON")?);
-        return Ok(());
+        return print_json(&report);
     }
     println!("Random response of '{}' to {} at {} m/s", report.model, report.road, report.speed_mps);
     println!("Method: {}\n", report.method);

@@ -1,9 +1,9 @@
 //! `wbv road SPEC [--length M] [--step M] [--out DIR] [--json]`: a road profile for inspection.
 
-use crate::output::{out_default, print_json, print_written, with_output, OutputArgs};
+use crate::output::{create_file, out_default, print_json, print_written, with_output, write_json, OutputArgs};
 use crate::plot::{write_svg, Chart, Scale, Series};
 use crate::table::Table;
-use anyhow::{bail, Context, Result};
+use anyhow::{bail, Result};
 use clap::Args;
 use serde::Serialize;
 use std::io::Write;
@@ -258,16 +258,14 @@ pub fn run(args: &RoadArgs) -> Result<()> {
 fn write_outputs(dir: &Path, g: &Generated, band: &Iso8608) -> Result<()> {
     let Generated { distance, heights, psd, summary } = g;
     let samples = distance.len();
-    let path = dir.join("profile.csv");
-    let mut w = std::io::BufWriter::new(std::fs::File::create(&path).with_context(|| format!("cannot write {}", path.display()))?);
+    let mut w = create_file(dir, "profile.csv")?;
     writeln!(w, "distance [m],left height [m],right height [m]")?;
     for i in 0..samples {
         writeln!(w, "{},{:.6e},{:.6e}", distance[i], heights[0][i], heights[1][i])?;
     }
     w.flush()?;
 
-    let path = dir.join("psd.csv");
-    let mut w = std::io::BufWriter::new(std::fs::File::create(&path).with_context(|| format!("cannot write {}", path.display()))?);
+    let mut w = create_file(dir, "psd.csv")?;
     writeln!(w, "spatial frequency [cycles/m],left PSD [m^3],right PSD [m^3]")?;
     for k in 1..psd[0].frequency.len() {
         writeln!(w, "{:.6e},{:.6e},{:.6e}", psd[0].frequency[k], psd[0].density[k], psd[1].density[k])?;
@@ -315,6 +313,6 @@ fn write_outputs(dir: &Path, g: &Generated, band: &Iso8608) -> Result<()> {
     }
     let chart = Chart { title: "Road profile", x_label: "distance (m)", y_label: "height (m)", x_scale: Scale::Linear, y_scale: Scale::Linear, series, x_range: None, y_range: None };
     write_svg(&chart, &dir.join("profile.svg"), 900, 420)?;
-    std::fs::write(dir.join("summary.json"), serde_json::to_string_pretty(summary)? + "\n")?;
+    write_json(dir, "summary.json", summary)?;
     Ok(())
 }

@@ -1,6 +1,6 @@
 //! `wbv simulate MODEL [road] [--duration S] [--rate HZ] [--set P=V]… [--out DIR] [--json]`.
 
-use crate::output::{out_help, print_json, print_written, with_output, OutputArgs};
+use crate::output::{out_help, print_json, print_written, with_output, write_json, OutputArgs};
 use crate::report::simulation::{simulation_report, PaperTable};
 use crate::table::Table;
 use anyhow::{Context, Result};
@@ -65,9 +65,7 @@ impl RoadArgs {
 
     /// The road under `model`'s contacts for a run of `duration_s`, and its summary.
     pub fn build(&self, model: &Model, duration_s: f64) -> Result<(Box<dyn RoadInput>, RoadSummary)> {
-        if !(self.speed.is_finite() && self.speed > 0.0) {
-            anyhow::bail!("--speed must be positive and finite, got {} m/s", self.speed);
-        }
+        super::check_speed(self.speed)?;
         let delays = contact_delays(model, self.speed)?;
         let contact_delays_s = model.contacts.iter().map(|c| c.name.clone()).zip(delays).collect();
         let Some(text) = &self.road else {
@@ -349,9 +347,7 @@ pub fn simulate(model: Model, road_args: &RoadArgs, opts: &RunOptions) -> Result
     let sys = LinearSystem::assemble(&model)?;
     let sim_opts = SimOptions { duration_s: opts.duration, rate_hz: opts.rate };
     wbv::sim::check_options(&sys, &sim_opts)?;
-    if !(opts.hours.is_finite() && opts.hours > 0.0 && opts.hours <= 24.0) {
-        anyhow::bail!("--hours must be more than 0 and at most 24, got {} h", opts.hours);
-    }
+    super::check_hours(opts.hours)?;
     let (mut road, road_summary) = road_args.build(&model, opts.duration)?;
     let sim = wbv::sim::Simulator::new(&sys, opts.rate);
     let rows: Vec<usize> = (0..sim.output_map().names.len()).collect();
@@ -365,40 +361,8 @@ pub fn simulate(model: Model, road_args: &RoadArgs, opts: &RunOptions) -> Result
             (a.rms(), a.peak())
         })
     };
-    let dofs = sys
-        .dofs
-        .iter()
-        .map(|d| {
-            let (ra, pa) = stats(&d.name, OutputKind::Acceleration);
-            let (rv, _) = stats(&d.name, OutputKind::Velocity);
-            let (rd, pd) = stats(&d.name, OutputKind::Displacement);
-            DofSummary {
-                name: d.name.clone(),
-                acceleration_unit: if d.unit() == "rad" { "rad/s²" } else { "m/s²" },
-                rms_acceleration: ra,
-                peak_acceleration: pa,
-                rms_velocity: rv,
-                rms_displacement: rd,
-                peak_displacement: pd,
-            }
-        })
-        .collect();
-    let links = sys
-        .links
-        .iter()
-        .map(|l| {
-            let (rd, pd) = stats(&l.name, OutputKind::Deflection);
-            let (rf, pf) = stats(&l.name, OutputKind::Force);
-            LinkSummary { name: l.name.clone(), rms_deflection: rd, peak_deflection: pd, rms_force: rf, peak_force: pf }
-        })
-        .collect();
-    let mut notes = model.model.notes.clone();
-    if road_args.is_default() {
-        notes.push(format!(
-            "Assumption (wbv): the paper gives no excitation; wbv's default is PRESETS.md §1: {}.",
-            road.describe()
-        ));
-    }
+    let (dofs, links) = summaries(&sys, stats);
+    let mut notes = model_notes(&model, road_args, &road.describe());
     notes.push(road_summary.start_note.clone());
     let iso2631 = match model.seat_body() {
         None => {
@@ -428,6 +392,49 @@ pub fn simulate(model: Model, road_args: &RoadArgs, opts: &RunOptions) -> Result
         notes,
     };
     Ok(Outcome { model, response, summary })
+}
+
+/// The per-DOF and per-link figures from `stats(name, kind)` = (r.m.s., peak): shared by the
+/// time run and the steady response, so both report the same fields.
+fn summaries(sys: &LinearSystem, stats: impl Fn(&str, OutputKind) -> (f64, f64)) -> (Vec<DofSummary>, Vec<LinkSummary>) {
+    let dofs = sys
+        .dofs
+        .iter()
+        .map(|d| {
+            let (ra, pa) = stats(&d.name, OutputKind::Acceleration);
+            let (rv, _) = stats(&d.name, OutputKind::Velocity);
+            let (rd, pd) = stats(&d.name, OutputKind::Displacement);
+            DofSummary {
+                name: d.name.clone(),
+                acceleration_unit: if d.unit() == "rad" { "rad/s²" } else { "m/s²" },
+                rms_acceleration: ra,
+                peak_acceleration: pa,
+                rms_velocity: rv,
+                rms_displacement: rd,
+                peak_displacement: pd,
+            }
+        })
+        .collect();
+    let links = sys
+        .links
+        .iter()
+        .map(|l| {
+            let (rd, pd) = stats(&l.name, OutputKind::Deflection);
+            let (rf, pf) = stats(&l.name, OutputKind::Force);
+            LinkSummary { name: l.name.clone(), rms_deflection: rd, peak_deflection: pd, rms_force: rf, peak_force: pf }
+        })
+        .collect();
+    (dofs, links)
+}
+
+/// The model's own notes, and the assumption behind wbv's default road when it is the one used
+/// (`road` is its description).
+fn model_notes(model: &Model, road_args: &RoadArgs, road: &str) -> Vec<String> {
+    let mut notes = model.model.notes.clone();
+    if road_args.is_default() {
+        notes.push(format!("Assumption (wbv): the paper gives no excitation; wbv's default is PRESETS.md §1: {road}."));
+    }
+    notes
 }
 
 /// The per-DOF table (the paper's Table 2 form), with an optional extra column.
@@ -482,16 +489,9 @@ pub fn write_outputs(dir: &Path, outcome: &Outcome, paper: Option<PaperTable>, p
     let path = dir.join("timeseries.csv");
     let file = std::fs::File::create(&path).with_context(|| format!("cannot write {}", path.display()))?;
     let mut w = std::io::BufWriter::with_capacity(1 << 20, file);
-    let kind_name = |k: OutputKind| match k {
-        OutputKind::Displacement => "displacement",
-        OutputKind::Velocity => "velocity",
-        OutputKind::Acceleration => "acceleration",
-        OutputKind::Deflection => "deflection",
-        OutputKind::Force => "force",
-    };
     write!(w, "time [s]")?;
     for i in 0..r.names.len() {
-        write!(w, ",{} {} [{}]", r.names[i], kind_name(r.kinds[i]), r.units[i])?;
+        write!(w, ",{} {} [{}]", r.names[i], super::kind_name(r.kinds[i]), r.units[i])?;
     }
     writeln!(w)?;
     let mut line = Vec::with_capacity(32 * (r.names.len() + 1));
@@ -508,8 +508,7 @@ pub fn write_outputs(dir: &Path, outcome: &Outcome, paper: Option<PaperTable>, p
         w.write_all(&line)?;
     }
     w.flush()?;
-    let json = serde_json::to_string_pretty(&outcome.summary)?;
-    std::fs::write(dir.join("summary.json"), json + "\n")?;
+    write_json(dir, "summary.json", &outcome.summary)?;
     let (report, figures) = simulation_report(outcome, paper, png.then_some(dir))?;
     for f in &figures {
         std::fs::write(dir.join(format!("{}.svg", f.file_stem)), &f.svg)?;
@@ -595,43 +594,19 @@ mod csv_number {
 pub fn steady_summary(model: &Model, road_args: &RoadArgs, opts: &RunOptions) -> Result<Summary> {
     use wbv_iso2631::{exposure, zones};
     let sys = LinearSystem::assemble(model)?;
-    if !(opts.hours.is_finite() && opts.hours > 0.0 && opts.hours <= 24.0) {
-        anyhow::bail!("--hours must be more than 0 and at most 24, got {} h", opts.hours);
-    }
+    super::check_hours(opts.hours)?;
     let (_, mut road_summary) = road_args.build(model, opts.duration)?;
     let road = SineRoad::new(model, road_args.spec())?;
     let map = sys.outputs();
     let rms_all = wbv::freq::steady::steady_rms(&sys, &road)?;
     let rms_of = |name: &str, kind| map.row(name, kind).map_or(0.0, |r| rms_all[r]);
     let root2 = 2f64.sqrt();
-    let dofs = sys
-        .dofs
-        .iter()
-        .map(|d| DofSummary {
-            name: d.name.clone(),
-            acceleration_unit: if d.unit() == "rad" { "rad/s²" } else { "m/s²" },
-            rms_acceleration: rms_of(&d.name, OutputKind::Acceleration),
-            peak_acceleration: root2 * rms_of(&d.name, OutputKind::Acceleration),
-            rms_velocity: rms_of(&d.name, OutputKind::Velocity),
-            rms_displacement: rms_of(&d.name, OutputKind::Displacement),
-            peak_displacement: root2 * rms_of(&d.name, OutputKind::Displacement),
-        })
-        .collect();
-    let links = sys
-        .links
-        .iter()
-        .map(|l| LinkSummary {
-            name: l.name.clone(),
-            rms_deflection: rms_of(&l.name, OutputKind::Deflection),
-            peak_deflection: root2 * rms_of(&l.name, OutputKind::Deflection),
-            rms_force: rms_of(&l.name, OutputKind::Force),
-            peak_force: root2 * rms_of(&l.name, OutputKind::Force),
-        })
-        .collect();
-    let mut notes = model.model.notes.clone();
-    if road_args.is_default() {
-        notes.push(format!("Assumption (wbv): the paper gives no excitation; wbv's default is PRESETS.md §1: {}.", road.describe()));
-    }
+    // A sinusoid's peak is √2 times its r.m.s.
+    let (dofs, links) = summaries(&sys, |name, kind| {
+        let r = rms_of(name, kind);
+        (r, root2 * r)
+    });
+    let mut notes = model_notes(model, road_args, &road.describe());
     road_summary.start_note = "Steady state: the exact response of the frequency domain, without any start-up transient.".into();
     notes.push(road_summary.start_note.clone());
     let iso2631 = match model.seat_body() {
