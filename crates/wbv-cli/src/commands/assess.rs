@@ -891,7 +891,7 @@ pub fn write_outputs(dir: &Path, s: &Summary) -> Result<()> {
 
 /// Runs `wbv assess`.
 pub fn run(args: &AssessArgs) -> Result<()> {
-    let (summary, written) = with_output(&args.output, || assess(args), |dir, v| write_outputs(dir, v))?;
+    let (summary, written) = with_output(&args.output, || assess(args), write_outputs)?;
     if args.output.json {
         print_json(&summary)?;
     } else {

@@ -292,7 +292,7 @@ pub fn write_outputs(dir: &Path, s: &FrfSummary) -> Result<()> {
 
 /// Runs `wbv frf`.
 pub fn run(args: &FrfArgs) -> Result<()> {
-    let (s, written) = with_output(&args.output, || compute(args), |dir, v| write_outputs(dir, v))?;
+    let (s, written) = with_output(&args.output, || compute(args), write_outputs)?;
     if args.output.json {
         return print_json(&s);
     }

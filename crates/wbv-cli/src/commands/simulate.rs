@@ -437,8 +437,12 @@ fn model_notes(model: &Model, road_args: &RoadArgs, road: &str) -> Vec<String> {
     notes
 }
 
+/// An extra column of the per-DOF table: its heading and its cell for a DOF name (`None`: –);
+/// `wbv run` puts the paper's Table 2 beside wbv's figures.
+pub type ExtraColumn<'a> = (&'a str, &'a dyn Fn(&str) -> Option<String>);
+
 /// The per-DOF table (the paper's Table 2 form), with an optional extra column.
-pub fn dof_table(summary: &Summary, extra: Option<(&str, &dyn Fn(&str) -> Option<String>)>) -> String {
+pub fn dof_table(summary: &Summary, extra: Option<ExtraColumn>) -> String {
     let mut header = vec!["DOF".to_string(), "r.m.s. accel.".into(), "peak accel.".into(), "unit".into(), "r.m.s. displ. (m or rad)".into()];
     if let Some((h, _)) = extra {
         header.push(h.to_string());
@@ -677,7 +681,7 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
 }
 
 /// Prints the tables and notes of a summary for people.
-pub fn print_human(summary: &Summary, extra: Option<(&str, &dyn Fn(&str) -> Option<String>)>) {
+pub fn print_human(summary: &Summary, extra: Option<ExtraColumn>) {
     let method = if summary.stepper.starts_with("steady") { summary.stepper.to_string() } else { format!("{} exact discretisation", summary.stepper) };
     println!("Model '{}': {} s at {} Hz ({method})", summary.model, summary.duration_s, summary.rate_hz);
     println!("Road: {}", summary.road.description);
