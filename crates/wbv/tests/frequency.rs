@@ -556,33 +556,71 @@ fn lyapunov_variance_equals_a_long_random_run() {
 
 
 
+/// Largest |a − b| of each entry over a sweep, relative to that entry's peak in `b`, with the
+/// entry's description when it passes `tol`.
+fn sweep_mismatch(a: &[C64], b: &[C64], m: usize, tol: f64) -> Option<(usize, f64)> {
+    let nf = b.len() / m;
+    (0..m).find_map(|e| {
+        let scale = (0..nf).map(|k| b[k * m + e].norm()).fold(0.0, f64::max);
+        let err = (0..nf).map(|k| (a[k * m + e] - b[k * m + e]).norm()).fold(0.0, f64::max);
+        (scale > 0.0 && err > tol * scale).then_some((e, err / scale))
+    })
+}
+
 #[test]
-fn modal_and_direct_frf_paths_agree() {
-    let (_, sys) = half_car();
-    let map = sys.outputs();
-    let rows: Vec<usize> = (0..map.names.len()).collect();
-    let mut modal = FrfEvaluator::new(&sys, &map, &rows);
-    assert!(modal.is_modal());
-    let mut direct = FrfEvaluator::new_direct(&sys, &map, &rows);
-    let nc = sys.contacts.len();
-    let f = log_grid(0.05, 200.0, 500).unwrap();
-    let (mut a, mut b) = (vec![C64::new(0.0, 0.0); rows.len() * nc], vec![C64::new(0.0, 0.0); rows.len() * nc]);
-    let mut hm = vec![Vec::new(); rows.len() * nc];
-    let mut hd = vec![Vec::new(); rows.len() * nc];
-    for &fk in &f {
-        modal.eval(2.0 * PI * fk, &mut a).unwrap();
-        direct.eval(2.0 * PI * fk, &mut b).unwrap();
-        for e in 0..a.len() {
-            hm[e].push(a[e]);
-            hd[e].push(b[e]);
+fn modal_hessenberg_and_direct_frf_paths_agree() {
+    // Every output from every contact, on both paper cars, over 0.05–200 Hz: the modal path
+    // (poles of A, mode shapes from the second-order form) and the Hessenberg one against the
+    // complex LU of the dynamic stiffness.
+    for name in ["saravanan-half-car", "saravanan-full-car"] {
+        let sys = LinearSystem::assemble(&presets::load(name, &[]).unwrap()).unwrap();
+        let map = sys.outputs();
+        let rows: Vec<usize> = (0..map.names.len()).collect();
+        let mut modal = FrfEvaluator::new(&sys, &map, &rows);
+        assert!(modal.is_modal());
+        let mut hess = FrfEvaluator::new_hessenberg(&sys, &map, &rows);
+        let mut direct = FrfEvaluator::new_direct(&sys, &map, &rows);
+        let m = rows.len() * sys.contacts.len();
+        // 501 frequencies: not a multiple of the SIMD lanes, so a partial block is checked too.
+        let omegas: Vec<f64> = log_grid(0.05, 200.0, 501).unwrap().iter().map(|f| 2.0 * PI * f).collect();
+        let zero = C64::new(0.0, 0.0);
+        let (mut hm, mut hh, mut hd) = (vec![zero; m * omegas.len()], vec![zero; m * omegas.len()], vec![zero; m * omegas.len()]);
+        modal.eval_many(&omegas, &mut hm).unwrap();
+        hess.eval_many(&omegas, &mut hh).unwrap();
+        direct.eval_many(&omegas, &mut hd).unwrap();
+        let nc = sys.contacts.len();
+        for (path, h) in [("modal", &hm), ("Hessenberg", &hh)] {
+            if let Some((e, rel)) = sweep_mismatch(h, &hd, m, 1e-9) {
+                panic!("{name}, {path}: {} {:?} from contact {}: {rel:e}", map.names[rows[e / nc]], map.kinds[rows[e / nc]], e % nc);
+            }
+        }
+        // One frequency at a time gives the very same numbers as the batched sweep.
+        let mut one = vec![zero; m];
+        for (k, &w) in omegas.iter().enumerate().step_by(37) {
+            modal.eval(w, &mut one).unwrap();
+            assert_eq!(one[..], hm[k * m..(k + 1) * m], "{name}: modal eval vs eval_many at {w} rad/s");
+            hess.eval(w, &mut one).unwrap();
+            assert_eq!(one[..], hh[k * m..(k + 1) * m], "{name}: Hessenberg eval vs eval_many at {w} rad/s");
         }
     }
-    for e in 0..hm.len() {
-        let scale = hd[e].iter().map(|x| x.norm()).fold(0.0, f64::max);
-        if scale == 0.0 {
-            continue;
-        }
-        let err = hm[e].iter().zip(&hd[e]).map(|(x, y)| (x - y).norm()).fold(0.0, f64::max);
-        assert!(err < 1e-8 * scale, "{} {:?} from contact {}: {err:e} of {scale:e}", map.names[rows[e / nc]], map.kinds[rows[e / nc]], e % nc);
+}
+
+#[test]
+fn hessenberg_path_takes_a_critically_damped_mass() {
+    // ζ = 1 exactly: a double pole, A defective. The Hessenberg path needs no eigenvectors and
+    // gives the closed form H = (k + iωc)/(k − ω²m + iωc) of the mass's displacement.
+    let (m, k) = (100.0_f64, 40000.0_f64);
+    let c = 2.0 * (k * m).sqrt();
+    let mdl = model(&SINGLE.replace("mass = 10.0", &format!("mass = {m}")).replace("k = 4000.0", &format!("k = {k}")).replace("c = 40.0", &format!("c = {c}")));
+    let sys = LinearSystem::assemble(&mdl).unwrap();
+    let map = sys.outputs();
+    let row = map.row("mass", OutputKind::Displacement).unwrap();
+    let mut ev = FrfEvaluator::new_hessenberg(&sys, &map, &[row]);
+    for f in [0.01, 1.0, 3.18, 10.0, 100.0] {
+        let w = 2.0 * PI * f;
+        let mut h = [C64::new(0.0, 0.0)];
+        ev.eval(w, &mut h).unwrap();
+        let want = C64::new(k, w * c) / C64::new(k - w * w * m, w * c);
+        assert!((h[0] - want).norm() < 1e-12 * want.norm(), "{f} Hz: {} vs {want}", h[0]);
     }
 }
