@@ -25,6 +25,7 @@ use crate::road::contact_delays;
 use crate::road::iso8608::{Iso8608, N0};
 use nalgebra::{DMatrix, RowDVector};
 use std::f64::consts::PI;
+use std::sync::Arc;
 use wbv_iso2631::Weighting;
 
 /// How the left and right tracks relate.
@@ -180,23 +181,103 @@ pub struct RandomResponse {
     pub method: String,
 }
 
+/// Everything of a frequency integral that does not depend on the vehicle: the grid and its
+/// quadrature weights, the road PSD, |Wk|², the track coherence and each contact's delay factor
+/// at every grid point. Built once and shared by the evaluators of many candidate vehicles
+/// on the same road and contact geometry (an optimiser's population).
+#[derive(Debug, Clone)]
+pub struct SpectralPlan {
+    road: RandomRoad,
+    geometry: RoadGeometry,
+    delay: DelayModel,
+    grid: FrequencyGrid,
+    pade: Vec<f64>,
+    /// Grid frequencies, Hz, and angular frequencies, rad/s.
+    freqs: Vec<f64>,
+    omegas: Vec<f64>,
+    /// Simpson weights in ln f times f, so Σ w_k S_k ≈ ∫ S df.
+    weights: Vec<f64>,
+    /// G(f_k), m²/Hz, |Wk(f_k)|² and the coherence γ(f_k) of the tracks.
+    road_psd: Vec<f64>,
+    wk2: Vec<f64>,
+    gamma: Vec<f64>,
+    /// Delay factor of contact j at f_k, at k·contacts + j (exact or Padé).
+    phasors: Vec<C64>,
+    tails: bool,
+}
+
+impl SpectralPlan {
+    /// The plan of `road` under contacts at `geometry`, delays by `delay`, on `grid`.
+    pub fn new(road: RandomRoad, geometry: RoadGeometry, delay: DelayModel, grid: FrequencyGrid) -> Result<SpectralPlan> {
+        road.check()?;
+        let freqs = grid.points()?;
+        let nf = freqs.len();
+        let hl = (freqs[nf - 1] / freqs[0]).ln() / (nf - 1) as f64;
+        let weights = (0..nf).map(|k| freqs[k] * hl / 3.0 * if k == 0 || k == nf - 1 { 1.0 } else if k % 2 == 1 { 4.0 } else { 2.0 }).collect();
+        let pade = match delay {
+            DelayModel::Exact => Vec::new(),
+            DelayModel::Pade(n) => pade_coefficients(n),
+        };
+        let omegas: Vec<f64> = freqs.iter().map(|&f| 2.0 * PI * f).collect();
+        let phasors = omegas.iter().flat_map(|&w| geometry.delays_s.iter().map(move |&t| (w, t))).map(|(w, t)| phasor(delay, &pade, w, t)).collect();
+        Ok(SpectralPlan {
+            road_psd: freqs.iter().map(|&f| road.temporal_psd(f)).collect(),
+            wk2: freqs.iter().map(|&f| Weighting::Wk.analog_response(f).0.powi(2)).collect(),
+            gamma: freqs.iter().map(|&f| road.gamma(f)).collect(),
+            tails: road.spectrum == RoadSpectrum::FirstOrder,
+            road,
+            geometry,
+            delay,
+            grid,
+            pade,
+            freqs,
+            omegas,
+            weights,
+            phasors,
+        })
+    }
+
+    /// Whether this plan is the one for contacts at `geometry` on `grid` (the road given).
+    pub fn fits(&self, geometry: &RoadGeometry, grid: &FrequencyGrid) -> bool {
+        self.geometry == *geometry && self.grid == *grid
+    }
+
+    /// The grid, Hz.
+    pub fn frequencies(&self) -> &[f64] {
+        &self.freqs
+    }
+}
+
+/// Delay factor of a contact τ (s) behind the front one at ω (rad/s): exact or Padé, with
+/// `pade` the coefficients of the Padé order.
+fn phasor(delay: DelayModel, pade: &[f64], omega: f64, tau: f64) -> C64 {
+    match delay {
+        DelayModel::Exact => C64::from_polar(1.0, -omega * tau),
+        DelayModel::Pade(_) => {
+            let s = C64::new(0.0, omega * tau);
+            let (mut num, mut den, mut p) = (C64::new(0.0, 0.0), C64::new(0.0, 0.0), C64::new(1.0, 0.0));
+            for (k, &c) in pade.iter().enumerate() {
+                num += p * if k % 2 == 0 { c } else { -c };
+                den += p * c;
+                p *= s;
+            }
+            num / den
+        }
+    }
+}
+
+/// Grid points whose frequency responses are evaluated together: a multiple of the FRF's
+/// SIMD lanes, and a buffer small enough to stay in cache.
+const CHUNK: usize = 16 * super::frf::LANES;
+
 /// Preallocated evaluator of output PSDs and the frequency integral (method a).
 #[derive(Debug, Clone)]
 pub struct SpectralEvaluator {
     frf: FrfEvaluator,
-    road: RandomRoad,
-    geometry: RoadGeometry,
-    delay: DelayModel,
-    pade: Vec<f64>,
-    freqs: Vec<f64>,
-    /// Simpson weights in ln f times f, so Σ w_k S_k ≈ ∫ S df.
-    weights: Vec<f64>,
-    /// G(f_k), m²/Hz, and |Wk(f_k)|², precomputed (the road does not change in a loop).
-    road_psd: Vec<f64>,
-    wk2: Vec<f64>,
+    plan: Arc<SpectralPlan>,
     /// Index (among the selected rows) of the Wk-weighted acceleration.
     weighted: Option<usize>,
-    tails: bool,
+    /// H at up to [`CHUNK`] grid points (point·rows·contacts + row·contacts + contact).
     h: Vec<C64>,
     psd: Vec<f64>,
     /// Incoherent sum G Σ_j |H_j|² per row at the last evaluation: the PSD averaged over the
@@ -204,6 +285,8 @@ pub struct SpectralEvaluator {
     env: Vec<f64>,
     /// The envelope at the last-but-one grid point.
     prev: Vec<f64>,
+    /// Delay factors of the contacts at the frequency of [`SpectralEvaluator::psd_at`].
+    ph: Vec<C64>,
 }
 
 impl SpectralEvaluator {
@@ -220,88 +303,47 @@ impl SpectralEvaluator {
         delay: DelayModel,
         grid: FrequencyGrid,
     ) -> Result<SpectralEvaluator> {
-        road.check()?;
-        if geometry.delays_s.len() != sys.contacts.len() {
-            return Err(WbvError::Option(format!("road geometry has {} contacts, the model {}", geometry.delays_s.len(), sys.contacts.len())));
+        Self::with_plan(sys, map, rows, weighted, Arc::new(SpectralPlan::new(road, geometry, delay, grid)?))
+    }
+
+    /// As [`SpectralEvaluator::new`] on a prepared (shared) plan.
+    pub fn with_plan(sys: &LinearSystem, map: &OutputMap, rows: &[usize], weighted: Option<usize>, plan: Arc<SpectralPlan>) -> Result<SpectralEvaluator> {
+        let nc = sys.contacts.len();
+        if plan.geometry.delays_s.len() != nc {
+            return Err(WbvError::Option(format!("road geometry has {} contacts, the model {}", plan.geometry.delays_s.len(), nc)));
         }
-        let freqs = grid.points()?;
-        let nf = freqs.len();
-        let hl = (freqs[nf - 1] / freqs[0]).ln() / (nf - 1) as f64;
-        let weights = (0..nf).map(|k| freqs[k] * hl / 3.0 * if k == 0 || k == nf - 1 { 1.0 } else if k % 2 == 1 { 4.0 } else { 2.0 }).collect();
-        let road_psd = freqs.iter().map(|&f| road.temporal_psd(f)).collect();
-        let wk2 = freqs.iter().map(|&f| Weighting::Wk.analog_response(f).0.powi(2)).collect();
         let weighted = match weighted {
             None => None,
             Some(r) => Some(rows.iter().position(|&x| x == r).ok_or_else(|| WbvError::Option("the weighted output must be one of the selected outputs".into()))?),
         };
-        let pade = match delay {
-            DelayModel::Exact => Vec::new(),
-            DelayModel::Pade(n) => pade_coefficients(n),
-        };
-        let nc = sys.contacts.len();
+        let nr = rows.len();
         Ok(SpectralEvaluator {
             frf: FrfEvaluator::new(sys, map, rows),
-            tails: road.spectrum == RoadSpectrum::FirstOrder,
-            road,
-            geometry,
-            delay,
-            pade,
-            freqs,
-            weights,
-            road_psd,
-            wk2,
+            h: vec![C64::new(0.0, 0.0); CHUNK.min(plan.freqs.len()) * nr * nc],
+            plan,
             weighted,
-            h: vec![C64::new(0.0, 0.0); rows.len() * nc],
-            psd: vec![0.0; rows.len()],
-            prev: vec![0.0; rows.len()],
-            env: vec![0.0; rows.len()],
+            psd: vec![0.0; nr],
+            prev: vec![0.0; nr],
+            env: vec![0.0; nr],
+            ph: vec![C64::new(0.0, 0.0); nc],
         })
     }
 
     /// The grid, Hz.
     pub fn frequencies(&self) -> &[f64] {
-        &self.freqs
-    }
-
-    /// Delay factor of a contact at ω: exact or Padé.
-    fn phasor(&self, omega: f64, tau: f64) -> C64 {
-        match self.delay {
-            DelayModel::Exact => C64::from_polar(1.0, -omega * tau),
-            DelayModel::Pade(_) => {
-                let s = C64::new(0.0, omega * tau);
-                let (mut num, mut den, mut p) = (C64::new(0.0, 0.0), C64::new(0.0, 0.0), C64::new(1.0, 0.0));
-                for (k, &c) in self.pade.iter().enumerate() {
-                    num += p * if k % 2 == 0 { c } else { -c };
-                    den += p * c;
-                    p *= s;
-                }
-                num / den
-            }
-        }
+        &self.plan.freqs
     }
 
     /// One-sided PSD of every selected output at `f_hz` for road PSD `g` (m²/Hz), in
     /// (unit)²/Hz, into `out`. No allocation.
     pub fn psd_at(&mut self, f_hz: f64, g: f64, out: &mut [f64]) -> Result<()> {
         let omega = 2.0 * PI * f_hz;
-        self.frf.eval(omega, &mut self.h)?;
-        let nc = self.frf.contacts();
-        let gamma = self.road.gamma(f_hz);
-        for (r, o) in out.iter_mut().enumerate().take(self.frf.outputs()) {
-            let (mut left, mut right) = (C64::new(0.0, 0.0), C64::new(0.0, 0.0));
-            let mut env = 0.0;
-            for j in 0..nc {
-                let a = self.h[r * nc + j] * self.phasor(omega, self.geometry.delays_s[j]);
-                env += a.norm_sqr();
-                if self.geometry.right[j] {
-                    right += a;
-                } else {
-                    left += a;
-                }
-            }
-            *o = g * (left.norm_sqr() + right.norm_sqr() + 2.0 * gamma * (left * right.conj()).re);
-            self.env[r] = g * env;
+        let plan = &*self.plan;
+        for (p, &t) in self.ph.iter_mut().zip(&plan.geometry.delays_s) {
+            *p = phasor(plan.delay, &plan.pade, omega, t);
         }
+        self.frf.eval(omega, &mut self.h)?;
+        psd_from_frf(&self.h, &self.ph, &plan.geometry.right, plan.road.gamma(f_hz), g, out, &mut self.env);
         Ok(())
     }
 
@@ -309,57 +351,82 @@ impl SpectralEvaluator {
     /// (returned, (m/s²)²). No allocation.
     pub fn variances(&mut self, var: &mut [f64]) -> Result<Option<f64>> {
         let nr = self.frf.outputs();
+        let nc = self.frf.contacts();
+        let m = nr * nc;
         var[..nr].fill(0.0);
         let mut wvar = 0.0;
-        let mut psd = std::mem::take(&mut self.psd);
-        let nf = self.freqs.len();
-        for k in 0..nf {
-            let f = self.freqs[k];
-            let res = self.psd_at(f, self.road_psd[k], &mut psd);
-            if let Err(e) = res {
-                self.psd = psd;
-                return Err(e);
-            }
-            for r in 0..nr {
-                var[r] += self.weights[k] * psd[r];
-            }
-            if let Some(w) = self.weighted {
-                wvar += self.weights[k] * psd[w] * self.wk2[k];
-            }
-            if self.tails && k == 0 {
-                // Below the grid the PSDs are flat (road PSD flat below n_min·v): ∫₀^f0 S df = S f0.
+        let plan = &*self.plan;
+        let (psd, env, prev) = (&mut self.psd[..nr], &mut self.env[..nr], &mut self.prev[..nr]);
+        let nf = plan.freqs.len();
+        for start in (0..nf).step_by(CHUNK) {
+            let end = (start + CHUNK).min(nf);
+            self.frf.eval_many(&plan.omegas[start..end], &mut self.h)?;
+            for k in start..end {
+                let f = plan.freqs[k];
+                let h = &self.h[(k - start) * m..(k - start + 1) * m];
+                psd_from_frf(h, &plan.phasors[k * nc..(k + 1) * nc], &plan.geometry.right, plan.gamma[k], plan.road_psd[k], psd, env);
                 for r in 0..nr {
-                    var[r] += psd[r] * f;
+                    var[r] += plan.weights[k] * psd[r];
                 }
-            }
-            if self.tails && k == nf - 2 {
-                self.prev[..nr].copy_from_slice(&self.env[..nr]);
-            }
-            if self.tails && k == nf - 1 {
-                // Above the grid: a power law S ∝ f^−p, its slope fitted to the last two points
-                // of the envelope (the PSD itself ripples with the wheelbase delay), ∫_f^∞ S df
-                // = S f/(p − 1) with S the last PSD (not the envelope, which misses the
-                // cancellation of identical inputs); p ≤ 1 means the integral diverges.
-                let ratio = f / self.freqs[nf - 2];
-                for r in 0..nr {
-                    let e = self.env[r];
-                    if e > 0.0 && self.prev[r] > 0.0 {
-                        let p = (self.prev[r] / e).ln() / ratio.ln();
-                        // Rounding makes the last PSDs of a fast-decaying output noisy: a
-                        // negligible end value is a converged integral whatever its slope.
-                        var[r] += if p > 1.05 {
-                            psd[r] * f / (p - 1.0)
-                        } else if e * f <= 1e-12 * var[r] {
-                            0.0
-                        } else {
-                            f64::INFINITY
-                        };
+                if let Some(w) = self.weighted {
+                    wvar += plan.weights[k] * psd[w] * plan.wk2[k];
+                }
+                if plan.tails && k == 0 {
+                    // Below the grid the PSDs are flat (road PSD flat below n_min·v): ∫₀^f0 S df = S f0.
+                    for r in 0..nr {
+                        var[r] += psd[r] * f;
+                    }
+                }
+                if plan.tails && k == nf - 2 {
+                    prev.copy_from_slice(env);
+                }
+                if plan.tails && k == nf - 1 {
+                    // Above the grid: a power law S ∝ f^−p, its slope fitted to the last two points
+                    // of the envelope (the PSD itself ripples with the wheelbase delay), ∫_f^∞ S df
+                    // = S f/(p − 1) with S the last PSD (not the envelope, which misses the
+                    // cancellation of identical inputs); p ≤ 1 means the integral diverges.
+                    let ratio = f / plan.freqs[nf - 2];
+                    for r in 0..nr {
+                        let e = env[r];
+                        if e > 0.0 && prev[r] > 0.0 {
+                            let p = (prev[r] / e).ln() / ratio.ln();
+                            // Rounding makes the last PSDs of a fast-decaying output noisy: a
+                            // negligible end value is a converged integral whatever its slope.
+                            var[r] += if p > 1.05 {
+                                psd[r] * f / (p - 1.0)
+                            } else if e * f <= 1e-12 * var[r] {
+                                0.0
+                            } else {
+                                f64::INFINITY
+                            };
+                        }
                     }
                 }
             }
         }
-        self.psd = psd;
         Ok(self.weighted.map(|_| wvar))
+    }
+}
+
+/// PSDs of the outputs (into `out`) and their incoherent envelopes G Σ_j |H_j|² (into `env`)
+/// from H (rows×contacts), the contacts' delay factors `ph` and tracks `right`, the coherence
+/// `gamma` of the tracks and the road PSD `g`.
+fn psd_from_frf(h: &[C64], ph: &[C64], right: &[bool], gamma: f64, g: f64, out: &mut [f64], env: &mut [f64]) {
+    let nc = ph.len();
+    for (r, (o, e)) in out.iter_mut().zip(env.iter_mut()).enumerate() {
+        let (mut left, mut rt) = (C64::new(0.0, 0.0), C64::new(0.0, 0.0));
+        let mut inc = 0.0;
+        for j in 0..nc {
+            let a = h[r * nc + j] * ph[j];
+            inc += a.norm_sqr();
+            if right[j] {
+                rt += a;
+            } else {
+                left += a;
+            }
+        }
+        *o = g * (left.norm_sqr() + rt.norm_sqr() + 2.0 * gamma * (left * rt.conj()).re);
+        *e = g * inc;
     }
 }
 

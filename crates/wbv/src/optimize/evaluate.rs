@@ -14,12 +14,13 @@ use super::spec::{Method, Scenario, Spec};
 use crate::assembly::{LinearSystem, OutputKind, OutputMap};
 use crate::error::{Result, WbvError};
 use crate::freq::frf::FrfEvaluator;
-use crate::freq::random::{DelayModel, FrequencyGrid, RandomRoad, RoadGeometry, RoadSpectrum, SpectralEvaluator, TrackCorrelation};
+use crate::freq::random::{DelayModel, FrequencyGrid, RandomRoad, RoadGeometry, RoadSpectrum, SpectralEvaluator, SpectralPlan, TrackCorrelation};
 use crate::freq::C64;
 use crate::model::Model;
 use crate::road::{RoadInput, SineRoad, Term};
 use crate::sim::{peak, rms, Simulator};
 use std::f64::consts::PI;
+use std::sync::Arc;
 use wbv_iso2631::Weighting;
 
 /// Standard gravity, m/s², for the static tyre loads.
@@ -140,6 +141,10 @@ pub struct Evaluator {
     /// Which metrics to compute (by [`Metric::index`]); the others are left NaN, which saves
     /// output rows in the inner loop of a search.
     wanted: [bool; 6],
+    /// Per scenario, the frequency-integral plan of a random road for the base model's contact
+    /// geometry: shared by every candidate with that geometry (all, unless the design moves
+    /// the contacts), so the road PSD, weighting and delay factors are computed once.
+    plans: Vec<Option<Arc<SpectralPlan>>>,
 }
 
 impl Evaluator {
@@ -161,6 +166,20 @@ impl Evaluator {
             .iter()
             .map(|v| Target::resolve(&spec.base, &v.path).ok_or_else(|| WbvError::Option(format!("variable '{}' is not a number of the model", v.path))))
             .collect::<Result<Vec<_>>>()?;
+        // A base that cannot be planned (it fails to assemble) leaves each candidate to plan
+        // its own, and to report the error.
+        let base_sys = LinearSystem::assemble(&spec.base).ok();
+        let plans = spec
+            .scenarios
+            .iter()
+            .map(|s| match (&s.method, &base_sys) {
+                (Method::Random { .. }, Some(sys)) => {
+                    let (road, geometry, grid) = random_setup(&spec.base, sys, s).ok()?;
+                    SpectralPlan::new(road, geometry, DelayModel::Exact, grid).ok().map(Arc::new)
+                }
+                _ => None,
+            })
+            .collect();
         Ok(Evaluator {
             base: spec.base.clone(),
             targets,
@@ -169,6 +188,7 @@ impl Evaluator {
             head: spec.head.clone(),
             scenarios: spec.scenarios.clone(),
             wanted: [true; 6],
+            plans,
         })
     }
 
@@ -220,10 +240,10 @@ impl Evaluator {
         let sys = LinearSystem::assemble(model)?;
         let map = sys.outputs();
         let rows = self.rows(&sys, &map)?;
-        self.scenarios.iter().map(|s| self.scenario_metrics(model, &sys, &map, &rows, s)).collect()
+        self.scenarios.iter().zip(&self.plans).map(|(s, plan)| self.scenario_metrics(model, &sys, &map, &rows, s, plan.as_ref())).collect()
     }
 
-    fn scenario_metrics(&self, model: &Model, sys: &LinearSystem, map: &OutputMap, rows: &Rows, s: &Scenario) -> Result<ScenarioMetrics> {
+    fn scenario_metrics(&self, model: &Model, sys: &LinearSystem, map: &OutputMap, rows: &Rows, s: &Scenario, plan: Option<&Arc<SpectralPlan>>) -> Result<ScenarioMetrics> {
         let mut m = [f64::NAN; 6];
         // The position of a row in `rows.all`.
         let at = |r: usize| rows.all.iter().position(|&x| x == r);
@@ -251,16 +271,13 @@ impl Evaluator {
                     m[Metric::TyreLoadRms.index()] = tyre_ratio(&|r| amp(r) / 2f64.sqrt());
                 }
             }
-            Method::Random { psd, independent, points_per_decade } => {
-                let road = RandomRoad {
-                    profile: *psd,
-                    speed_mps: s.speed_mps,
-                    tracks: if *independent { TrackCorrelation::Independent } else { TrackCorrelation::Identical },
-                    spectrum: RoadSpectrum::IsoBand,
+            Method::Random { .. } => {
+                let (road, geometry, grid) = random_setup(model, sys, s)?;
+                let plan = match plan {
+                    Some(p) if p.fits(&geometry, &grid) => p.clone(),
+                    _ => Arc::new(SpectralPlan::new(road, geometry, DelayModel::Exact, grid)?),
                 };
-                let grid = FrequencyGrid { points_per_decade: *points_per_decade, ..FrequencyGrid::default_for(&road, sys) };
-                let geometry = RoadGeometry::new(model, s.speed_mps)?;
-                let mut ev = SpectralEvaluator::new(sys, map, &rows.all, Some(rows.seat_acc), road, geometry, DelayModel::Exact, grid)?;
+                let mut ev = SpectralEvaluator::with_plan(sys, map, &rows.all, Some(rows.seat_acc), plan)?;
                 let mut var = vec![0.0; rows.all.len()];
                 let wvar = ev.variances(&mut var)?.unwrap_or(f64::NAN);
                 let sd = |r: usize| at(r).map_or(f64::NAN, |i| var[i].max(0.0).sqrt());
@@ -292,6 +309,22 @@ impl Evaluator {
         }
         Ok(ScenarioMetrics(m))
     }
+}
+
+/// The random road of scenario `s` (whose method is random), the contact geometry of `model`
+/// on it, and the integration grid.
+fn random_setup(model: &Model, sys: &LinearSystem, s: &Scenario) -> Result<(RandomRoad, RoadGeometry, FrequencyGrid)> {
+    let Method::Random { psd, independent, points_per_decade } = &s.method else {
+        return Err(WbvError::Option(format!("scenario '{}' is not a random road", s.name)));
+    };
+    let road = RandomRoad {
+        profile: *psd,
+        speed_mps: s.speed_mps,
+        tracks: if *independent { TrackCorrelation::Independent } else { TrackCorrelation::Identical },
+        spectrum: RoadSpectrum::IsoBand,
+    };
+    let grid = FrequencyGrid { points_per_decade: *points_per_decade, ..FrequencyGrid::default_for(&road, sys) };
+    Ok((road, RoadGeometry::new(model, s.speed_mps)?, grid))
 }
 
 /// The road of a scenario in time: the paper's sine form for one sine term (as `wbv simulate`),
