@@ -13,7 +13,6 @@ pub mod run;
 pub mod simulate;
 
 use anyhow::{bail, Result};
-use wbv::assembly::OutputKind;
 
 /// Checks `--hours` (hours of such driving a day): more than 0, at most a day.
 pub fn check_hours(hours: f64) -> Result<()> {
@@ -29,15 +28,4 @@ pub fn check_speed(speed: f64) -> Result<()> {
         bail!("--speed must be positive and finite, got {speed} m/s");
     }
     Ok(())
-}
-
-/// The quantity an output row measures, in words (CSV headers, JSON).
-pub fn kind_name(k: OutputKind) -> &'static str {
-    match k {
-        OutputKind::Displacement => "displacement",
-        OutputKind::Velocity => "velocity",
-        OutputKind::Acceleration => "acceleration",
-        OutputKind::Deflection => "deflection",
-        OutputKind::Force => "force",
-    }
 }

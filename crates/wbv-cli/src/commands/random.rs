@@ -1,7 +1,7 @@
 //! `wbv random MODEL --class D --speed 3`: the r.m.s. response to an ISO 8608 random road,
 //! from the frequency domain (no time run), by the frequency integral or a Lyapunov equation.
 
-use super::{check_hours, check_speed, kind_name};
+use super::{check_hours, check_speed};
 use crate::output::print_json;
 use crate::table::Table;
 use anyhow::{bail, Result};
@@ -133,7 +133,7 @@ pub fn run(args: &RandomArgs) -> Result<()> {
         method = format!("{method}; and {}", s.method);
     }
     let outputs: Vec<Row> = (0..rows.len())
-        .map(|i| Row { name: main.names[i].clone(), quantity: kind_name(main.kinds[i]), unit: main.units[i], rms: main.rms[i], rms_lyapunov: second.as_ref().map(|s| s.rms[i]) })
+        .map(|i| Row { name: main.names[i].clone(), quantity: main.kinds[i].name(), unit: main.units[i], rms: main.rms[i], rms_lyapunov: second.as_ref().map(|s| s.rms[i]) })
         .collect();
     let aw = main.weighted_rms;
     let h = wbv_iso2631::exposure::hours_to_reach_a8;

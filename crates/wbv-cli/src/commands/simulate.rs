@@ -495,7 +495,7 @@ pub fn write_outputs(dir: &Path, outcome: &Outcome, paper: Option<PaperTable>, p
     let mut w = std::io::BufWriter::with_capacity(1 << 20, file);
     write!(w, "time [s]")?;
     for i in 0..r.names.len() {
-        write!(w, ",{} {} [{}]", r.names[i], super::kind_name(r.kinds[i]), r.units[i])?;
+        write!(w, ",{} {} [{}]", r.names[i], r.kinds[i].name(), r.units[i])?;
     }
     writeln!(w)?;
     let mut line = Vec::with_capacity(32 * (r.names.len() + 1));

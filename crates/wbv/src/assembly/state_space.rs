@@ -31,6 +31,19 @@ pub enum OutputKind {
     Force,
 }
 
+impl OutputKind {
+    /// The quantity in words, as CSV headers and JSON name it.
+    pub fn name(self) -> &'static str {
+        match self {
+            OutputKind::Displacement => "displacement",
+            OutputKind::Velocity => "velocity",
+            OutputKind::Acceleration => "acceleration",
+            OutputKind::Deflection => "deflection",
+            OutputKind::Force => "force",
+        }
+    }
+}
+
 /// y = C x + D u + E u̇ for every output: DOF displacement, velocity, acceleration, then link
 /// deflection and force.
 #[derive(Debug, Clone)]
