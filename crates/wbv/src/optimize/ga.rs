@@ -3,10 +3,9 @@
 //! (μ+λ) elitism (parents and children compete, the best N survive), so the best individual
 //! found is never lost.
 
-use super::operators::{mutate, sbx};
-use super::search::{compare_single, initial, population_stats, Fitness, GenerationInfo, Individual, Runner, Settings};
+use super::search::{compare_single, evolve, population_stats, Fitness, GenerationInfo, Individual, Settings, Strategy};
 use crate::error::Result;
-use rand::{Rng, SeedableRng};
+use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 use std::sync::atomic::AtomicBool;
 
@@ -25,13 +24,33 @@ pub struct GaResult {
     pub evaluations: usize,
 }
 
-/// Binary tournament: the better of two individuals drawn at random.
-fn tournament<'p, R: Rng>(rng: &mut R, pop: &'p [Individual]) -> &'p Individual {
-    let (a, b) = (rng.random_range(0..pop.len()), rng.random_range(0..pop.len()));
-    if compare_single(&pop[b].fitness, &pop[a].fitness).is_lt() {
-        &pop[b]
-    } else {
-        &pop[a]
+/// The GA's selection and survival: best first by Deb's constrained comparison.
+struct Ga;
+
+impl Strategy for Ga {
+    fn order(&self, mut pop: Vec<Individual>) -> Vec<Individual> {
+        // A stable sort keeps parents ahead of equal children: ties do not churn the elite.
+        pop.sort_by(|a, b| compare_single(&a.fitness, &b.fitness));
+        pop
+    }
+
+    /// Binary tournament: the better of two individuals drawn at random.
+    fn chooser<'p>(&self, pop: &'p [Individual]) -> Box<dyn FnMut(&mut ChaCha8Rng) -> usize + 'p> {
+        Box::new(move |rng| {
+            let (a, b) = (rng.random_range(0..pop.len()), rng.random_range(0..pop.len()));
+            if compare_single(&pop[b].fitness, &pop[a].fitness).is_lt() { b } else { a }
+        })
+    }
+
+    fn survive(&self, pop: Vec<Individual>, n: usize) -> Vec<Individual> {
+        let mut pop = self.order(pop);
+        pop.truncate(n);
+        pop
+    }
+
+    fn report(&self, pop: &[Individual], g: usize, generations: usize, evaluations: usize) -> GenerationInfo {
+        let (best_objectives, feasible_fraction) = population_stats(pop, 1);
+        GenerationInfo { generation: g, generations, evaluations, best: pop[0].clone(), best_objectives, feasible_fraction, front_size: 1 }
     }
 }
 
@@ -46,46 +65,8 @@ pub fn minimize(
     stop: &AtomicBool,
     on_generation: &mut dyn FnMut(&GenerationInfo),
 ) -> Result<GaResult> {
-    settings.check()?;
-    let n = settings.population;
-    let mut rng = ChaCha8Rng::seed_from_u64(settings.seed);
-    let mut runner = Runner::new(settings.threads, eval, stop)?;
-    let mut pop = runner.evaluate(initial(&mut rng, dim, n, seeds));
-    pop.sort_by(|a, b| compare_single(&a.fitness, &b.fitness));
-    let mut history = Vec::new();
-    let report = |pop: &[Individual], g: usize, evaluations: usize| {
-        let (best_objectives, feasible_fraction) = population_stats(pop, 1);
-        GenerationInfo { generation: g, generations: settings.generations, evaluations, best: pop[0].clone(), best_objectives, feasible_fraction, front_size: 1 }
-    };
-    let info = report(&pop, 0, runner.evaluations);
-    on_generation(&info);
-    history.push(info);
-    let mut interrupted = false;
-    for g in 1..=settings.generations {
-        if runner.stopped() {
-            interrupted = true;
-            break;
-        }
-        // Every random number of the generation is drawn here, before any evaluation.
-        let mut children = Vec::with_capacity(n + 1);
-        while children.len() < n {
-            let (p1, p2) = (tournament(&mut rng, &pop), tournament(&mut rng, &pop));
-            let (mut c1, mut c2) = sbx(&mut rng, &p1.genes, &p2.genes, &settings.variation);
-            mutate(&mut rng, &mut c1, &settings.variation);
-            mutate(&mut rng, &mut c2, &settings.variation);
-            children.push(c1);
-            children.push(c2);
-        }
-        children.truncate(n);
-        pop.extend(runner.evaluate(children));
-        // A stable sort keeps parents ahead of equal children: ties do not churn the elite.
-        pop.sort_by(|a, b| compare_single(&a.fitness, &b.fitness));
-        pop.truncate(n);
-        let info = report(&pop, g, runner.evaluations);
-        on_generation(&info);
-        history.push(info);
-    }
-    Ok(GaResult { best: pop[0].clone(), population: pop, history, interrupted, evaluations: runner.evaluations })
+    let e = evolve(dim, eval, settings, seeds, stop, on_generation, &Ga)?;
+    Ok(GaResult { best: e.population[0].clone(), population: e.population, history: e.history, interrupted: e.interrupted, evaluations: e.evaluations })
 }
 
 #[cfg(test)]

@@ -4,10 +4,9 @@
 //! among feasible ones), crowding distance, binary tournament on (rank, crowding), SBX and
 //! polynomial mutation, and (μ+λ) survival front by front.
 
-use super::operators::{mutate, sbx};
-use super::search::{initial, key, population_stats, Fitness, GenerationInfo, Individual, Runner, Settings};
+use super::search::{evolve, key, population_stats, Fitness, GenerationInfo, Individual, Settings, Strategy};
 use crate::error::Result;
-use rand::{Rng, SeedableRng};
+use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 use std::cmp::Ordering;
 use std::sync::atomic::AtomicBool;
@@ -145,6 +144,47 @@ fn survive(pop: Vec<Individual>, n: usize) -> Vec<Individual> {
     keep.into_iter().map(|i| slots[i].take().expect("each index once")).collect()
 }
 
+/// NSGA-II's selection and survival for `objectives` objectives.
+struct Nsga2 {
+    objectives: usize,
+}
+
+impl Strategy for Nsga2 {
+    fn order(&self, pop: Vec<Individual>) -> Vec<Individual> {
+        pop
+    }
+
+    /// Binary tournament on (rank, crowding): the lower front, then the less crowded.
+    fn chooser<'p>(&self, pop: &'p [Individual]) -> Box<dyn FnMut(&mut ChaCha8Rng) -> usize + 'p> {
+        let (_, rank, crowd) = rank_and_crowd(pop);
+        let n = pop.len();
+        Box::new(move |rng| {
+            let (a, b) = (rng.random_range(0..n), rng.random_range(0..n));
+            match rank[a].cmp(&rank[b]) {
+                Ordering::Less => a,
+                Ordering::Greater => b,
+                Ordering::Equal if crowd[b] > crowd[a] => b,
+                Ordering::Equal => a,
+            }
+        })
+    }
+
+    fn survive(&self, pop: Vec<Individual>, n: usize) -> Vec<Individual> {
+        survive(pop, n)
+    }
+
+    fn report(&self, pop: &[Individual], g: usize, generations: usize, evaluations: usize) -> GenerationInfo {
+        let (best_objectives, feasible_fraction) = population_stats(pop, self.objectives);
+        let (fronts, _, _) = rank_and_crowd(pop);
+        let best = fronts[0]
+            .iter()
+            .min_by(|&&a, &&b| key(pop[a].fitness.objectives[0]).total_cmp(&key(pop[b].fitness.objectives[0])))
+            .map(|&i| pop[i].clone())
+            .expect("a front is never empty");
+        GenerationInfo { generation: g, generations, evaluations, best, best_objectives, feasible_fraction, front_size: fronts[0].len() }
+    }
+}
+
 /// Minimises every objective of `eval` (genes in [0, 1]^dim) from `seeds` plus random
 /// individuals; `on_generation` is called after each generation; `stop` ends the run after the
 /// current generation.
@@ -157,63 +197,14 @@ pub fn minimize(
     stop: &AtomicBool,
     on_generation: &mut dyn FnMut(&GenerationInfo),
 ) -> Result<Nsga2Result> {
-    settings.check()?;
-    let n = settings.population;
-    let mut rng = ChaCha8Rng::seed_from_u64(settings.seed);
-    let mut runner = Runner::new(settings.threads, eval, stop)?;
-    let mut pop = runner.evaluate(initial(&mut rng, dim, n, seeds));
-    let mut history = Vec::new();
-    let report = |pop: &[Individual], g: usize, evaluations: usize| {
-        let (best_objectives, feasible_fraction) = population_stats(pop, objectives);
-        let (fronts, _, _) = rank_and_crowd(pop);
-        let best = fronts[0]
-            .iter()
-            .min_by(|&&a, &&b| key(pop[a].fitness.objectives[0]).total_cmp(&key(pop[b].fitness.objectives[0])))
-            .map(|&i| pop[i].clone())
-            .expect("a front is never empty");
-        GenerationInfo { generation: g, generations: settings.generations, evaluations, best, best_objectives, feasible_fraction, front_size: fronts[0].len() }
-    };
-    let info = report(&pop, 0, runner.evaluations);
-    on_generation(&info);
-    history.push(info);
-    let mut interrupted = false;
-    for g in 1..=settings.generations {
-        if runner.stopped() {
-            interrupted = true;
-            break;
-        }
-        let (_, rank, crowd) = rank_and_crowd(&pop);
-        let pick = |rng: &mut ChaCha8Rng| {
-            let (a, b) = (rng.random_range(0..n), rng.random_range(0..n));
-            match rank[a].cmp(&rank[b]) {
-                Ordering::Less => a,
-                Ordering::Greater => b,
-                Ordering::Equal if crowd[b] > crowd[a] => b,
-                Ordering::Equal => a,
-            }
-        };
-        let mut children = Vec::with_capacity(n + 1);
-        while children.len() < n {
-            let (p1, p2) = (pick(&mut rng), pick(&mut rng));
-            let (mut c1, mut c2) = sbx(&mut rng, &pop[p1].genes, &pop[p2].genes, &settings.variation);
-            mutate(&mut rng, &mut c1, &settings.variation);
-            mutate(&mut rng, &mut c2, &settings.variation);
-            children.push(c1);
-            children.push(c2);
-        }
-        children.truncate(n);
-        pop.extend(runner.evaluate(children));
-        pop = survive(pop, n);
-        let info = report(&pop, g, runner.evaluations);
-        on_generation(&info);
-        history.push(info);
-    }
+    let e = evolve(dim, eval, settings, seeds, stop, on_generation, &Nsga2 { objectives })?;
+    let (pop, history, interrupted) = (e.population, e.history, e.interrupted);
     let (fronts, _, _) = rank_and_crowd(&pop);
     let mut front: Vec<Individual> = fronts[0].iter().map(|&i| pop[i].clone()).collect();
     front.sort_by(|a, b| key(a.fitness.objectives[0]).total_cmp(&key(b.fitness.objectives[0])));
     // Duplicates (the same genes twice) say nothing more about the trade-off.
     front.dedup_by(|a, b| a.genes == b.genes);
-    Ok(Nsga2Result { front, population: pop, history, interrupted, evaluations: runner.evaluations })
+    Ok(Nsga2Result { front, population: pop, history, interrupted, evaluations: e.evaluations })
 }
 
 /// Hypervolume of a set of two-objective points with respect to `reference` (both minimised):

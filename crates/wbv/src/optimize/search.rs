@@ -1,8 +1,11 @@
 //! What the two algorithms share: individuals, constrained comparison, settings, parallel
-//! evaluation into an index-ordered Vec, and the per-generation report.
+//! evaluation into an index-ordered Vec, the per-generation report, and the generation loop
+//! itself ([`evolve`]); an algorithm is its [`Strategy`] of selection and survival.
 
-use super::operators::Variation;
+use super::operators::{mutate, sbx, Variation};
 use crate::error::{Result, WbvError};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -163,4 +166,80 @@ pub(crate) fn initial<R: rand::Rng>(rng: &mut R, dim: usize, n: usize, seeds: &[
         out.push((0..dim).map(|_| rng.random::<f64>()).collect());
     }
     out
+}
+
+/// What sets one evolutionary algorithm apart; the loop around it is [`evolve`].
+pub(crate) trait Strategy {
+    /// Puts a freshly evaluated initial population in the order survival leaves one in.
+    fn order(&self, pop: Vec<Individual>) -> Vec<Individual>;
+    /// The parent choice of one generation of `pop`: a tournament drawn from `rng`, returning
+    /// the winner's index.
+    fn chooser<'p>(&self, pop: &'p [Individual]) -> Box<dyn FnMut(&mut ChaCha8Rng) -> usize + 'p>;
+    /// The `n` survivors of parents and children together.
+    fn survive(&self, pop: Vec<Individual>, n: usize) -> Vec<Individual>;
+    /// The report on a population after generation `g`.
+    fn report(&self, pop: &[Individual], g: usize, generations: usize, evaluations: usize) -> GenerationInfo;
+}
+
+/// The outcome of [`evolve`].
+pub(crate) struct Evolution {
+    /// The last population, in the strategy's order.
+    pub population: Vec<Individual>,
+    /// One entry per generation, the initial population first.
+    pub history: Vec<GenerationInfo>,
+    /// Whether the run was stopped early.
+    pub interrupted: bool,
+    /// Evaluations made.
+    pub evaluations: usize,
+}
+
+/// The generation loop both algorithms share: `seeds` plus random individuals, then per
+/// generation N children by tournament, SBX and polynomial mutation, evaluated in parallel,
+/// and (μ+λ) survival. Every random number of a generation is drawn before any evaluation, in
+/// one ChaCha8 stream, so the result does not depend on the thread count.
+pub(crate) fn evolve(
+    dim: usize,
+    eval: &(dyn Fn(&[f64]) -> Fitness + Sync),
+    settings: &Settings,
+    seeds: &[Vec<f64>],
+    stop: &AtomicBool,
+    on_generation: &mut dyn FnMut(&GenerationInfo),
+    strategy: &dyn Strategy,
+) -> Result<Evolution> {
+    settings.check()?;
+    let n = settings.population;
+    let mut rng = ChaCha8Rng::seed_from_u64(settings.seed);
+    let mut runner = Runner::new(settings.threads, eval, stop)?;
+    let mut pop = strategy.order(runner.evaluate(initial(&mut rng, dim, n, seeds)));
+    let mut history = Vec::new();
+    let mut record = |pop: &[Individual], g: usize, evaluations: usize| {
+        let info = strategy.report(pop, g, settings.generations, evaluations);
+        on_generation(&info);
+        history.push(info);
+    };
+    record(&pop, 0, runner.evaluations);
+    let mut interrupted = false;
+    for g in 1..=settings.generations {
+        if runner.stopped() {
+            interrupted = true;
+            break;
+        }
+        let mut children = Vec::with_capacity(n + 1);
+        {
+            let mut choose = strategy.chooser(&pop);
+            while children.len() < n {
+                let (p1, p2) = (choose(&mut rng), choose(&mut rng));
+                let (mut c1, mut c2) = sbx(&mut rng, &pop[p1].genes, &pop[p2].genes, &settings.variation);
+                mutate(&mut rng, &mut c1, &settings.variation);
+                mutate(&mut rng, &mut c2, &settings.variation);
+                children.push(c1);
+                children.push(c2);
+            }
+        }
+        children.truncate(n);
+        pop.extend(runner.evaluate(children));
+        pop = strategy.survive(pop, n);
+        record(&pop, g, runner.evaluations);
+    }
+    Ok(Evolution { population: pop, history, interrupted, evaluations: runner.evaluations })
 }
