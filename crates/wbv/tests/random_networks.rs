@@ -51,7 +51,27 @@ proptest! {
 
     #[test]
     fn assembled_networks_keep_their_invariants(text in network()) {
-        let model = parse_model(&ModelSource { name: "random".into(), text: text.clone() }, &[]).unwrap();
+        invariants_hold(&text)?;
+    }
+}
+
+/// Networks proptest once found at the edge of the modal-vs-dense comparison (undamped links,
+/// a body riding a much heavier one), kept so they are checked on every run.
+#[test]
+fn networks_found_at_the_edge_keep_their_invariants() {
+    for file in ["edge-undamped-stack.toml", "edge-light-on-heavy.toml", "edge-undamped-pitch.toml"] {
+        let path = format!("{}/tests/data/networks/{file}", env!("CARGO_MANIFEST_DIR"));
+        let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
+        if let Err(e) = invariants_hold(&text) {
+            panic!("{file}: {e}");
+        }
+    }
+}
+
+/// Every invariant of an assembled network, and that nothing panics.
+fn invariants_hold(text: &str) -> Result<(), TestCaseError> {
+    {
+        let model = parse_model(&ModelSource { name: "random".into(), text: text.to_string() }, &[]).unwrap();
         let sys = match LinearSystem::assemble(&model) {
             Ok(s) => s,
             // A random network may leave a rotation free; that must be an error, not a panic.
@@ -81,11 +101,23 @@ proptest! {
         let steps = 2000;
         let a = Simulator::new(&sys, rate).run(&mut SineRoad::new(&model, spec).unwrap(), steps, &rows).unwrap();
         let b = Simulator::new_dense(&sys, rate).run(&mut SineRoad::new(&model, spec).unwrap(), steps, &rows).unwrap();
+        // Both steppers are exact and differ by rounding, which is relative to the largest
+        // motions in the model, not to each output: a link that barely deflects while its ends
+        // follow the road is a small difference of large terms, and a barely excited pitch
+        // shares the state with a large heave. So the error of an output is measured against
+        // the largest peak among outputs of its kind (m and rad alike: the state mixes them, and
+        // these networks' lever arms are about 1 m) and against its road feed-through
+        // (D u + E u̇).
+        let map = sys.outputs();
+        let (amp, omega) = (spec.amplitude_m, 2.0 * std::f64::consts::PI * spec.frequency_hz());
+        let kind_peak = |i: usize| (0..rows.len()).filter(|&j| a.kinds[j] == a.kinds[i]).map(|j| peak(b.series(j))).fold(0.0, f64::max);
         for i in 0..rows.len() {
             prop_assert!(a.series(i).iter().all(|v| v.is_finite()));
-            let scale = peak(b.series(i)).max(1e-12);
+            let feed: f64 = (0..sys.contacts.len()).map(|j| map.d[(i, j)].abs() * amp + map.e[(i, j)].abs() * amp * omega).sum();
+            let scale = (kind_peak(i) + feed).max(1e-12);
             let err = a.series(i).iter().zip(b.series(i)).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
             prop_assert!(err <= 1e-6 * scale, "{}: modal vs dense {err} of {scale}", a.names[i]);
         }
     }
+    Ok(())
 }
