@@ -94,8 +94,16 @@ impl OutputWeights {
         #[cfg(target_arch = "x86_64")]
         {
             if std::arch::is_x86_feature_detected!("avx512f") {
-                // SAFETY: the CPU has the features; `src` and `dst` were bounds checked above.
-                unsafe { apply_avx512(self, &src, h.len, dst, ld) };
+                let all_state = src.state_coords.iter().enumerate().all(|(k, &c)| k == c);
+                // SAFETY: the CPU has the features; `src` and `dst` were bounds checked above;
+                // the fixed shape is the one checked here.
+                unsafe {
+                    match (all_state, src.state_coords.len(), src.road.len()) {
+                        (true, 16, 2) => apply_avx512_fixed::<16, 2>(self, &src, h.len, dst, ld),
+                        (true, 16, 4) => apply_avx512_fixed::<16, 4>(self, &src, h.len, dst, ld),
+                        _ => apply_avx512(self, &src, h.len, dst, ld),
+                    }
+                }
                 return;
             }
             if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
@@ -178,31 +186,86 @@ unsafe fn apply_avx512(ow: &OutputWeights, src: &Sources, len: usize, dst: &mut 
                     *acc = _mm512_fmadd_pd(_mm512_set1_pd(*q.add(s)), wc, *acc);
                 }
             }
-            // Transpose the 8 × 8 tile: y[l] = output l at samples i..i+8.
-            let t: [__m512d; 8] = std::array::from_fn(|k| if k % 2 == 0 { _mm512_unpacklo_pd(a[k], a[k + 1]) } else { _mm512_unpackhi_pd(a[k - 1], a[k]) });
-            let v = [
-                _mm512_shuffle_f64x2::<0x88>(t[0], t[2]),
-                _mm512_shuffle_f64x2::<0xDD>(t[0], t[2]),
-                _mm512_shuffle_f64x2::<0x88>(t[1], t[3]),
-                _mm512_shuffle_f64x2::<0xDD>(t[1], t[3]),
-                _mm512_shuffle_f64x2::<0x88>(t[4], t[6]),
-                _mm512_shuffle_f64x2::<0xDD>(t[4], t[6]),
-                _mm512_shuffle_f64x2::<0x88>(t[5], t[7]),
-                _mm512_shuffle_f64x2::<0xDD>(t[5], t[7]),
-            ];
-            let y = [
-                _mm512_shuffle_f64x2::<0x88>(v[0], v[4]),
-                _mm512_shuffle_f64x2::<0x88>(v[2], v[6]),
-                _mm512_shuffle_f64x2::<0x88>(v[1], v[5]),
-                _mm512_shuffle_f64x2::<0x88>(v[3], v[7]),
-                _mm512_shuffle_f64x2::<0xDD>(v[0], v[4]),
-                _mm512_shuffle_f64x2::<0xDD>(v[2], v[6]),
-                _mm512_shuffle_f64x2::<0xDD>(v[1], v[5]),
-                _mm512_shuffle_f64x2::<0xDD>(v[3], v[7]),
-            ];
-            for (l, yl) in y.iter().enumerate().take(outputs) {
-                _mm512_storeu_pd(dst.as_mut_ptr().add((g * GROUP + l) * ld + i).cast(), *yl);
+            store_transposed(&a, dst.as_mut_ptr().add(g * GROUP * ld + i).cast(), ld, outputs);
+            i += TILE;
+        }
+        tail(ow, src, g, i, len, dst, ld);
+    }
+}
+
+/// Writes the 8 × 8 tile a[s][l] (output l at sample s) as eight series: output l's eight
+/// samples at `dst + l·ld`, for l < outputs.
+///
+/// # Safety
+/// AVX-512F; dst + l·ld + 8 in bounds for l < outputs.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+#[inline]
+unsafe fn store_transposed(a: &[std::arch::x86_64::__m512d; 8], dst: *mut f64, ld: usize, outputs: usize) {
+    use std::arch::x86_64::*;
+    // y[l] = output l at the tile's eight samples.
+    let t: [__m512d; 8] = std::array::from_fn(|k| if k % 2 == 0 { _mm512_unpacklo_pd(a[k], a[k + 1]) } else { _mm512_unpackhi_pd(a[k - 1], a[k]) });
+    let v = [
+        _mm512_shuffle_f64x2::<0x88>(t[0], t[2]),
+        _mm512_shuffle_f64x2::<0xDD>(t[0], t[2]),
+        _mm512_shuffle_f64x2::<0x88>(t[1], t[3]),
+        _mm512_shuffle_f64x2::<0xDD>(t[1], t[3]),
+        _mm512_shuffle_f64x2::<0x88>(t[4], t[6]),
+        _mm512_shuffle_f64x2::<0xDD>(t[4], t[6]),
+        _mm512_shuffle_f64x2::<0x88>(t[5], t[7]),
+        _mm512_shuffle_f64x2::<0xDD>(t[5], t[7]),
+    ];
+    let y = [
+        _mm512_shuffle_f64x2::<0x88>(v[0], v[4]),
+        _mm512_shuffle_f64x2::<0x88>(v[2], v[6]),
+        _mm512_shuffle_f64x2::<0x88>(v[1], v[5]),
+        _mm512_shuffle_f64x2::<0x88>(v[3], v[7]),
+        _mm512_shuffle_f64x2::<0xDD>(v[0], v[4]),
+        _mm512_shuffle_f64x2::<0xDD>(v[2], v[6]),
+        _mm512_shuffle_f64x2::<0xDD>(v[1], v[5]),
+        _mm512_shuffle_f64x2::<0xDD>(v[3], v[7]),
+    ];
+    for (l, yl) in y.iter().enumerate().take(outputs) {
+        _mm512_storeu_pd(dst.add(l * ld), *yl);
+    }
+}
+
+/// The same product for one shape, NS state coordinates 0..NS and NR road series, with every
+/// weight held in registers across the block: per sample, only the broadcasts are loaded. The
+/// half car (16 stepped coordinates; u or u̇, or both, of two contacts) takes this path.
+///
+/// # Safety
+/// As [`apply_avx512`]; `src` has exactly state coordinates 0..NS and NR road series.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx2,fma")]
+unsafe fn apply_avx512_fixed<const NS: usize, const NR: usize>(ow: &OutputWeights, src: &Sources, len: usize, dst: &mut [MaybeUninit<f64>], ld: usize) {
+    use std::arch::x86_64::*;
+    const TILE: usize = 8;
+    let road: [*const f64; NR] = std::array::from_fn(|j| src.road[j]);
+    for g in 0..ow.outputs.div_ceil(GROUP) {
+        let w = ow.group(g).as_ptr();
+        let ws: [__m512d; NS] = std::array::from_fn(|k| _mm512_loadu_pd(w.add(k * GROUP)));
+        let wr: [__m512d; NR] = std::array::from_fn(|j| _mm512_loadu_pd(w.add((NS + j) * GROUP)));
+        let outputs = GROUP.min(ow.outputs - g * GROUP);
+        let mut i = 0;
+        while i + TILE <= len {
+            let mut a = [_mm512_setzero_pd(); TILE];
+            for (s, acc) in a.iter_mut().enumerate() {
+                let row = src.state.add((i + s) * src.width);
+                // Two partial sums halve the chain of dependent FMAs.
+                let (mut x, mut y) = (_mm512_setzero_pd(), _mm512_setzero_pd());
+                for k in (0..NS).step_by(2) {
+                    x = _mm512_fmadd_pd(_mm512_set1_pd(*row.add(k)), ws[k], x);
+                    if k + 1 < NS {
+                        y = _mm512_fmadd_pd(_mm512_set1_pd(*row.add(k + 1)), ws[k + 1], y);
+                    }
+                }
+                for j in 0..NR {
+                    x = _mm512_fmadd_pd(_mm512_set1_pd(*road[j].add(i + s)), wr[j], x);
+                }
+                *acc = _mm512_add_pd(x, y);
             }
+            store_transposed(&a, dst.as_mut_ptr().add(g * GROUP * ld + i).cast(), ld, outputs);
             i += TILE;
         }
         tail(ow, src, g, i, len, dst, ld);
@@ -287,34 +350,42 @@ mod tests {
     }
 
     /// The tiled products against the plain double sum, for sizes that exercise every group
-    /// size, a tail of samples, state and road coordinates, and a dropped all-zero coordinate.
+    /// size, a tail of samples, state and road coordinates, a dropped all-zero coordinate, and
+    /// the half car's shape (16 state coordinates, all used) that has its own AVX-512 copy.
     #[test]
     fn every_path_equals_the_plain_sum() {
-        let (width, contacts, len, stride, ld) = (5, 2, 37, 39, 40);
-        let coords = width + 2 * contacts;
-        let weight = |c: usize, r: usize| if c == 3 { 0.0 } else { ((c * 31 + r * 17) % 13) as f64 - 6.0 };
-        let value = |c: usize, i: usize| ((c * 7 + i * 3) % 11) as f64 * 0.25 - 1.0;
-        let state: Vec<f64> = (0..len * width).map(|k| value(k % width, k / width)).collect();
-        let road = |off: usize| -> Vec<f64> { (0..contacts * stride).map(|k| value(width + off + k / stride, k % stride)).collect() };
-        let (u, ud) = (road(0), road(contacts));
-        let h = History { state: &state, width, u: &u, ud: &ud, stride, contacts, len };
-        for outputs in 1..=19 {
-            let ow = OutputWeights::new(coords, outputs, weight);
-            assert_eq!(ow.coords, vec![0, 1, 2, 4, 5, 6, 7, 8]);
-            let src = h.sources(&ow.coords);
-            for (path, apply) in paths() {
-                let mut dst = vec![MaybeUninit::new(f64::NAN); outputs * ld];
-                // SAFETY: the features were detected; the series and dst are long enough.
-                unsafe { apply(&ow, &src, len, &mut dst, ld) };
-                // SAFETY: initialised (NaN) from the start.
-                let dst: Vec<f64> = dst.iter().map(|x| unsafe { x.assume_init() }).collect();
-                for r in 0..outputs {
-                    for i in 0..len {
-                        let want: f64 = (0..coords).map(|c| weight(c, r) * value(c, i)).sum();
-                        // Small integers times quarters: exact in any order of summation.
-                        assert_eq!(dst[r * ld + i], want, "{path}: output {r}, sample {i}");
+        for (width, dropped) in [(5, Some(3)), (16, None)] {
+            let (contacts, len, stride, ld) = (2, 37, 39, 40);
+            let coords = width + 2 * contacts;
+            let weight = |c: usize, r: usize| if Some(c) == dropped { 0.0 } else { ((c * 31 + r * 17) % 13) as f64 - 6.0 + 0.5 };
+            let value = |c: usize, i: usize| ((c * 7 + i * 3) % 11) as f64 * 0.25 - 1.0;
+            let state: Vec<f64> = (0..len * width).map(|k| value(k % width, k / width)).collect();
+            let road = |off: usize| -> Vec<f64> { (0..contacts * stride).map(|k| value(width + off + k / stride, k % stride)).collect() };
+            let (u, ud) = (road(0), road(contacts));
+            let h = History { state: &state, width, u: &u, ud: &ud, stride, contacts, len };
+            for outputs in 1..=19 {
+                let ow = OutputWeights::new(coords, outputs, weight);
+                assert_eq!(ow.coords, (0..coords).filter(|&c| Some(c) != dropped).collect::<Vec<_>>());
+                let src = h.sources(&ow.coords);
+                let mut copies = paths();
+                #[cfg(target_arch = "x86_64")]
+                if dropped.is_none() && std::arch::is_x86_feature_detected!("avx512f") {
+                    copies.push(("avx512 fixed 16+4", apply_avx512_fixed::<16, 4>));
+                }
+                for (path, apply) in copies {
+                    let mut dst = vec![MaybeUninit::new(f64::NAN); outputs * ld];
+                    // SAFETY: the features were detected; the series and dst are long enough.
+                    unsafe { apply(&ow, &src, len, &mut dst, ld) };
+                    // SAFETY: initialised (NaN) from the start.
+                    let dst: Vec<f64> = dst.iter().map(|x| unsafe { x.assume_init() }).collect();
+                    for r in 0..outputs {
+                        for i in 0..len {
+                            let want: f64 = (0..coords).map(|c| weight(c, r) * value(c, i)).sum();
+                            // Halves times quarters: exact in any order of summation.
+                            assert_eq!(dst[r * ld + i], want, "{path}, width {width}: output {r}, sample {i}");
+                        }
+                        assert!(dst[r * ld + len..(r + 1) * ld].iter().all(|x| x.is_nan()), "{path}: wrote past the series");
                     }
-                    assert!(dst[r * ld + len..(r + 1) * ld].iter().all(|x| x.is_nan()), "{path}: wrote past the series");
                 }
             }
         }
