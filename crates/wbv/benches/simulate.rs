@@ -23,14 +23,8 @@ fn half_car(c: &mut Criterion) {
         b.iter(|| {
             let mut road = SineRoad::new(&model, SineSpec::PAPER_DEFAULT).unwrap();
             let r = sim.run(&mut road, samples, &acc).unwrap();
-            let stats: Vec<RmsPeak> = (0..acc.len())
-                .map(|i| {
-                    let mut s = RmsPeak::default();
-                    s.add(r.series(i));
-                    s
-                })
-                .collect();
-            black_box((r, stats))
+            let s: f64 = (0..acc.len()).map(|i| r.stats(i).rms() + r.stats(i).peak()).sum();
+            black_box((r, s))
         })
     });
     g.bench_function("120 s, all 44 outputs stored (disp., vel., accel., link deflection, force)", |b| {

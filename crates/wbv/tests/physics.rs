@@ -127,6 +127,23 @@ fn half_car_time_domain_equals_steady_state_after_transients() {
 }
 
 #[test]
+fn the_runs_own_rms_and_peak_equal_those_of_its_series() {
+    let model = presets::load("saravanan-half-car", &[]).unwrap();
+    let sys = LinearSystem::assemble(&model).unwrap();
+    let sim = Simulator::new(&sys, 1000.0);
+    let rows: Vec<usize> = (0..sim.output_map().names.len()).collect();
+    // 1000 samples: three whole blocks and a part one.
+    let r = sim.run(&mut SineRoad::new(&model, SineSpec::PAPER_DEFAULT).unwrap(), 1000, &rows).unwrap();
+    for i in 0..rows.len() {
+        let x = r.series(i);
+        let rms = (x.iter().map(|v| v * v).sum::<f64>() / x.len() as f64).sqrt();
+        let peak = x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        assert!((r.stats(i).rms() - rms).abs() <= 1e-12 * rms.max(1e-300), "{}: {} vs {rms}", r.names[i], r.stats(i).rms());
+        assert_eq!(r.stats(i).peak(), peak, "{}", r.names[i]);
+    }
+}
+
+#[test]
 fn modal_and_dense_stepping_agree() {
     let model = presets::load("saravanan-half-car", &[]).unwrap();
     let sys = LinearSystem::assemble(&model).unwrap();

@@ -11,7 +11,7 @@ use std::path::Path;
 use wbv::assembly::OutputKind;
 use wbv::model::Swaps;
 use wbv::road::{contact_delays, RoadDefaults, RoadInput, RoadSpec, SineRoad, SineSpec};
-use wbv::sim::{RmsPeak, SimOptions, TimeResponse};
+use wbv::sim::{SimOptions, TimeResponse};
 use wbv::{LinearSystem, Model};
 use wbv_iso2631::SeatAssessment;
 
@@ -353,14 +353,8 @@ pub fn simulate(model: Model, road_args: &RoadArgs, opts: &RunOptions) -> Result
     let rows: Vec<usize> = (0..sim.output_map().names.len()).collect();
     let samples = (opts.duration * opts.rate).round() as usize;
     let response = sim.run(road.as_mut(), samples, &rows)?;
-    // One pass per series: the whole response is several times the size of the caches.
-    let stats = |name: &str, kind| {
-        response.get(name, kind).map_or((0.0, 0.0), |x| {
-            let mut a = RmsPeak::default();
-            a.add(x);
-            (a.rms(), a.peak())
-        })
-    };
+    // Gathered by the run as it wrote each block: no pass over the series here.
+    let stats = |name: &str, kind| response.index(name, kind).map_or((0.0, 0.0), |i| (response.stats(i).rms(), response.stats(i).peak()));
     let (dofs, links) = summaries(&sys, stats);
     let mut notes = model_notes(&model, road_args, &road.describe());
     notes.push(road_summary.start_note.clone());

@@ -155,9 +155,10 @@ impl Simulator {
     pub fn run(&self, road: &mut dyn RoadInput, samples: usize, rows: &[usize]) -> Result<TimeResponse> {
         let n = samples * rows.len();
         let mut data: Vec<f64> = Vec::with_capacity(n);
+        let mut stats = vec![RmsPeak::default(); rows.len()];
         // Written in place, once: the output product fills every element of every block, so
         // the result is never zeroed first (a pass over memory as long as the run itself).
-        self.drive(road, samples, rows, Destination::Whole(&mut data.spare_capacity_mut()[..n]))?;
+        self.drive(road, samples, rows, Destination::Whole(&mut data.spare_capacity_mut()[..n], &mut stats))?;
         // SAFETY: `drive` returned Ok, so it wrote all n elements (OutputWeights::apply).
         unsafe { data.set_len(n) };
         Ok(TimeResponse::new(
@@ -167,6 +168,7 @@ impl Simulator {
             rows.iter().map(|&r| self.map.kinds[r]).collect(),
             rows.iter().map(|&r| self.map.units[r]).collect(),
             DMatrix::from_vec(samples, rows.len(), data),
+            stats,
         ))
     }
 
@@ -185,7 +187,7 @@ impl Simulator {
         let weights = OutputWeights::new(width + 2 * nc, rows.len(), |c, r| self.w[(c, rows[r])]);
         let mut block = match dest {
             Destination::Blocks(_) => vec![MaybeUninit::new(0.0); BLOCK * rows.len()],
-            Destination::Whole(_) => Vec::new(),
+            Destination::Whole(..) => Vec::new(),
         };
         let mut u = vec![0.0; nc * (BLOCK + 1)];
         let mut ud = vec![0.0; nc * (BLOCK + 1)];
@@ -207,7 +209,14 @@ impl Simulator {
             let h = History { state: &hist, width, u: &u, ud: &ud, stride, contacts: nc, len };
             match &mut dest {
                 _ if rows.is_empty() => {}
-                Destination::Whole(data) => weights.apply(&h, &mut data[k0..], samples),
+                Destination::Whole(data, stats) => {
+                    weights.apply(&h, &mut data[k0..], samples);
+                    for (r, s) in stats.iter_mut().enumerate() {
+                        let written = &data[r * samples + k0..r * samples + k0 + len];
+                        // SAFETY: `apply` has just written these len values.
+                        s.add(unsafe { std::slice::from_raw_parts(written.as_ptr().cast::<f64>(), len) });
+                    }
+                }
                 Destination::Blocks(sink) => {
                     weights.apply(&h, &mut block, BLOCK);
                     // SAFETY: initialised when made, and only ever written with values since.
@@ -238,8 +247,9 @@ impl Simulator {
 
 /// Where the outputs of a run go.
 enum Destination<'a> {
-    /// The whole column-major result, samples × outputs, not yet initialised.
-    Whole(&'a mut [MaybeUninit<f64>]),
+    /// The whole column-major result, samples × outputs, not yet initialised, and the r.m.s.
+    /// and peak of each output, gathered as each block is written.
+    Whole(&'a mut [MaybeUninit<f64>], &'a mut [RmsPeak]),
     /// A block at a time, to a sink.
     Blocks(&'a mut dyn FnMut(usize, usize, &[f64])),
 }

@@ -17,11 +17,19 @@ pub struct TimeResponse {
     pub units: Vec<&'static str>,
     /// samples × outputs, column-major: each series is contiguous.
     data: nalgebra::DMatrix<f64>,
+    /// r.m.s. and peak of each series, gathered while the run was written.
+    stats: Vec<RmsPeak>,
 }
 
 impl TimeResponse {
-    pub(crate) fn new(dt: f64, samples: usize, names: Vec<String>, kinds: Vec<OutputKind>, units: Vec<&'static str>, data: nalgebra::DMatrix<f64>) -> Self {
-        TimeResponse { dt, samples, names, kinds, units, data }
+    pub(crate) fn new(dt: f64, samples: usize, names: Vec<String>, kinds: Vec<OutputKind>, units: Vec<&'static str>, data: nalgebra::DMatrix<f64>, stats: Vec<RmsPeak>) -> Self {
+        TimeResponse { dt, samples, names, kinds, units, data, stats }
+    }
+
+    /// r.m.s. and peak of series `i` (its unit), gathered block by block as the run was
+    /// written, while each block was still in cache: no second pass over the series.
+    pub fn stats(&self, i: usize) -> RmsPeak {
+        self.stats[i]
     }
 
     /// Index of the series with this name and kind.
