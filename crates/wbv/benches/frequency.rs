@@ -21,15 +21,12 @@ fn frf(c: &mut Criterion) {
         let map = sys.outputs();
         let rows: Vec<usize> = map.rows_of(OutputKind::Acceleration).collect();
         let mut ev = FrfEvaluator::new(&sys, &map, &rows);
-        let mut h = vec![C64::new(0.0, 0.0); rows.len() * sys.contacts.len()];
+        let mut h = vec![C64::new(0.0, 0.0); f.len() * rows.len() * sys.contacts.len()];
         c.bench_function(&format!("FRF of every DOF acceleration from every contact, 1000 frequencies, {label}"), |b| {
             b.iter(|| {
-                let mut s = 0.0;
-                for &fk in &f {
-                    ev.eval(2.0 * std::f64::consts::PI * fk, &mut h).unwrap();
-                    s += h[0].re;
-                }
-                black_box(s)
+                let omegas: Vec<f64> = f.iter().map(|fk| 2.0 * std::f64::consts::PI * fk).collect();
+                ev.eval_many(&omegas, &mut h).unwrap();
+                black_box(h[0].re)
             })
         });
     }

@@ -181,9 +181,12 @@ pub fn compute(args: &FrfArgs) -> Result<FrfSummary> {
         let mut ev = FrfEvaluator::new(&sys, &map, &rows);
         let mut h = vec![C64::new(0.0, 0.0); rows.len() * nc];
         let mut vals = vec![Vec::with_capacity(f.len()); rows.len()];
-        for &fk in &f {
-            let w = 2.0 * PI * fk;
-            ev.eval(w, &mut h)?;
+        // Every frequency at once: the evaluator fills its SIMD lanes with several frequencies.
+        let omegas: Vec<f64> = f.iter().map(|fk| 2.0 * PI * fk).collect();
+        let mut all = vec![C64::new(0.0, 0.0); omegas.len() * h.len()];
+        ev.eval_many(&omegas, &mut all)?;
+        for (&w, hk) in omegas.iter().zip(all.chunks(h.len().max(1))) {
+            h.copy_from_slice(hk);
             for (r, v) in vals.iter_mut().enumerate() {
                 // u_j = e^{−iωτ_j}; a NaN delay marks a contact held still.
                 let mut y = C64::new(0.0, 0.0);

@@ -130,9 +130,12 @@ pub fn occupant_response(model: &Model, head: &str, freq_hz: &[f64]) -> Result<O
         impedance: Vec::with_capacity(freq_hz.len()),
         occupant_mass_kg: occ.model.bodies.iter().map(|b| b.mass).sum(),
     };
-    for &f in freq_hz {
-        let w = 2.0 * PI * f;
-        ev.eval(w, &mut h)?;
+    // Every frequency at once: the evaluator fills its SIMD lanes with several frequencies.
+    let omegas: Vec<f64> = freq_hz.iter().map(|f| 2.0 * PI * f).collect();
+    let mut all = vec![C64::new(0.0, 0.0); omegas.len() * rows.len()];
+    ev.eval_many(&omegas, &mut all)?;
+    for (&w, hk) in omegas.iter().zip(all.chunks(rows.len().max(1))) {
+        h.copy_from_slice(hk);
         // Per metre of seat displacement: seat acceleration is −ω².
         let acc = C64::new(-w * w, 0.0);
         out.seat_to_head.push(h[0] / acc);
