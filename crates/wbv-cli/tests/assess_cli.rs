@@ -1,38 +1,12 @@
 //! `wbv assess` and `wbv exposure` end to end: closed-form sines, WAV, column mapping,
 //! exposure arithmetic, output folders, and one test per refused input.
 
+mod support;
+use support::{json, refused, stderr, stdout, wbv};
 use std::f64::consts::PI;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 use wbv_iso2631::Weighting;
-
-fn wbv(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_wbv")).args(args).output().expect("run wbv")
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn json(o: &Output) -> serde_json::Value {
-    assert!(o.status.success(), "wbv failed: {}", stderr(o));
-    serde_json::from_slice(&o.stdout).unwrap_or_else(|e| panic!("not JSON ({e}): {}", stdout(o)))
-}
-
-/// Asserts a refusal: the exit code, every fragment in the message, and no panic.
-fn refused(o: &Output, code: i32, fragments: &[&str]) {
-    let err = stderr(o);
-    assert_eq!(o.status.code(), Some(code), "exit code; stderr: {err}");
-    assert!(!err.contains("panicked"), "panic: {err}");
-    for f in fragments {
-        assert!(err.contains(f), "message lacks '{f}': {err}");
-    }
-}
 
 fn close(got: f64, want: f64, rel: f64, what: &str) {
     assert!(((got - want) / want).abs() < rel, "{what}: got {got}, want {want}");

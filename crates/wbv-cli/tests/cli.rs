@@ -1,25 +1,9 @@
 //! The command line as a user meets it: the main job, JSON, and every bad input of issue 2.
 
+mod support;
+use support::{fails_with, stderr, wbv_in as wbv};
 use std::path::Path;
-use std::process::{Command, Output};
-
-fn wbv(args: &[&str], cwd: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_wbv")).args(args).current_dir(cwd).output().expect("wbv runs")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-/// Fails with exit code 1, one message containing every `needle`, and no panic.
-fn fails_with(o: &Output, needles: &[&str]) {
-    let e = stderr(o);
-    assert_eq!(o.status.code(), Some(1), "exit code; stderr: {e}");
-    assert!(!e.contains("panicked"), "panic: {e}");
-    for n in needles {
-        assert!(e.contains(n), "stderr lacks {n:?}: {e}");
-    }
-}
+use std::process::Output;
 
 /// No output folder and no temporary leftovers in `dir`.
 fn nothing_written(dir: &Path) {

@@ -1,31 +1,8 @@
 //! `wbv modes` and `wbv frf` end to end: JSON fields, output folders, and one test per refused
 //! input (exit code 1 with a message naming the thing; clap usage errors exit 2).
 
-use std::path::Path;
-use std::process::{Command, Output};
-
-fn wbv(args: &[&str], cwd: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_wbv")).args(args).current_dir(cwd).output().expect("wbv runs")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn json(o: &Output) -> serde_json::Value {
-    assert!(o.status.success(), "wbv failed: {}", stderr(o));
-    serde_json::from_slice(&o.stdout).unwrap_or_else(|e| panic!("not JSON ({e}): {}", String::from_utf8_lossy(&o.stdout)))
-}
-
-/// Refused with `code`, a message with every fragment, and no panic.
-fn refused(o: &Output, code: i32, fragments: &[&str]) {
-    let e = stderr(o);
-    assert_eq!(o.status.code(), Some(code), "exit code; stderr: {e}");
-    assert!(!e.contains("panicked"), "panic: {e}");
-    for f in fragments {
-        assert!(e.contains(f), "stderr lacks {f:?}: {e}");
-    }
-}
+mod support;
+use support::{json, refused, stderr, wbv_in as wbv};
 
 const FREE: &str = "[[body]]\nname = \"floating\"\nmass = 10.0\n[[body]]\nname = \"mass\"\nmass = 10.0\n[[contact]]\nname = \"ground\"\n[[link]]\nupper = \"mass\"\nlower = \"ground\"\nk = 4000.0\n";
 

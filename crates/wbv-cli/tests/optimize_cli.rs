@@ -1,25 +1,9 @@
 //! `wbv optimize` end to end: the outputs of a run, and one test per refused input.
 
+mod support;
+use support::{refused, stderr, wbv};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
-
-fn wbv(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_wbv")).args(args).output().expect("run wbv")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-/// Asserts a refusal: the exit code, every fragment in the message, and no panic.
-fn refused(o: &Output, code: i32, fragments: &[&str]) {
-    let err = stderr(o);
-    assert_eq!(o.status.code(), Some(code), "exit code; stderr: {err}");
-    assert!(!err.contains("panicked"), "panic: {err}");
-    for f in fragments {
-        assert!(err.contains(f), "message lacks '{f}': {err}");
-    }
-}
 
 const BASE: &str = r#"model = "saravanan-half-car"
 

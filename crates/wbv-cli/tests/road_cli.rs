@@ -1,31 +1,9 @@
 //! Roads, the full car and parts from the command line (issue 4): the user's journey and every
 //! bad input, each a clear message with exit code 1 and no panic.
 
+mod support;
+use support::{fails_with, json, stderr, wbv_in as wbv};
 use std::path::Path;
-use std::process::{Command, Output};
-
-fn wbv(args: &[&str], cwd: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_wbv")).args(args).current_dir(cwd).output().expect("wbv runs")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn json(o: &Output) -> serde_json::Value {
-    assert!(o.status.success(), "wbv failed: {}", stderr(o));
-    serde_json::from_slice(&o.stdout).expect("one JSON object")
-}
-
-/// Fails with exit code 1, one message containing every `needle`, and no panic.
-fn fails_with(o: &Output, needles: &[&str]) {
-    let e = stderr(o);
-    assert_eq!(o.status.code(), Some(1), "exit code; stderr: {e}");
-    assert!(!e.contains("panicked"), "panic: {e}");
-    for n in needles {
-        assert!(e.contains(n), "stderr lacks {n:?}: {e}");
-    }
-}
 
 fn dof<'a>(v: &'a serde_json::Value, name: &str) -> &'a serde_json::Value {
     v["dofs"].as_array().unwrap().iter().find(|d| d["name"] == name).unwrap_or_else(|| panic!("no DOF {name}"))
