@@ -13,7 +13,7 @@ fn main() {
             let mut road = SineRoad::new(&model, SineSpec::PAPER_DEFAULT).unwrap();
             let t = Instant::now();
             let r = sim.run(&mut road, n, rows).unwrap();
-            let s: f64 = (0..rows.len()).map(|i| wbv::sim::rms(r.series(i)) + wbv::sim::peak(r.series(i))).sum();
+            let s: f64 = (0..rows.len()).map(|i| r.stats(i).rms() + r.stats(i).peak()).sum();
             std::hint::black_box((&r, s));
             *b = b.min(t.elapsed().as_secs_f64() * 1e3);
         }

@@ -2,6 +2,7 @@
 //! hold on the road), stepped in modal coordinates when A is diagonalisable.
 
 mod discrete;
+mod fused;
 mod modal;
 mod outputs;
 mod response;
@@ -9,6 +10,7 @@ mod stepping;
 
 pub use discrete::Discrete;
 pub use modal::{ModalStepper, Modes};
+use fused::{FusedPlan, RoadSeries};
 use outputs::{History, OutputWeights};
 use stepping::{step_dense, step_modal};
 pub use response::{peak, rms, RmsPeak, TimeResponse};
@@ -96,6 +98,9 @@ pub struct Simulator {
     width: usize,
     /// Output weights on the history columns (columns × every output).
     w: DMatrix<f64>,
+    /// Whether whole tiles go through the fused pass (`fused`) where it has a kernel; off
+    /// only to check it against the two stages.
+    fuse: bool,
 }
 
 /// Samples per block: the road is filled, the state stepped and the outputs formed this many
@@ -137,7 +142,7 @@ impl Simulator {
         w.view_mut((0, 0), (width, ny)).copy_from(&coef);
         w.view_mut((width, 0), (nc, ny)).copy_from(&map.d.transpose());
         w.view_mut((width + nc, 0), (nc, ny)).copy_from(&map.e.transpose());
-        Simulator { stepper, map, bc: sys.bc.clone(), n: sys.n(), nc, dt, width, w }
+        Simulator { stepper, map, bc: sys.bc.clone(), n: sys.n(), nc, dt, width, w, fuse: true }
     }
 
     /// Whether the fast modal stepper is in use.
@@ -185,6 +190,10 @@ impl Simulator {
         }
         let (nc, width) = (self.nc, self.width);
         let weights = OutputWeights::new(width + 2 * nc, rows.len(), |c, r| self.w[(c, rows[r])]);
+        let plan = match &self.stepper {
+            Stepper::Modal(m) if self.fuse => FusedPlan::new(m, &weights, nc),
+            _ => None,
+        };
         let mut block = match dest {
             Destination::Blocks(_) => vec![MaybeUninit::new(0.0); BLOCK * rows.len()],
             Destination::Whole(..) => Vec::new(),
@@ -202,23 +211,40 @@ impl Simulator {
             if k0 == 0 {
                 state = self.initial_state(|j| u[j * stride]);
             }
-            match &self.stepper {
-                Stepper::Modal(m) => step_modal(m, &mut state, &u, stride, len, nc, &mut hist),
-                Stepper::Dense(d) => step_dense(d, &mut state, &u, stride, len, nc, &mut hist),
+            if rows.is_empty() {
+                // Nothing recorded: the state is still stepped (the road may be checked, timed).
+                self.step(&mut state, &u, stride, len, &mut hist);
+                k0 += len;
+                continue;
             }
-            let h = History { state: &hist, width, u: &u, ud: &ud, stride, contacts: nc, len };
+            let (out, ld): (&mut [MaybeUninit<f64>], usize) = match &mut dest {
+                Destination::Whole(data, _) => (&mut data[k0..], samples),
+                Destination::Blocks(_) => (&mut block, BLOCK),
+            };
+            // The whole tiles in one fused pass where there is a kernel for the shape, the
+            // rest (or all) in two stages: step into the history, then the output product.
+            let fused = match &self.stepper {
+                Stepper::Modal(m) => plan.as_ref().map(|p| p.run(m, &mut state, &RoadSeries { u: &u, ud: &ud, stride }, len, out, ld)),
+                Stepper::Dense(_) => None,
+            };
+            let done = fused.as_ref().map_or(0, |f| f.done);
+            if done < len {
+                self.step(&mut state, &u[done..], stride, len - done, &mut hist);
+                let h = History { state: &hist, width, u: &u[done..], ud: &ud[done..], stride, contacts: nc, len: len - done };
+                weights.apply(&h, &mut out[done..], ld);
+            }
             match &mut dest {
-                _ if rows.is_empty() => {}
                 Destination::Whole(data, stats) => {
-                    weights.apply(&h, &mut data[k0..], samples);
                     for (r, s) in stats.iter_mut().enumerate() {
-                        let written = &data[r * samples + k0..r * samples + k0 + len];
-                        // SAFETY: `apply` has just written these len values.
-                        s.add(unsafe { std::slice::from_raw_parts(written.as_ptr().cast::<f64>(), len) });
+                        if let Some(f) = &fused {
+                            s.add_reduced(f.sum_sq[r], f.peak[r], done);
+                        }
+                        let written = &data[r * samples + k0 + done..r * samples + k0 + len];
+                        // SAFETY: these len − done values have just been written (`apply`).
+                        s.add(unsafe { std::slice::from_raw_parts(written.as_ptr().cast::<f64>(), len - done) });
                     }
                 }
                 Destination::Blocks(sink) => {
-                    weights.apply(&h, &mut block, BLOCK);
                     // SAFETY: initialised when made, and only ever written with values since.
                     let ready = unsafe { std::slice::from_raw_parts(block.as_ptr().cast::<f64>(), block.len()) };
                     sink(k0, len, ready);
@@ -227,6 +253,14 @@ impl Simulator {
             k0 += len;
         }
         Ok(())
+    }
+
+    /// Steps the state through `len` samples of the road `u`, recording it in `hist`.
+    fn step(&self, state: &mut [f64], u: &[f64], stride: usize, len: usize, hist: &mut [f64]) {
+        match &self.stepper {
+            Stepper::Modal(m) => step_modal(m, state, u, stride, len, self.nc, hist),
+            Stepper::Dense(d) => step_dense(d, state, u, stride, len, self.nc, hist),
+        }
     }
 
     /// The stepped coordinates at rest: q = 0, q̇ = 0, so p = M q̇ − B_c u = −B_c u(0).
@@ -261,4 +295,51 @@ pub fn simulate(sys: &LinearSystem, road: &mut dyn RoadInput, opts: &SimOptions)
     let sim = Simulator::new(sys, opts.rate_hz);
     let rows: Vec<usize> = (0..sim.output_map().names.len()).collect();
     sim.run(road, (opts.duration_s * opts.rate_hz).round() as usize, &rows)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::assembly::OutputKind;
+    use crate::road::{SineRoad, SineSpec};
+
+    /// The fused pass against the two stages, on both cars, for up to eight outputs of every
+    /// kind (each kind reads a different number of road series) and a mix. The arithmetic is
+    /// the same; only the order of the output sums may differ from the general two-stage
+    /// kernel, so the series agree to rounding (1e-13 of their peak) and the peaks exactly where
+    /// they do. 1003 samples: whole blocks, then a part block whose last three samples are not a
+    /// whole tile.
+    #[test]
+    fn fused_pass_equals_the_two_stages() {
+        for preset in ["saravanan-half-car", "saravanan-full-car"] {
+            let model = crate::presets::load(preset, &[]).unwrap();
+            let sys = LinearSystem::assemble(&model).unwrap();
+            let fused = Simulator::new(&sys, 1000.0);
+            let two_stage = Simulator { fuse: false, ..Simulator::new(&sys, 1000.0) };
+            let map = fused.output_map();
+            let mut sets: Vec<Vec<usize>> = [OutputKind::Displacement, OutputKind::Velocity, OutputKind::Acceleration, OutputKind::Deflection, OutputKind::Force]
+                .iter()
+                .map(|&k| map.rows_of(k).take(8).collect())
+                .collect();
+            sets.push(vec![0, 3, map.names.len() - 1]);
+            for rows in sets {
+                let run = |sim: &Simulator| sim.run(&mut SineRoad::new(&model, SineSpec::PAPER_DEFAULT).unwrap(), 1003, &rows).unwrap();
+                let before = fused::kernel_runs();
+                let (a, b) = (run(&fused), run(&two_stage));
+                #[cfg(target_arch = "x86_64")]
+                if std::arch::is_x86_feature_detected!("avx512f") {
+                    assert!(fused::kernel_runs() > before, "{preset} {rows:?}: the fused kernel did not run");
+                }
+                for i in 0..rows.len() {
+                    let (x, y) = (a.series(i), b.series(i));
+                    let scale = y.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                    let err = x.iter().zip(y).map(|(p, q)| (p - q).abs()).fold(0.0, f64::max);
+                    assert!(scale > 0.0 && err <= 1e-13 * scale, "{preset}: {} {:?}: {err:e} of {scale:e}", a.names[i], a.kinds[i]);
+                    let (ra, rb) = (a.stats(i).rms(), b.stats(i).rms());
+                    assert!((ra - rb).abs() <= 1e-13 * rb, "{preset}: {} r.m.s. {ra} vs {rb}", a.names[i]);
+                    assert!((a.stats(i).peak() - b.stats(i).peak()).abs() <= 1e-13 * scale);
+                }
+            }
+        }
+    }
 }

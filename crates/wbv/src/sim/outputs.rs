@@ -10,7 +10,7 @@
 use std::mem::MaybeUninit;
 
 /// Outputs are formed this many at a time (one AVX-512 register).
-const GROUP: usize = 8;
+pub(crate) const GROUP: usize = 8;
 
 /// One block of history.
 pub(crate) struct History<'a> {
@@ -116,8 +116,18 @@ impl OutputWeights {
         unsafe { apply_plain(self, &src, h.len, dst, ld) }
     }
 
+    /// Number of selected outputs.
+    pub(crate) fn outputs(&self) -> usize {
+        self.outputs
+    }
+
+    /// The history coordinates the outputs use, ascending.
+    pub(crate) fn coords(&self) -> &[usize] {
+        &self.coords
+    }
+
     /// The padded weights of group g, coordinate by coordinate.
-    fn group(&self, g: usize) -> &[f64] {
+    pub(crate) fn group(&self, g: usize) -> &[f64] {
         let n = self.coords.len() * GROUP;
         &self.w[g * n..(g + 1) * n]
     }
@@ -201,7 +211,7 @@ unsafe fn apply_avx512(ow: &OutputWeights, src: &Sources, len: usize, dst: &mut 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
 #[inline]
-unsafe fn store_transposed(a: &[std::arch::x86_64::__m512d; 8], dst: *mut f64, ld: usize, outputs: usize) {
+pub(super) unsafe fn store_transposed(a: &[std::arch::x86_64::__m512d; 8], dst: *mut f64, ld: usize, outputs: usize) {
     use std::arch::x86_64::*;
     // y[l] = output l at the tile's eight samples.
     let t: [__m512d; 8] = std::array::from_fn(|k| if k % 2 == 0 { _mm512_unpacklo_pd(a[k], a[k + 1]) } else { _mm512_unpackhi_pd(a[k - 1], a[k]) });

@@ -75,6 +75,13 @@ impl RmsPeak {
         self.n += x.len();
     }
 
+    /// Takes in `n` samples already reduced to their sum of squares and largest magnitude.
+    pub(crate) fn add_reduced(&mut self, sum_sq: f64, peak: f64, n: usize) {
+        self.sum_sq += sum_sq;
+        self.peak = self.peak.max(peak);
+        self.n += n;
+    }
+
     /// Root mean square so far (0 before any sample), unit of the series.
     pub fn rms(&self) -> f64 {
         if self.n == 0 { 0.0 } else { (self.sum_sq / self.n as f64).sqrt() }
