@@ -152,7 +152,7 @@ unsafe fn kernel<const G: usize, const NC: usize, const NR: usize>(
     let (ca, cb, cc, cd): ([__m512d; G], [__m512d; G], [__m512d; G], [__m512d; G]) =
         (from_fn(|g| v(&m.a[g])), from_fn(|g| v(&m.b[g])), from_fn(|g| v(&m.c[g])), from_fn(|g| v(&m.d[g])));
     let by_contact = |x: &[Lanes]| -> [[__m512d; G]; NC] { from_fn(|j| from_fn(|g| v(&x[j * G + g]))) };
-    let (g0r, g0i, g1r, g1i) = (by_contact(&m.g0_re), by_contact(&m.g0_im), by_contact(&m.g1_re), by_contact(&m.g1_im));
+    let (h0r, h0i, h1r, h1i) = (by_contact(&m.h0_re), by_contact(&m.h0_im), by_contact(&m.h1_re), by_contact(&m.h1_im));
     let w = w.as_ptr();
     let weight = |k: usize| _mm512_loadu_pd(w.add(k * GROUP));
     let wre: [[__m512d; LANES]; G] = from_fn(|g| from_fn(|l| weight(g * LANES + l)));
@@ -176,13 +176,13 @@ unsafe fn kernel<const G: usize, const NC: usize, const NR: usize>(
                 }
                 let i = t * TILE + s;
                 let u0: [f64; NC] = from_fn(|j| *u.get_unchecked(j * stride + i));
-                let du: [f64; NC] = from_fn(|j| *u.get_unchecked(j * stride + i + 1) - u0[j]);
+                let u1: [f64; NC] = from_fn(|j| *u.get_unchecked(j * stride + i + 1));
                 for g in 0..G {
                     let (mut fr, mut fi) = (_mm512_setzero_pd(), _mm512_setzero_pd());
                     for j in 0..NC {
-                        let (a, d) = (_mm512_set1_pd(u0[j]), _mm512_set1_pd(du[j]));
-                        fr = _mm512_fmadd_pd(g1r[j][g], d, _mm512_fmadd_pd(g0r[j][g], a, fr));
-                        fi = _mm512_fmadd_pd(g1i[j][g], d, _mm512_fmadd_pd(g0i[j][g], a, fi));
+                        let (a, e) = (_mm512_set1_pd(u0[j]), _mm512_set1_pd(u1[j]));
+                        fr = _mm512_fmadd_pd(h1r[j][g], e, _mm512_fmadd_pd(h0r[j][g], a, fr));
+                        fi = _mm512_fmadd_pd(h1i[j][g], e, _mm512_fmadd_pd(h0i[j][g], a, fi));
                     }
                     let (a, b) = (zr[g], zi[g]);
                     zr[g] = _mm512_fmadd_pd(ca[g], a, _mm512_fmadd_pd(cb[g], b, fr));

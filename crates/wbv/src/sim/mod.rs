@@ -161,6 +161,7 @@ impl Simulator {
         let n = samples * rows.len();
         let mut data: Vec<f64> = Vec::with_capacity(n);
         let mut stats = vec![RmsPeak::default(); rows.len()];
+        advise_huge_pages(&mut data.spare_capacity_mut()[..n]);
         // Written in place, once: the output product fills every element of every block, so
         // the result is never zeroed first (a pass over memory as long as the run itself).
         self.drive(road, samples, rows, Destination::Whole(&mut data.spare_capacity_mut()[..n], &mut stats))?;
@@ -239,9 +240,11 @@ impl Simulator {
                         if let Some(f) = &fused {
                             s.add_reduced(f.sum_sq[r], f.peak[r], done);
                         }
-                        let written = &data[r * samples + k0 + done..r * samples + k0 + len];
-                        // SAFETY: these len − done values have just been written (`apply`).
-                        s.add(unsafe { std::slice::from_raw_parts(written.as_ptr().cast::<f64>(), len - done) });
+                        if done < len {
+                            let written = &data[r * samples + k0 + done..r * samples + k0 + len];
+                            // SAFETY: these len − done values have just been written (`apply`).
+                            s.add(unsafe { std::slice::from_raw_parts(written.as_ptr().cast::<f64>(), len - done) });
+                        }
                     }
                 }
                 Destination::Blocks(sink) => {
@@ -277,6 +280,26 @@ impl Simulator {
             Stepper::Dense(_) => x0.iter().cloned().collect(),
         }
     }
+}
+
+/// Asks the kernel to back a large, fresh result with 2 MiB pages. A result of every output is
+/// tens of MB that the process has never touched: with 4 KiB pages, zeroing and mapping them
+/// one fault at a time costs several times the simulation itself. Advice only: without it
+/// (other systems, or huge pages off) the run is the same, just slower.
+fn advise_huge_pages(buf: &mut [MaybeUninit<f64>]) {
+    #[cfg(target_os = "linux")]
+    {
+        const HUGE: usize = 2 << 20;
+        let (start, end) = (buf.as_ptr() as usize, buf.as_ptr() as usize + std::mem::size_of_val(buf));
+        let (from, to) = (start.div_ceil(HUGE) * HUGE, end / HUGE * HUGE);
+        if to > from {
+            // SAFETY: [from, to) lies inside `buf`, memory this process owns; MADV_HUGEPAGE
+            // changes how pages are backed, never their contents.
+            unsafe { libc::madvise(from as *mut libc::c_void, to - from, libc::MADV_HUGEPAGE) };
+        }
+    }
+    #[cfg(not(target_os = "linux"))]
+    let _ = buf;
 }
 
 /// Where the outputs of a run go.

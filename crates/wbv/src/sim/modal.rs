@@ -1,7 +1,7 @@
 //! Diagonal (modal) form of the discrete system: one complex multiply per mode and step
 //! instead of a dense matrix–vector product.
 //!
-//! A = V Λ V⁻¹, z = V⁻¹ x: z_{k+1} = e^{λh} z_k + V⁻¹Γ0 u_k + V⁻¹Γ1 Δu. For a real system the
+//! A = V Λ V⁻¹, z = V⁻¹ x: z_{k+1} = e^{λh} z_k + V⁻¹(Γ0 − Γ1) u_k + V⁻¹Γ1 u_{k+1}. For a real system the
 //! modes come in conjugate pairs; only one of each is stepped and its output counted twice.
 
 use super::discrete::Discrete;
@@ -101,12 +101,14 @@ pub struct ModalStepper {
     pub(crate) b: Vec<Lanes>,
     pub(crate) c: Vec<Lanes>,
     pub(crate) d: Vec<Lanes>,
-    /// V⁻¹Γ0 of each lane's re and im places, by contact then group: [contact·groups + group].
-    pub(crate) g0_re: Vec<Lanes>,
-    pub(crate) g0_im: Vec<Lanes>,
-    /// V⁻¹Γ1, same layout.
-    pub(crate) g1_re: Vec<Lanes>,
-    pub(crate) g1_im: Vec<Lanes>,
+    /// Weight of the road at the step's start, u_k: V⁻¹(Γ0 − Γ1) of each lane's re and im
+    /// places, by contact then group: [contact·groups + group]. (Weights on u_k and u_{k+1},
+    /// rather than on u_k and Δu, save a subtraction and a broadcast per contact and step.)
+    pub(crate) h0_re: Vec<Lanes>,
+    pub(crate) h0_im: Vec<Lanes>,
+    /// Weight of the road at the step's end, u_{k+1}: V⁻¹Γ1, same layout.
+    pub(crate) h1_re: Vec<Lanes>,
+    pub(crate) h1_im: Vec<Lanes>,
     /// The lanes, group by group.
     slots: Vec<Slot>,
     /// Modes with real roots' eigenvectors turned real (a unit phase moved from V to V⁻¹).
@@ -134,8 +136,8 @@ impl ModalStepper {
         let groups = slots.len().div_ceil(LANES).max(1);
         slots.resize(groups * LANES, Slot::Empty);
         let to_c = |m: &DMatrix<f64>| m.map(|x| C64::new(x, 0.0));
-        let g0 = &modes.w * to_c(&d.gamma0);
-        let g1 = &modes.w * to_c(&d.gamma1);
+        let h0 = &modes.w * to_c(&(&d.gamma0 - &d.gamma1));
+        let h1 = &modes.w * to_c(&d.gamma1);
         let nc = d.gamma0.ncols();
         let e: Vec<C64> = modes.lambda.iter().map(|l| (l * d.dt).exp()).collect();
         let by_group = |f: &dyn Fn(Slot) -> f64| -> Vec<Lanes> { (0..groups).map(|g| std::array::from_fn(|l| f(slots[g * LANES + l]))).collect() };
@@ -165,10 +167,10 @@ impl ModalStepper {
                 _ => 0.0,
             }),
             d: by_group(&|s| if let Slot::Pair(k) = s { e[k].im } else { 0.0 }),
-            g0_re: by_contact(&|s, j| re_place(&g0, s, j)),
-            g0_im: by_contact(&|s, j| im_place(&g0, s, j)),
-            g1_re: by_contact(&|s, j| re_place(&g1, s, j)),
-            g1_im: by_contact(&|s, j| im_place(&g1, s, j)),
+            h0_re: by_contact(&|s, j| re_place(&h0, s, j)),
+            h0_im: by_contact(&|s, j| im_place(&h0, s, j)),
+            h1_re: by_contact(&|s, j| re_place(&h1, s, j)),
+            h1_im: by_contact(&|s, j| im_place(&h1, s, j)),
             slots,
             modes,
         }

@@ -6,7 +6,7 @@ use super::modal::{Lanes, ModalStepper, LANES};
 use nalgebra::DVector;
 
 /// Records the modal coordinates (re places of every group, then im places) as row i of `h`
-/// at each sample i < len of the block, then steps them: z ← e^{λh} z + g0·u_i + g1·(u_{i+1} − u_i)
+/// at each sample i < len of the block, then steps them: z ← e^{λh} z + h0·u_i + h1·u_{i+1}
 /// in the lane form of [`ModalStepper`].
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn step_modal(m: &ModalStepper, z: &mut [f64], u: &[f64], stride: usize, len: usize, nc: usize, h: &mut [f64]) {
@@ -66,10 +66,10 @@ fn modal_kernel_fixed<const FMA: bool, const G: usize, const NC: usize>(m: &Moda
     let padded = G * LANES;
     let load = |v: &[Lanes], off: usize| -> [Lanes; G] { std::array::from_fn(|g| v[off + g]) };
     let (ca, cb, cc, cd) = (load(&m.a, 0), load(&m.b, 0), load(&m.c, 0), load(&m.d, 0));
-    let g0r: [[Lanes; G]; NC] = std::array::from_fn(|j| load(&m.g0_re, j * G));
-    let g0i: [[Lanes; G]; NC] = std::array::from_fn(|j| load(&m.g0_im, j * G));
-    let g1r: [[Lanes; G]; NC] = std::array::from_fn(|j| load(&m.g1_re, j * G));
-    let g1i: [[Lanes; G]; NC] = std::array::from_fn(|j| load(&m.g1_im, j * G));
+    let h0r: [[Lanes; G]; NC] = std::array::from_fn(|j| load(&m.h0_re, j * G));
+    let h0i: [[Lanes; G]; NC] = std::array::from_fn(|j| load(&m.h0_im, j * G));
+    let h1r: [[Lanes; G]; NC] = std::array::from_fn(|j| load(&m.h1_re, j * G));
+    let h1i: [[Lanes; G]; NC] = std::array::from_fn(|j| load(&m.h1_im, j * G));
     let mut zr: [Lanes; G] = std::array::from_fn(|g| z[g * LANES..(g + 1) * LANES].try_into().unwrap());
     let mut zi: [Lanes; G] = std::array::from_fn(|g| z[padded + g * LANES..padded + (g + 1) * LANES].try_into().unwrap());
     for i in 0..len {
@@ -79,7 +79,7 @@ fn modal_kernel_fixed<const FMA: bool, const G: usize, const NC: usize>(m: &Moda
             row[padded + g * LANES..padded + (g + 1) * LANES].copy_from_slice(&zi[g]);
         }
         let u0: [f64; NC] = std::array::from_fn(|j| u[j * stride + i]);
-        let du: [f64; NC] = std::array::from_fn(|j| u[j * stride + i + 1] - u0[j]);
+        let u1: [f64; NC] = std::array::from_fn(|j| u[j * stride + i + 1]);
         for g in 0..G {
             let (a, b) = (zr[g], zi[g]);
             // The road's contribution first: it does not depend on z, so only two FMAs per step
@@ -88,8 +88,8 @@ fn modal_kernel_fixed<const FMA: bool, const G: usize, const NC: usize>(m: &Moda
             let mut fi = [0.0; LANES];
             for j in 0..NC {
                 for l in 0..LANES {
-                    fr[l] = fma::<FMA>(g1r[j][g][l], du[j], fma::<FMA>(g0r[j][g][l], u0[j], fr[l]));
-                    fi[l] = fma::<FMA>(g1i[j][g][l], du[j], fma::<FMA>(g0i[j][g][l], u0[j], fi[l]));
+                    fr[l] = fma::<FMA>(h1r[j][g][l], u1[j], fma::<FMA>(h0r[j][g][l], u0[j], fr[l]));
+                    fi[l] = fma::<FMA>(h1i[j][g][l], u1[j], fma::<FMA>(h0i[j][g][l], u0[j], fi[l]));
                 }
             }
             for l in 0..LANES {
@@ -127,13 +127,12 @@ fn modal_kernel_any<const FMA: bool>(m: &ModalStepper, z: &mut [f64], u: &[f64],
                 ni[l] = fma::<FMA>(cc[l], b[l], cd[l] * a[l]);
             }
             for j in 0..nc {
-                let u0 = u[j * stride + i];
-                let du = u[j * stride + i + 1] - u0;
+                let (u0, u1) = (u[j * stride + i], u[j * stride + i + 1]);
                 let k = j * groups + g;
-                let (g0r, g0i, g1r, g1i) = (&m.g0_re[k], &m.g0_im[k], &m.g1_re[k], &m.g1_im[k]);
+                let (h0r, h0i, h1r, h1i) = (&m.h0_re[k], &m.h0_im[k], &m.h1_re[k], &m.h1_im[k]);
                 for l in 0..LANES {
-                    nr[l] = fma::<FMA>(g1r[l], du, fma::<FMA>(g0r[l], u0, nr[l]));
-                    ni[l] = fma::<FMA>(g1i[l], du, fma::<FMA>(g0i[l], u0, ni[l]));
+                    nr[l] = fma::<FMA>(h1r[l], u1, fma::<FMA>(h0r[l], u0, nr[l]));
+                    ni[l] = fma::<FMA>(h1i[l], u1, fma::<FMA>(h0i[l], u0, ni[l]));
                 }
             }
             zr[g] = nr;
