@@ -1,5 +1,5 @@
-//! Stepping and output product in one pass, tile by tile (eight samples), for the common
-//! shapes on AVX-512: one group of up to eight outputs, every stepped coordinate used.
+//! Stepping and output product in one pass, tile by tile (eight samples), on AVX-512 for up
+//! to eight outputs and the lane groups and contacts of the common models.
 //!
 //! Apart, the two stages each leave half the machine idle: the stepping is a chain of
 //! dependent multiply-adds (latency-bound, the FMA units mostly waiting) and the product is
@@ -59,10 +59,7 @@ pub(crate) struct FusedPlan {
 impl FusedPlan {
     /// The plan for these outputs, or None (the two stages then do all the work).
     pub(crate) fn new(m: &ModalStepper, weights: &OutputWeights, contacts: usize) -> Option<FusedPlan> {
-        #[cfg(not(target_arch = "x86_64"))]
-        return None;
-        #[cfg(target_arch = "x86_64")]
-        if !std::arch::is_x86_feature_detected!("avx512f") {
+        if !avx512() {
             return None;
         }
         let (width, outputs, coords) = (m.width(), weights.outputs(), weights.coords());
@@ -95,29 +92,52 @@ impl FusedPlan {
             self.road.iter().map(|&c| if c < nc { &road.u[c * road.stride] } else { &road.ud[(c - nc) * road.stride] } as *const f64).collect();
         #[cfg(test)]
         KERNEL_RUNS.with(|c| c.set(c.get() + 1));
-        macro_rules! fixed {
-            ($($g:literal, $c:literal, $r:literal);*) => {
-                match (self.groups, nc, series.len()) {
-                    // SAFETY: the plan exists only on AVX-512F CPUs; the shape is the one
-                    // matched; z, u (len + 1 samples per contact), the road series and dst were
-                    // bounds checked above.
-                    $(($g, $c, $r) => unsafe {
-                        kernel::<$g, $c, $r>(m, z, road.u, road.stride, tiles, &self.w, std::array::from_fn(|j| series[j]), self.outputs, dst.as_mut_ptr().cast(), ld)
-                    },)*
-                    _ => unreachable!("FusedPlan::new checked the shape"),
-                }
-            };
-        }
-        fixed!(1, 1, 0; 1, 1, 1; 1, 1, 2; 1, 2, 0; 1, 2, 1; 1, 2, 2; 1, 2, 3; 1, 2, 4; 2, 4, 0; 2, 4, 1; 2, 4, 2; 2, 4, 3; 2, 4, 4; 2, 4, 8)
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: the plan exists only on AVX-512F CPUs and for a shape in SHAPES; z, u (len + 1
+        // samples per contact), the road series and dst were bounds checked above.
+        return unsafe { dispatch((self.groups, nc, series.len()), m, z, road.u, road.stride, tiles, &self.w, &series, self.outputs, dst.as_mut_ptr().cast(), ld) };
+        #[cfg(not(target_arch = "x86_64"))]
+        unreachable!("FusedPlan::new makes plans only on x86-64");
     }
 
-    /// Whether a kernel is compiled for this shape (the list in `run`).
+    /// Whether a kernel is compiled for this shape.
     fn has_kernel(&self) -> bool {
-        matches!((self.groups, self.contacts, self.road.len()), (1, 1, 0..=2) | (1, 2, 0..=4) | (2, 4, 0..=4) | (2, 4, 8))
+        SHAPES.contains(&(self.groups, self.contacts, self.road.len()))
     }
 }
 
+/// Whether this CPU runs the AVX-512 kernels.
+fn avx512() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    return std::arch::is_x86_feature_detected!("avx512f");
+    #[cfg(not(target_arch = "x86_64"))]
+    false
+}
+
+/// Compiles a kernel for each shape (lane groups, contacts, road series read) and lists them.
+macro_rules! kernels {
+    ($($g:literal, $c:literal, $r:literal);*) => {
+        /// The shapes with a compiled kernel: the half car (one group, two contacts), the full
+        /// car (two groups, four contacts), single-contact models.
+        const SHAPES: &[(usize, usize, usize)] = &[$(($g, $c, $r)),*];
+
+        /// # Safety
+        /// As [`kernel`], for a shape in SHAPES.
+        #[cfg(target_arch = "x86_64")]
+        #[allow(clippy::too_many_arguments)]
+        unsafe fn dispatch(shape: (usize, usize, usize), m: &ModalStepper, z: &mut [f64], u: &[f64], stride: usize, tiles: usize, w: &[f64], road: &[*const f64], outputs: usize, dst: *mut f64, ld: usize) -> FusedBlock {
+            match shape {
+                $(($g, $c, $r) => kernel::<$g, $c, $r>(m, z, u, stride, tiles, w, std::array::from_fn(|j| road[j]), outputs, dst, ld),)*
+                _ => unreachable!("not a compiled shape"),
+            }
+        }
+    };
+}
+
+kernels!(1, 1, 0; 1, 1, 1; 1, 1, 2; 1, 2, 0; 1, 2, 1; 1, 2, 2; 1, 2, 3; 1, 2, 4; 2, 4, 0; 2, 4, 1; 2, 4, 2; 2, 4, 3; 2, 4, 4; 2, 4, 8);
+
 /// The stepped coordinates of one tile, sample by sample: re places of every group, then im.
+#[cfg(target_arch = "x86_64")]
 #[derive(Clone, Copy)]
 struct TileRows<const G: usize> {
     re: [[Lanes; G]; TILE],
