@@ -79,8 +79,10 @@ impl FusedPlan {
     }
 
     /// Steps `z` through the whole tiles of a block of `len` samples and writes the outputs
-    /// of sample i at `dst[r·ld + i]`.
-    pub(crate) fn run(&self, m: &ModalStepper, z: &mut [f64], road: &RoadSeries, len: usize, dst: &mut [MaybeUninit<f64>], ld: usize) -> FusedBlock {
+    /// of sample i at `dst[r·ld + i]`. `stream`: the destination is a long result that will
+    /// not be read soon, written with streaming stores where its lines allow.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn run(&self, m: &ModalStepper, z: &mut [f64], road: &RoadSeries, len: usize, dst: &mut [MaybeUninit<f64>], ld: usize, stream: bool) -> FusedBlock {
         let (nc, tiles) = (self.contacts, len / TILE);
         if tiles == 0 {
             return FusedBlock { done: 0, sum_sq: [0.0; LANES], peak: [0.0; LANES] };
@@ -92,10 +94,12 @@ impl FusedPlan {
             self.road.iter().map(|&c| if c < nc { &road.u[c * road.stride] } else { &road.ud[(c - nc) * road.stride] } as *const f64).collect();
         #[cfg(test)]
         KERNEL_RUNS.with(|c| c.set(c.get() + 1));
+        // Whole lines only: every tile's eight samples of an output must be one line.
+        let stream = stream && ld % TILE == 0 && dst.as_ptr() as usize % 64 == 0;
         #[cfg(target_arch = "x86_64")]
         // SAFETY: the plan exists only on AVX-512F CPUs and for a shape in SHAPES; z, u (len + 1
         // samples per contact), the road series and dst were bounds checked above.
-        return unsafe { dispatch((self.groups, nc, series.len()), m, z, road.u, road.stride, tiles, &self.w, &series, self.outputs, dst.as_mut_ptr().cast(), ld) };
+        return unsafe { dispatch((self.groups, nc, series.len()), m, z, road.u, road.stride, tiles, &self.w, &series, self.outputs, dst.as_mut_ptr().cast(), ld, stream) };
         #[cfg(not(target_arch = "x86_64"))]
         unreachable!("FusedPlan::new makes plans only on x86-64");
     }
@@ -125,9 +129,9 @@ macro_rules! kernels {
         /// As [`kernel`], for a shape in SHAPES.
         #[cfg(target_arch = "x86_64")]
         #[allow(clippy::too_many_arguments)]
-        unsafe fn dispatch(shape: (usize, usize, usize), m: &ModalStepper, z: &mut [f64], u: &[f64], stride: usize, tiles: usize, w: &[f64], road: &[*const f64], outputs: usize, dst: *mut f64, ld: usize) -> FusedBlock {
+        unsafe fn dispatch(shape: (usize, usize, usize), m: &ModalStepper, z: &mut [f64], u: &[f64], stride: usize, tiles: usize, w: &[f64], road: &[*const f64], outputs: usize, dst: *mut f64, ld: usize, stream: bool) -> FusedBlock {
             match shape {
-                $(($g, $c, $r) => kernel::<$g, $c, $r>(m, z, u, stride, tiles, w, std::array::from_fn(|j| road[j]), outputs, dst, ld),)*
+                $(($g, $c, $r) => kernel::<$g, $c, $r>(m, z, u, stride, tiles, w, std::array::from_fn(|j| road[j]), outputs, dst, ld, stream),)*
                 _ => unreachable!("not a compiled shape"),
             }
         }
@@ -149,7 +153,8 @@ struct TileRows<const G: usize> {
 /// # Safety
 /// AVX-512F; `z` holds 2·G·LANES coordinates; u holds NC series of `stride` > 8·tiles samples;
 /// each `road` series 8·tiles samples; `w` the weights of one group on 2·G·LANES + NR
-/// coordinates; dst + r·ld + i is writable for r < outputs ≤ 8, i < 8·tiles.
+/// coordinates; dst + r·ld + i is writable for r < outputs ≤ 8, i < 8·tiles; if `stream`,
+/// dst and ld·8 bytes are multiples of 64.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx2,fma")]
 #[allow(clippy::too_many_arguments)]
@@ -164,6 +169,7 @@ unsafe fn kernel<const G: usize, const NC: usize, const NR: usize>(
     outputs: usize,
     dst: *mut f64,
     ld: usize,
+    stream: bool,
 ) -> FusedBlock {
     use std::arch::x86_64::*;
     use std::array::from_fn;
@@ -232,8 +238,16 @@ unsafe fn kernel<const G: usize, const NC: usize, const NR: usize>(
                 sum_sq = _mm512_fmadd_pd(*a, *a, sum_sq);
                 peak = _mm512_max_pd(_mm512_abs_pd(*a), peak);
             }
-            super::outputs::store_transposed(&acc, dst.add(t * TILE), ld, outputs);
+            if stream {
+                super::outputs::store_transposed::<true>(&acc, dst.add(t * TILE), ld, outputs);
+            } else {
+                super::outputs::store_transposed::<false>(&acc, dst.add(t * TILE), ld, outputs);
+            }
         }
+    }
+    if stream {
+        // Streaming stores are weakly ordered: fence them before anyone else may read.
+        _mm_sfence();
     }
     for g in 0..G {
         _mm512_storeu_pd(z.as_mut_ptr().add(g * LANES), zr[g]);

@@ -14,6 +14,7 @@ use fused::{FusedPlan, RoadSeries};
 use outputs::{History, OutputWeights};
 use stepping::{step_dense, step_modal};
 pub use response::{peak, rms, RmsPeak, TimeResponse};
+use response::Columns;
 
 use crate::assembly::{LinearSystem, OutputMap};
 use crate::error::{Result, WbvError};
@@ -158,22 +159,20 @@ impl Simulator {
     /// Runs `samples` steps from rest and records the outputs in `rows` (indices into
     /// [`Simulator::output_map`]).
     pub fn run(&self, road: &mut dyn RoadInput, samples: usize, rows: &[usize]) -> Result<TimeResponse> {
-        let n = samples * rows.len();
-        let mut data: Vec<f64> = Vec::with_capacity(n);
         let mut stats = vec![RmsPeak::default(); rows.len()];
-        advise_huge_pages(&mut data.spare_capacity_mut()[..n]);
         // Written in place, once: the output product fills every element of every block, so
         // the result is never zeroed first (a pass over memory as long as the run itself).
-        self.drive(road, samples, rows, Destination::Whole(&mut data.spare_capacity_mut()[..n], &mut stats))?;
-        // SAFETY: `drive` returned Ok, so it wrote all n elements (OutputWeights::apply).
-        unsafe { data.set_len(n) };
+        let data = Columns::build(rows.len(), samples, |buf, ld| {
+            advise_huge_pages(buf);
+            self.drive(road, samples, rows, Destination::Whole(buf, ld, &mut stats))
+        })?;
         Ok(TimeResponse::new(
             self.dt,
             samples,
             rows.iter().map(|&r| self.map.names[r].clone()).collect(),
             rows.iter().map(|&r| self.map.kinds[r]).collect(),
             rows.iter().map(|&r| self.map.units[r]).collect(),
-            DMatrix::from_vec(samples, rows.len(), data),
+            data,
             stats,
         ))
     }
@@ -218,14 +217,16 @@ impl Simulator {
                 k0 += len;
                 continue;
             }
+            // A whole result is long and not read back soon: streamed past the cache.
+            let whole = matches!(dest, Destination::Whole(..));
             let (out, ld): (&mut [MaybeUninit<f64>], usize) = match &mut dest {
-                Destination::Whole(data, _) => (&mut data[k0..], samples),
+                Destination::Whole(data, ld, _) => (&mut data[k0..], *ld),
                 Destination::Blocks(_) => (&mut block, BLOCK),
             };
             // The whole tiles in one fused pass where there is a kernel for the shape, the
             // rest (or all) in two stages: step into the history, then the output product.
             let fused = match &self.stepper {
-                Stepper::Modal(m) => plan.as_ref().map(|p| p.run(m, &mut state, &RoadSeries { u: &u, ud: &ud, stride }, len, out, ld)),
+                Stepper::Modal(m) => plan.as_ref().map(|p| p.run(m, &mut state, &RoadSeries { u: &u, ud: &ud, stride }, len, out, ld, whole)),
                 Stepper::Dense(_) => None,
             };
             let done = fused.as_ref().map_or(0, |f| f.done);
@@ -235,13 +236,14 @@ impl Simulator {
                 weights.apply(&h, &mut out[done..], ld);
             }
             match &mut dest {
-                Destination::Whole(data, stats) => {
+                Destination::Whole(data, ld, stats) => {
+                    let ld = *ld;
                     for (r, s) in stats.iter_mut().enumerate() {
                         if let Some(f) = &fused {
                             s.add_reduced(f.sum_sq[r], f.peak[r], done);
                         }
                         if done < len {
-                            let written = &data[r * samples + k0 + done..r * samples + k0 + len];
+                            let written = &data[r * ld + k0 + done..r * ld + k0 + len];
                             // SAFETY: these len − done values have just been written (`apply`).
                             s.add(unsafe { std::slice::from_raw_parts(written.as_ptr().cast::<f64>(), len - done) });
                         }
@@ -304,9 +306,9 @@ fn advise_huge_pages(buf: &mut [MaybeUninit<f64>]) {
 
 /// Where the outputs of a run go.
 enum Destination<'a> {
-    /// The whole column-major result, samples × outputs, not yet initialised, and the r.m.s.
-    /// and peak of each output, gathered as each block is written.
-    Whole(&'a mut [MaybeUninit<f64>], &'a mut [RmsPeak]),
+    /// The whole result, not yet initialised (output r's series from `r·ld`), and the
+    /// r.m.s. and peak of each output, gathered as each block is written.
+    Whole(&'a mut [MaybeUninit<f64>], usize, &'a mut [RmsPeak]),
     /// A block at a time, to a sink.
     Blocks(&'a mut dyn FnMut(usize, usize, &[f64])),
 }

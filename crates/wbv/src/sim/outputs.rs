@@ -196,7 +196,7 @@ unsafe fn apply_avx512(ow: &OutputWeights, src: &Sources, len: usize, dst: &mut 
                     *acc = _mm512_fmadd_pd(_mm512_set1_pd(*q.add(s)), wc, *acc);
                 }
             }
-            store_transposed(&a, dst.as_mut_ptr().add(g * GROUP * ld + i).cast(), ld, outputs);
+            store_transposed::<false>(&a, dst.as_mut_ptr().add(g * GROUP * ld + i).cast(), ld, outputs);
             i += TILE;
         }
         tail(ow, src, g, i, len, dst, ld);
@@ -204,14 +204,16 @@ unsafe fn apply_avx512(ow: &OutputWeights, src: &Sources, len: usize, dst: &mut 
 }
 
 /// Writes the 8 × 8 tile a[s][l] (output l at sample s) as eight series: output l's eight
-/// samples at `dst + l·ld`, for l < outputs.
+/// samples at `dst + l·ld`, for l < outputs. STREAM: with streaming stores, which write the
+/// line without reading it first and leave it out of the cache.
 ///
 /// # Safety
-/// AVX-512F; dst + l·ld + 8 in bounds for l < outputs.
+/// AVX-512F; dst + l·ld + 8 in bounds for l < outputs; if STREAM, each dst + l·ld on a 64-byte
+/// boundary.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
 #[inline]
-pub(super) unsafe fn store_transposed(a: &[std::arch::x86_64::__m512d; 8], dst: *mut f64, ld: usize, outputs: usize) {
+pub(super) unsafe fn store_transposed<const STREAM: bool>(a: &[std::arch::x86_64::__m512d; 8], dst: *mut f64, ld: usize, outputs: usize) {
     use std::arch::x86_64::*;
     // y[l] = output l at the tile's eight samples.
     let t: [__m512d; 8] = std::array::from_fn(|k| if k % 2 == 0 { _mm512_unpacklo_pd(a[k], a[k + 1]) } else { _mm512_unpackhi_pd(a[k - 1], a[k]) });
@@ -236,7 +238,11 @@ pub(super) unsafe fn store_transposed(a: &[std::arch::x86_64::__m512d; 8], dst: 
         _mm512_shuffle_f64x2::<0xDD>(v[3], v[7]),
     ];
     for (l, yl) in y.iter().enumerate().take(outputs) {
-        _mm512_storeu_pd(dst.add(l * ld), *yl);
+        if STREAM {
+            _mm512_stream_pd(dst.add(l * ld), *yl);
+        } else {
+            _mm512_storeu_pd(dst.add(l * ld), *yl);
+        }
     }
 }
 
@@ -275,7 +281,7 @@ unsafe fn apply_avx512_fixed<const NS: usize, const NR: usize>(ow: &OutputWeight
                 }
                 *acc = _mm512_add_pd(x, y);
             }
-            store_transposed(&a, dst.as_mut_ptr().add(g * GROUP * ld + i).cast(), ld, outputs);
+            store_transposed::<false>(&a, dst.as_mut_ptr().add(g * GROUP * ld + i).cast(), ld, outputs);
             i += TILE;
         }
         tail(ow, src, g, i, len, dst, ld);

@@ -1,6 +1,54 @@
 //! Sampled outputs of a run, one series per output, with their names and SI units.
 
 use crate::assembly::OutputKind;
+use std::mem::MaybeUninit;
+
+/// One cache line of samples.
+#[derive(Debug, Clone, Copy)]
+#[repr(C, align(64))]
+pub(crate) struct Line([f64; 8]);
+
+/// Samples per [`Line`].
+pub(crate) const LINE: usize = 8;
+
+/// Equal-length series stored one after another, each starting on a cache line (its stride
+/// rounded up to whole lines): a run writes them a line at a time, with streaming stores that
+/// skip reading the old contents (the result is tens of MB, rarely still in cache).
+#[derive(Debug, Clone)]
+pub(crate) struct Columns {
+    lines: Vec<Line>,
+    /// Stride between series, samples (a multiple of LINE).
+    ld: usize,
+    samples: usize,
+}
+
+impl Columns {
+    /// Makes room for `series` series of `samples` each and has `write(buf, ld)` fill them:
+    /// series r at `buf[r·ld..r·ld + samples]`, every sample of every series, or fail.
+    pub(crate) fn build<E>(series: usize, samples: usize, write: impl FnOnce(&mut [MaybeUninit<f64>], usize) -> Result<(), E>) -> Result<Columns, E> {
+        let ld = samples.div_ceil(LINE) * LINE;
+        let n = series * ld / LINE;
+        let mut lines: Vec<Line> = Vec::with_capacity(n);
+        // SAFETY: the spare capacity is n lines of 8 f64 each, viewed as n·8 uninitialised f64.
+        let buf = unsafe { std::slice::from_raw_parts_mut(lines.spare_capacity_mut().as_mut_ptr().cast::<MaybeUninit<f64>>(), n * LINE) };
+        write(buf, ld)?;
+        for r in 0..series {
+            // The padding after each series, so that every line is initialised.
+            buf[r * ld + samples..(r + 1) * ld].fill(MaybeUninit::new(0.0));
+        }
+        // SAFETY: `write` returned Ok, so it wrote every sample of every series, and the
+        // padding was written above: all n lines are initialised.
+        unsafe { lines.set_len(n) };
+        Ok(Columns { lines, ld, samples })
+    }
+
+    /// Series r.
+    fn series(&self, r: usize) -> &[f64] {
+        // SAFETY: the lines are initialised f64s, contiguous; the range lies within them.
+        let all = unsafe { std::slice::from_raw_parts(self.lines.as_ptr().cast::<f64>(), self.lines.len() * LINE) };
+        &all[r * self.ld..r * self.ld + self.samples]
+    }
+}
 
 /// The recorded outputs of a simulation, sampled at t_k = k·dt.
 #[derive(Debug, Clone)]
@@ -15,14 +63,14 @@ pub struct TimeResponse {
     pub kinds: Vec<OutputKind>,
     /// SI unit of each output.
     pub units: Vec<&'static str>,
-    /// samples × outputs, column-major: each series is contiguous.
-    data: nalgebra::DMatrix<f64>,
+    /// Each series contiguous.
+    data: Columns,
     /// r.m.s. and peak of each series, gathered while the run was written.
     stats: Vec<RmsPeak>,
 }
 
 impl TimeResponse {
-    pub(crate) fn new(dt: f64, samples: usize, names: Vec<String>, kinds: Vec<OutputKind>, units: Vec<&'static str>, data: nalgebra::DMatrix<f64>, stats: Vec<RmsPeak>) -> Self {
+    pub(crate) fn new(dt: f64, samples: usize, names: Vec<String>, kinds: Vec<OutputKind>, units: Vec<&'static str>, data: Columns, stats: Vec<RmsPeak>) -> Self {
         TimeResponse { dt, samples, names, kinds, units, data, stats }
     }
 
@@ -39,7 +87,7 @@ impl TimeResponse {
 
     /// Series `i`.
     pub fn series(&self, i: usize) -> &[f64] {
-        &self.data.as_slice()[i * self.samples..(i + 1) * self.samples]
+        self.data.series(i)
     }
 
     /// The series of `name` and `kind`, if recorded.
