@@ -95,7 +95,7 @@ impl FusedPlan {
         #[cfg(test)]
         KERNEL_RUNS.with(|c| c.set(c.get() + 1));
         // Whole lines only: every tile's eight samples of an output must be one line.
-        let stream = stream && ld % TILE == 0 && dst.as_ptr() as usize % 64 == 0;
+        let stream = stream && ld.is_multiple_of(TILE) && (dst.as_ptr() as usize).is_multiple_of(64);
         #[cfg(target_arch = "x86_64")]
         // SAFETY: the plan exists only on AVX-512F CPUs and for a shape in SHAPES; z, u (len + 1
         // samples per contact), the road series and dst were bounds checked above.
