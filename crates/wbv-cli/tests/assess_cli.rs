@@ -119,7 +119,7 @@ fn human_report_has_table_exposure_and_verdict() {
     let o = wbv(&["assess", p.to_str().unwrap(), "--hours", "8"]);
     let s = stdout(&o);
     assert!(o.status.success(), "{}", stderr(&o));
-    for frag in ["a_w (m/s²)", "MTVV (m/s²)", "Wk", "Wd", "A(8) =", "caution zone", "Verdict: At this level the Directive's exposure action value is reached after"] {
+    for frag in ["a_w", "MTVV", "m/s² (VDV m/s^1.75, MSDV m/s^1.5)", "Wk", "Wd", "A(8) =", "caution zone", "Verdict: At this level the Directive's exposure action value is reached after"] {
         assert!(s.contains(frag), "lacks '{frag}':\n{s}");
     }
 }

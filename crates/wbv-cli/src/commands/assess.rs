@@ -720,33 +720,33 @@ fn fmt_opt(v: Option<f64>, prec: usize) -> String {
     v.map(|x| format!("{x:.prec$}")).unwrap_or_else(|| "–".into())
 }
 
+/// Headings of the per-axis figures: the terminal table and the report share them. The units
+/// are the axis's own (last column): rotational axes are in rad, not m.
+pub const AXIS_COLUMNS: [&str; 11] = ["axis", "source", "weighting", "k", "a_w", "MTVV", "VDV", "MSDV", "peak", "crest factor", "unit"];
+
+/// One axis's figures, as [`AXIS_COLUMNS`] heads them.
+pub fn axis_cells(a: &AxisSummary) -> [String; 11] {
+    let length = a.unit.trim_end_matches("/s²");
+    [
+        a.axis.clone(),
+        a.source.clone(),
+        a.weighting.clone(),
+        format!("{}", a.k),
+        format!("{:.4}", a.aw),
+        format!("{:.4}", a.mtvv),
+        format!("{:.3}", a.vdv),
+        fmt_opt(a.msdv, 3),
+        format!("{:.4}", a.peak),
+        format!("{:.2}", a.crest_factor),
+        format!("{} (VDV {length}/s^1.75, MSDV {length}/s^1.5)", a.unit),
+    ]
+}
+
 /// The per-axis table for people.
 pub fn axis_table(s: &Summary) -> String {
-    let mut t = Table::new([
-        "axis",
-        "source",
-        "weighting",
-        "k",
-        "a_w (m/s²)",
-        "MTVV (m/s²)",
-        "VDV (m/s^1.75)",
-        "MSDV (m/s^1.5)",
-        "peak (m/s²)",
-        "crest factor",
-    ]);
+    let mut t = Table::new(AXIS_COLUMNS);
     for a in &s.axes {
-        t.row([
-            a.axis.clone(),
-            a.source.clone(),
-            a.weighting.clone(),
-            format!("{}", a.k),
-            format!("{:.4}", a.aw),
-            format!("{:.4}", a.mtvv),
-            format!("{:.3}", a.vdv),
-            fmt_opt(a.msdv, 3),
-            format!("{:.4}", a.peak),
-            format!("{:.2}", a.crest_factor),
-        ]);
+        t.row(axis_cells(a));
     }
     t.render()
 }

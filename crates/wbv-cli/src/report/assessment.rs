@@ -1,7 +1,7 @@
 //! The report of a measured record (`wbv assess --out`).
 
 use super::{caution_zone_figure, esc, table, Figures, Report};
-use crate::commands::assess::Summary;
+use crate::commands::assess::{axis_cells, Summary, AXIS_COLUMNS};
 use anyhow::Result;
 use std::fmt::Write;
 
@@ -28,30 +28,8 @@ pub fn assessment_report(s: &Summary, png_dir: Option<&std::path::Path>) -> Resu
         b.push_str("</ul>");
     }
     rep.section("record", "Record and assumptions", b);
-    let rows: Vec<Vec<String>> = s
-        .axes
-        .iter()
-        .map(|a| {
-            vec![
-                a.axis.clone(),
-                a.source.clone(),
-                a.weighting.clone(),
-                format!("{}", a.k),
-                format!("{:.4}", a.aw),
-                format!("{:.4}", a.mtvv),
-                format!("{:.3}", a.vdv),
-                a.msdv.map_or("–".into(), |m| format!("{m:.3}")),
-                format!("{:.4}", a.peak),
-                format!("{:.2}", a.crest_factor),
-                a.unit.to_string(),
-            ]
-        })
-        .collect();
-    let mut b = table(&["axis", "source", "weighting", "k", "a_w", "MTVV", "VDV (m/s^1.75)", "MSDV (m/s^1.5)", "peak", "crest factor", "unit"], &rows);
-    let _ = write!(b, "<p>Vibration total value a_v = √Σ(k·a_w)² = {:.4} m/s².</p>", s.total_value);
-    for w in &s.warnings {
-        let _ = write!(b, "<p class=\"note\">{}</p>", esc(w));
-    }
+    let rows: Vec<Vec<String>> = s.axes.iter().map(|a| axis_cells(a).to_vec()).collect();
+    let b = table(&AXIS_COLUMNS, &rows);
     rep.section("axes", "Per-axis metrics", b);
     if let Some(e) = &s.exposure {
         let h = wbv_iso2631::exposure::format_hours;
