@@ -53,6 +53,7 @@ fn main() -> ExitCode {
     unsafe {
         libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
+    output::handle_interrupts();
     let cli = Cli::parse();
     let result = match &cli.command {
         Command::Run(a) => commands::run::run(a),

@@ -8,6 +8,40 @@ use serde::Serialize;
 use std::fs::File;
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Mutex;
+
+/// Output folders being written (their temporary paths), removed if the user interrupts.
+static PENDING: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+/// Set by the first Ctrl-C.
+static INTERRUPTED: AtomicBool = AtomicBool::new(false);
+/// Whether the running verb stops by itself when interrupted ([`stop_gracefully`]).
+static GRACEFUL: AtomicBool = AtomicBool::new(false);
+
+/// Installs the Ctrl-C handler of every verb. A verb that asked to stop by itself
+/// ([`stop_gracefully`]) is told and finishes its work; any other verb, or a second Ctrl-C,
+/// removes the output folders still being written and exits with 130 at once: an interrupt
+/// never leaves a `.wbv-tmp-*` folder behind.
+pub fn handle_interrupts() {
+    let _ = ctrlc::set_handler(|| {
+        let again = INTERRUPTED.swap(true, Ordering::SeqCst);
+        if GRACEFUL.load(Ordering::SeqCst) && !again {
+            return;
+        }
+        for temp in PENDING.lock().unwrap_or_else(|e| e.into_inner()).drain(..) {
+            let _ = std::fs::remove_dir_all(temp);
+        }
+        eprintln!("interrupted");
+        std::process::exit(130);
+    });
+}
+
+/// For a verb that stops by itself on Ctrl-C (optimize writes the best design so far): the
+/// flag the first Ctrl-C sets. A second Ctrl-C still ends the process.
+pub fn stop_gracefully() -> &'static AtomicBool {
+    GRACEFUL.store(true, Ordering::SeqCst);
+    &INTERRUPTED
+}
 
 /// The marker file that says a folder was written by wbv (and may be replaced by it).
 pub const MARKER: &str = ".wbv-output";
@@ -15,7 +49,8 @@ pub const MARKER: &str = ".wbv-output";
 /// A folder being written.
 struct OutputDir {
     target: PathBuf,
-    temp: tempfile::TempDir,
+    /// None once committed.
+    temp: Option<tempfile::TempDir>,
 }
 
 impl OutputDir {
@@ -44,25 +79,49 @@ impl OutputDir {
             .prefix(".wbv-tmp-")
             .tempdir_in(&parent)
             .with_context(|| format!("cannot write output folder '{}'", target.display()))?;
-        std::fs::write(temp.path().join(MARKER), "written by wbv; wbv may replace this folder\n")
+        PENDING.lock().unwrap_or_else(|e| e.into_inner()).push(temp.path().to_path_buf());
+        let dir = OutputDir { target: target.to_path_buf(), temp: Some(temp) };
+        std::fs::write(dir.path().join(MARKER), "written by wbv; wbv may replace this folder\n")
             .with_context(|| format!("cannot write output folder '{}'", target.display()))?;
-        Ok(OutputDir { target: target.to_path_buf(), temp })
+        Ok(dir)
     }
 
     /// The folder to write files into now.
     fn path(&self) -> &Path {
-        self.temp.path()
+        self.temp.as_ref().map_or(Path::new(""), |t| t.path())
     }
 
     /// Moves the finished folder into place and returns its final path.
-    fn commit(self) -> Result<PathBuf> {
-        let temp = self.temp.keep();
+    fn commit(mut self) -> Result<PathBuf> {
+        let Some(temp) = self.temp.take() else { bail!("output folder '{}' already committed", self.target.display()) };
+        let temp = temp.keep();
+        // If the move fails, the temporary folder goes as on any other error.
+        let cleanup = |e: anyhow::Error| {
+            let _ = std::fs::remove_dir_all(&temp);
+            forget(&temp);
+            e
+        };
         if self.target.exists() {
-            std::fs::remove_dir_all(&self.target).with_context(|| format!("cannot replace '{}'", self.target.display()))?;
+            std::fs::remove_dir_all(&self.target).with_context(|| format!("cannot replace '{}'", self.target.display())).map_err(cleanup)?;
         }
-        std::fs::rename(&temp, &self.target).with_context(|| format!("cannot move output into '{}'", self.target.display()))?;
-        Ok(self.target)
+        std::fs::rename(&temp, &self.target).with_context(|| format!("cannot move output into '{}'", self.target.display())).map_err(cleanup)?;
+        forget(&temp);
+        Ok(self.target.clone())
     }
+}
+
+impl Drop for OutputDir {
+    /// An unfinished folder: the TempDir removes it; it is no longer pending.
+    fn drop(&mut self) {
+        if let Some(t) = &self.temp {
+            forget(t.path());
+        }
+    }
+}
+
+/// Takes a temporary folder off the list an interrupt removes.
+fn forget(temp: &Path) {
+    PENDING.lock().unwrap_or_else(|e| e.into_inner()).retain(|p| p != temp);
 }
 
 /// `--out DIR`, `--force` and `--json`, flattened into every verb that writes a folder so that

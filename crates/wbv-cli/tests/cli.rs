@@ -257,3 +257,33 @@ fn steady_response_agrees_with_a_long_time_run() {
     // --steady with a random road or an output folder is a usage error.
     assert_eq!(wbv(&["simulate", "saravanan-half-car", "--steady", "--road", "iso8608:D"], d.path()).status.code(), Some(2));
 }
+
+/// Ctrl-C in a verb that writes a folder (here a 600 s simulation, whose time series take
+/// seconds to write): exit 130 at once, and neither the folder nor its temporary sibling is
+/// left behind. The signal is sent once the temporary folder exists, i.e. mid-run.
+#[cfg(unix)]
+#[test]
+fn ctrl_c_leaves_no_folder_behind() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let child = std::process::Command::new(env!("CARGO_BIN_EXE_wbv"))
+        .args(["simulate", "saravanan-half-car", "--duration", "600", "--out", out.to_str().unwrap()])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let temps = || std::fs::read_dir(dir.path()).unwrap().filter(|e| e.as_ref().unwrap().file_name().to_string_lossy().starts_with(".wbv-tmp-")).count();
+    let start = std::time::Instant::now();
+    while temps() == 0 {
+        assert!(start.elapsed().as_secs() < 60, "no temporary folder appeared");
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    // SAFETY: signalling a child process we started and still own.
+    unsafe {
+        libc::kill(child.id() as libc::pid_t, libc::SIGINT);
+    }
+    let o = child.wait_with_output().unwrap();
+    support::refused(&o, 130, &["interrupted"]);
+    assert_eq!(temps(), 0, "a temporary folder was left behind");
+    assert!(!out.exists(), "a half-written output folder appeared");
+}

@@ -15,12 +15,8 @@ use clap::Args;
 use serde::Serialize;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicBool, Ordering};
 use wbv::optimize::{self, Algorithm, Evaluation, Method, Metric, Outcome, Spec};
 use wbv_iso2631::exposure::{format_hours, ACTION_A8};
-
-/// Set by Ctrl-C; checked between generations.
-static STOP: AtomicBool = AtomicBool::new(false);
 
 /// Optimise seat and suspension parameters of a model for the occupant's exposure.
 #[derive(Args)]
@@ -555,9 +551,9 @@ pub fn run(args: &OptimizeArgs) -> Result<()> {
         spec.settings.threads = t;
     }
     let compute = || {
-        // Ctrl-C asks the search to stop after the current generation; a second one is not
-        // caught twice (the handler only sets the flag), so the user can still kill the process.
-        let _ = ctrlc::set_handler(|| STOP.store(true, Ordering::SeqCst));
+        // Ctrl-C asks the search to stop after the current generation (the best so far is
+        // written); a second one ends the process at once.
+        let stop = crate::output::stop_gracefully();
         let show = !args.quiet && std::io::stderr().is_terminal();
         let bar = if show {
             let b = indicatif::ProgressBar::new(spec.settings.generations as u64 + 1);
@@ -569,7 +565,7 @@ pub fn run(args: &OptimizeArgs) -> Result<()> {
         } else {
             indicatif::ProgressBar::hidden()
         };
-        let outcome = optimize::optimize(&spec, &STOP, &mut |g| {
+        let outcome = optimize::optimize(&spec, stop, &mut |g| {
             bar.set_position(g.generation as u64 + 1);
             let f = &g.best.fitness;
             bar.set_message(format!("{}{}", num(f.objectives[0]), if f.feasible() { "" } else { " (infeasible)" }));
