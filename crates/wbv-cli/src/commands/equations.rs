@@ -8,19 +8,16 @@ use wbv::equations::{equations, matrix_text};
 #[derive(Args)]
 #[command(after_help = "Examples:\n  wbv equations saravanan-half-car\n  wbv equations my-tractor.toml --matrices --set seat-body.k=3000")]
 pub struct EquationsArgs {
-    /// A preset name or a model file (TOML).
-    pub model: String,
+    #[command(flatten)]
+    pub model: super::ModelArgs,
     /// Also print the numeric M, C, K and road input matrices.
     #[arg(long)]
     pub matrices: bool,
-    /// Override a parameter, e.g. `seat-body.k=3000` (SI units); repeatable.
-    #[arg(long = "set", value_name = "PATH=VALUE")]
-    pub sets: Vec<String>,
 }
 
 /// Runs `wbv equations`.
 pub fn run(args: &EquationsArgs) -> Result<()> {
-    let model = wbv::resolve_model(&args.model, &args.sets)?;
+    let model = args.model.resolve()?;
     let sys = wbv::LinearSystem::assemble(&model)?;
     println!("Equations of motion of '{}' ({} DOF), derived from its links:", model.model.name, sys.n());
     for eq in equations(&sys) {

@@ -32,8 +32,8 @@ pub enum Quantity {
 #[command(after_help = "Examples:\n  wbv frf saravanan-half-car --to seat,head\n  wbv frf saravanan-half-car --from front --to body,seat-body --fmax 30 --out frf/\n  wbv frf saravanan-half-car --seat-to-head --json")]
 #[command(mut_arg("out", out_help("Write frf.csv and magnitude/phase plots to this folder")))]
 pub struct FrfArgs {
-    /// A preset name or a model file (TOML).
-    pub model: String,
+    #[command(flatten)]
+    pub model: super::ModelArgs,
     /// Road contact that moves, or `all` (every contact, each delayed by its distance behind
     /// the front one over --speed).
     #[arg(long, default_value = "all", value_name = "CONTACT|all")]
@@ -60,9 +60,6 @@ pub struct FrfArgs {
     /// Road input quantity that each ratio is per.
     #[arg(long, value_enum, default_value_t = Quantity::Acceleration)]
     pub quantity: Quantity,
-    /// Override a parameter, e.g. `seat-body.k=3000` (SI units); repeatable.
-    #[arg(long = "set", value_name = "PATH=VALUE")]
-    pub sets: Vec<String>,
     #[command(flatten)]
     pub output: OutputArgs,
 }
@@ -125,7 +122,7 @@ pub fn compute(args: &FrfArgs) -> Result<FrfSummary> {
     if args.to.is_empty() && !args.seat_to_head {
         bail!("say what to compute: --to DOF[,DOF…] (or link names), and/or --seat-to-head");
     }
-    let model = wbv::resolve_model(&args.model, &args.sets)?;
+    let model = args.model.resolve()?;
     let f = log_grid(args.fmin, args.fmax, args.points)?;
     let sys = LinearSystem::assemble(&model)?;
     let map = sys.outputs();

@@ -14,6 +14,25 @@ pub mod simulate;
 
 use anyhow::{bail, Result};
 
+/// The model a verb works on: a preset or a TOML file, with parameters overridden. Flattened
+/// into every verb that takes one, so the argument, `--set` and their help are the same
+/// everywhere.
+#[derive(clap::Args, Clone, Debug)]
+pub struct ModelArgs {
+    /// A preset name or a model file (TOML).
+    pub model: String,
+    /// Override a parameter, e.g. `seat-body.k=3000` (SI units); repeatable.
+    #[arg(long = "set", value_name = "PATH=VALUE")]
+    pub sets: Vec<String>,
+}
+
+impl ModelArgs {
+    /// The model, overrides applied.
+    pub fn resolve(&self) -> Result<wbv::Model> {
+        Ok(wbv::resolve_model(&self.model, &self.sets)?)
+    }
+}
+
 /// Checks `--hours` (hours of such driving a day): more than 0, at most a day.
 pub fn check_hours(hours: f64) -> Result<()> {
     if !(hours.is_finite() && hours > 0.0 && hours <= 24.0) {

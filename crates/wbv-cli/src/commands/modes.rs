@@ -13,11 +13,8 @@ use wbv::LinearSystem;
 #[derive(Args)]
 #[command(after_help = "Examples:\n  wbv modes saravanan-half-car\n  wbv modes my-tractor.toml --json --set seat-body.c=400")]
 pub struct ModesArgs {
-    /// A preset name or a model file (TOML).
-    pub model: String,
-    /// Override a parameter, e.g. `seat-body.k=3000` (SI units); repeatable.
-    #[arg(long = "set", value_name = "PATH=VALUE")]
-    pub sets: Vec<String>,
+    #[command(flatten)]
+    pub model: super::ModelArgs,
     /// Print one JSON object on stdout instead of tables.
     #[arg(long)]
     pub json: bool,
@@ -80,7 +77,7 @@ fn cell(s: &ShapeEntry) -> String {
 
 /// Runs `wbv modes`.
 pub fn run(args: &ModesArgs) -> Result<()> {
-    let model = wbv::resolve_model(&args.model, &args.sets)?;
+    let model = args.model.resolve()?;
     let sys = LinearSystem::assemble(&model)?;
     let an = modal_analysis(&sys)?;
     if args.json {

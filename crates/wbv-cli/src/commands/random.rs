@@ -37,8 +37,8 @@ pub enum Tracks {
 #[derive(Args)]
 #[command(after_help = "Examples:\n  wbv random saravanan-half-car --class C --speed 2\n  wbv random saravanan-full-car --class D --speed 3 --tracks independent --method both\n  wbv random my-tractor.toml --gd 2e-4 --speed 4 --json")]
 pub struct RandomArgs {
-    /// A preset name or a model file (TOML).
-    pub model: String,
+    #[command(flatten)]
+    pub model: super::ModelArgs,
     /// ISO 8608 class A–H (geometric mean Gd(n0) of the class).
     #[arg(long, value_name = "A-H", conflicts_with = "gd")]
     pub class: Option<String>,
@@ -60,9 +60,6 @@ pub struct RandomArgs {
     /// Hours of such driving per working day, for A(8).
     #[arg(long, value_name = "H", default_value_t = 8.0, allow_hyphen_values = true)]
     pub hours: f64,
-    /// Override a parameter, e.g. `seat-body.k=3000` (SI units); repeatable.
-    #[arg(long = "set", value_name = "PATH=VALUE")]
-    pub sets: Vec<String>,
     /// Print one JSON object on stdout instead of tables.
     #[arg(long)]
     pub json: bool,
@@ -97,7 +94,7 @@ struct Report {
 
 /// Runs `wbv random`.
 pub fn run(args: &RandomArgs) -> Result<()> {
-    let model = wbv::resolve_model(&args.model, &args.sets)?;
+    let model = args.model.resolve()?;
     let sys = LinearSystem::assemble(&model)?;
     let profile = match (&args.class, args.gd) {
         (Some(c), None) => Iso8608::class(c.parse::<RoadClass>()?),

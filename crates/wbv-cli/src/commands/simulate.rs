@@ -169,18 +169,16 @@ pub struct RunOptions {
 #[derive(Args)]
 #[command(after_help = "Examples:\n  wbv simulate saravanan-half-car\n  wbv simulate my-tractor.toml --speed 3 --wavelength 2 --duration 60 --json\n  wbv simulate saravanan-half-car --set seat-body.k=3000 --out results/\n  wbv simulate saravanan-full-car --road iso8608:D --speed 3 --tracks independent --seed 7\n  wbv simulate saravanan-full-car --occupant boileau-rakheja-4dof --road bump:height=0.05,length=0.5,at=10 --duration 20\n  wbv simulate saravanan-full-car --road iso8608:D --tracks exponential:rho=2,width=1.8")]
 #[command(mut_arg("out", out_help("Write timeseries.csv, summary.json and plots to this folder")))]
+#[command(mut_arg("model", |a| a.help("A preset name or a model file (TOML; a parts file composes a vehicle, seat and occupant)")))]
 pub struct SimulateArgs {
-    /// A preset name or a model file (TOML; a parts file composes a vehicle, seat and occupant).
-    pub model: String,
+    #[command(flatten)]
+    pub model: super::ModelArgs,
     #[command(flatten)]
     pub road: RoadArgs,
     #[command(flatten)]
     pub parts: PartArgs,
     #[command(flatten)]
     pub options: RunOptions,
-    /// Override a parameter, e.g. `seat-body.k=3000` (SI units); repeatable.
-    #[arg(long = "set", value_name = "PATH=VALUE")]
-    pub sets: Vec<String>,
     /// The exact steady sinusoidal response from the frequency domain instead of a time run:
     /// no transient; ISO figures of the seat by the sine identities. Sine roads only.
     #[arg(long, conflicts_with_all = ["out", "road"])]
@@ -652,7 +650,7 @@ pub fn steady_summary(model: &Model, road_args: &RoadArgs, opts: &RunOptions) ->
 
 /// Runs `wbv simulate`.
 pub fn run(args: &SimulateArgs) -> Result<()> {
-    let model = wbv::model::parts::resolve(&args.model, &args.sets, &args.parts.swaps()?)?;
+    let model = wbv::model::parts::resolve(&args.model.model, &args.model.sets, &args.parts.swaps()?)?;
     if args.steady {
         let summary = steady_summary(&model, &args.road, &args.options)?;
         if args.output.json {
