@@ -20,20 +20,38 @@ static GRACEFUL: AtomicBool = AtomicBool::new(false);
 
 /// Installs the Ctrl-C handler of every verb. A verb that asked to stop by itself
 /// ([`stop_gracefully`]) is told and finishes its work; any other verb, or a second Ctrl-C,
-/// removes the output folders still being written and exits with 130 at once: an interrupt
-/// never leaves a `.wbv-tmp-*` folder behind.
+/// removes the output folders still being written and ends the process as the interrupt
+/// would have (killed by SIGINT, so that a calling shell loop stops too): an interrupt never
+/// leaves a `.wbv-tmp-*` folder behind.
 pub fn handle_interrupts() {
     let _ = ctrlc::set_handler(|| {
         let again = INTERRUPTED.swap(true, Ordering::SeqCst);
         if GRACEFUL.load(Ordering::SeqCst) && !again {
             return;
         }
-        for temp in PENDING.lock().unwrap_or_else(|e| e.into_inner()).drain(..) {
-            let _ = std::fs::remove_dir_all(temp);
+        // Held to the end: a folder being created or moved into place waits for this lock, so
+        // it is either listed here or already whole in place.
+        let mut pending = pending();
+        for temp in pending.drain(..) {
+            // Twice: the verb may still be adding files while the first pass runs.
+            if std::fs::remove_dir_all(&temp).is_err() {
+                let _ = std::fs::remove_dir_all(&temp);
+            }
         }
         eprintln!("interrupted");
+        #[cfg(unix)]
+        // SAFETY: restoring the default action of SIGINT and raising it ends the process.
+        unsafe {
+            libc::signal(libc::SIGINT, libc::SIG_DFL);
+            libc::raise(libc::SIGINT);
+        }
         std::process::exit(130);
     });
+}
+
+/// The list of folders being written.
+fn pending() -> std::sync::MutexGuard<'static, Vec<PathBuf>> {
+    PENDING.lock().unwrap_or_else(|e| e.into_inner())
 }
 
 /// For a verb that stops by itself on Ctrl-C (optimize writes the best design so far): the
@@ -75,11 +93,16 @@ impl OutputDir {
         if !parent.is_dir() {
             bail!("cannot write output folder '{}': its parent '{}' does not exist", target.display(), parent.display());
         }
-        let temp = tempfile::Builder::new()
-            .prefix(".wbv-tmp-")
-            .tempdir_in(&parent)
-            .with_context(|| format!("cannot write output folder '{}'", target.display()))?;
-        PENDING.lock().unwrap_or_else(|e| e.into_inner()).push(temp.path().to_path_buf());
+        // Made and listed under the lock, so that an interrupt finds it listed or not at all.
+        let temp = {
+            let mut pending = pending();
+            let temp = tempfile::Builder::new()
+                .prefix(".wbv-tmp-")
+                .tempdir_in(&parent)
+                .with_context(|| format!("cannot write output folder '{}'", target.display()))?;
+            pending.push(temp.path().to_path_buf());
+            temp
+        };
         let dir = OutputDir { target: target.to_path_buf(), temp: Some(temp) };
         std::fs::write(dir.path().join(MARKER), "written by wbv; wbv may replace this folder\n")
             .with_context(|| format!("cannot write output folder '{}'", target.display()))?;
@@ -94,34 +117,34 @@ impl OutputDir {
     /// Moves the finished folder into place and returns its final path.
     fn commit(mut self) -> Result<PathBuf> {
         let Some(temp) = self.temp.take() else { bail!("output folder '{}' already committed", self.target.display()) };
+        // Under the lock an interrupt waits for: the folder is moved into place whole, or (on
+        // an error) removed, and only then off the list.
+        let mut pending = pending();
         let temp = temp.keep();
-        // If the move fails, the temporary folder goes as on any other error.
-        let cleanup = |e: anyhow::Error| {
+        let moved = (|| {
+            if self.target.exists() {
+                std::fs::remove_dir_all(&self.target).with_context(|| format!("cannot replace '{}'", self.target.display()))?;
+            }
+            std::fs::rename(&temp, &self.target).with_context(|| format!("cannot move output into '{}'", self.target.display()))
+        })();
+        if moved.is_err() {
             let _ = std::fs::remove_dir_all(&temp);
-            forget(&temp);
-            e
-        };
-        if self.target.exists() {
-            std::fs::remove_dir_all(&self.target).with_context(|| format!("cannot replace '{}'", self.target.display())).map_err(cleanup)?;
         }
-        std::fs::rename(&temp, &self.target).with_context(|| format!("cannot move output into '{}'", self.target.display())).map_err(cleanup)?;
-        forget(&temp);
-        Ok(self.target.clone())
+        pending.retain(|p| p != &temp);
+        moved.map(|()| self.target.clone())
     }
 }
 
 impl Drop for OutputDir {
-    /// An unfinished folder: the TempDir removes it; it is no longer pending.
+    /// An unfinished folder (an error before the commit) is removed, then taken off the list.
     fn drop(&mut self) {
-        if let Some(t) = &self.temp {
-            forget(t.path());
+        if let Some(temp) = self.temp.take() {
+            let mut pending = pending();
+            let path = temp.path().to_path_buf();
+            let _ = temp.close();
+            pending.retain(|p| p != &path);
         }
     }
-}
-
-/// Takes a temporary folder off the list an interrupt removes.
-fn forget(temp: &Path) {
-    PENDING.lock().unwrap_or_else(|e| e.into_inner()).retain(|p| p != temp);
 }
 
 /// `--out DIR`, `--force` and `--json`, flattened into every verb that writes a folder so that

@@ -259,8 +259,9 @@ fn steady_response_agrees_with_a_long_time_run() {
 }
 
 /// Ctrl-C in a verb that writes a folder (here a 600 s simulation, whose time series take
-/// seconds to write): exit 130 at once, and neither the folder nor its temporary sibling is
-/// left behind. The signal is sent once the temporary folder exists, i.e. mid-run.
+/// seconds to write): the process ends at once, as killed by the interrupt (so that a shell
+/// loop stops too), and neither the folder nor its temporary sibling is left behind. The
+/// signal is sent once the temporary folder exists, i.e. mid-run.
 #[cfg(unix)]
 #[test]
 fn ctrl_c_leaves_no_folder_behind() {
@@ -283,7 +284,9 @@ fn ctrl_c_leaves_no_folder_behind() {
         libc::kill(child.id() as libc::pid_t, libc::SIGINT);
     }
     let o = child.wait_with_output().unwrap();
-    support::refused(&o, 130, &["interrupted"]);
+    use std::os::unix::process::ExitStatusExt;
+    assert_eq!(o.status.signal(), Some(libc::SIGINT), "{:?}: {}", o.status, stderr(&o));
+    assert!(stderr(&o).contains("interrupted") && !stderr(&o).contains("panicked"), "{}", stderr(&o));
     assert_eq!(temps(), 0, "a temporary folder was left behind");
     assert!(!out.exists(), "a half-written output folder appeared");
 }

@@ -136,5 +136,13 @@ fn assess_writes_a_report_with_its_sections() {
     let ids: Vec<&str> = doc.descendants().filter(|n| n.has_tag_name("section")).filter_map(|n| n.attribute("id")).collect();
     assert_eq!(ids, ["verdict", "record", "axes", "exposure"]);
     assert!(html.contains("caution zone") && html.contains("<svg"));
+    assert!(html.contains("Vibration total value a_v"), "the per-axis section lacks a_v");
+    // Every warning of the assessment (e.g. the Directive's values reached) is in the report.
+    let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(d.path().join("out/summary.json")).unwrap()).unwrap();
+    for w in summary["warnings"].as_array().expect("warnings in summary.json") {
+        let w = w.as_str().unwrap();
+        let plain: String = w.chars().take_while(|c| !"<>&\"'".contains(*c)).collect();
+        assert!(html.contains(&plain), "report lacks the warning {w:?}");
+    }
     roxmltree::Document::parse(&std::fs::read_to_string(d.path().join("out/caution_zone.svg")).unwrap()).unwrap();
 }

@@ -29,7 +29,11 @@ pub fn assessment_report(s: &Summary, png_dir: Option<&std::path::Path>) -> Resu
     }
     rep.section("record", "Record and assumptions", b);
     let rows: Vec<Vec<String>> = s.axes.iter().map(|a| axis_cells(a).to_vec()).collect();
-    let b = table(&AXIS_COLUMNS, &rows);
+    let mut b = table(&AXIS_COLUMNS, &rows);
+    let _ = write!(b, "<p>Vibration total value a_v = √Σ(k·a_w)² = {:.4} m/s².</p>", s.total_value);
+    for w in &s.warnings {
+        let _ = write!(b, "<p class=\"note\">{}</p>", esc(w));
+    }
     rep.section("axes", "Per-axis metrics", b);
     if let Some(e) = &s.exposure {
         let h = wbv_iso2631::exposure::format_hours;

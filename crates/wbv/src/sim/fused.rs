@@ -90,8 +90,9 @@ impl FusedPlan {
         assert!(m.groups() == self.groups && z.len() == m.width(), "plan made for another stepper");
         assert!(ld >= len && dst.len() >= (self.outputs - 1) * ld + len, "destination too short");
         assert!(road.stride > len && road.u.len() >= nc * road.stride && road.ud.len() >= nc * road.stride, "road shorter than the block");
+        // Pointers made from the series' slices, so that they may read the whole series.
         let series: Vec<*const f64> =
-            self.road.iter().map(|&c| if c < nc { &road.u[c * road.stride] } else { &road.ud[(c - nc) * road.stride] } as *const f64).collect();
+            self.road.iter().map(|&c| if c < nc { road.u[c * road.stride..].as_ptr() } else { road.ud[(c - nc) * road.stride..].as_ptr() }).collect();
         #[cfg(test)]
         KERNEL_RUNS.with(|c| c.set(c.get() + 1));
         // Whole lines only: every tile's eight samples of an output must be one line.
@@ -121,8 +122,9 @@ fn avx512() -> bool {
 /// Compiles a kernel for each shape (lane groups, contacts, road series read) and lists them.
 macro_rules! kernels {
     ($($g:literal, $c:literal, $r:literal);*) => {
-        /// The shapes with a compiled kernel: the half car (one group, two contacts), the full
-        /// car (two groups, four contacts), single-contact models.
+        /// The shapes with a compiled kernel: one lane group (up to 8 modes) with one or two
+        /// contacts (the half car), two groups with four contacts (the full car); each with
+        /// the numbers of road series its outputs may read.
         const SHAPES: &[(usize, usize, usize)] = &[$(($g, $c, $r)),*];
 
         /// # Safety

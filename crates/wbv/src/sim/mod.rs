@@ -109,6 +109,10 @@ pub struct Simulator {
 /// the L1 cache from one stage to the next.
 const BLOCK: usize = 256;
 
+/// Results larger than this are written with streaming stores (see `fused`): 4 MiB, twice
+/// this machine's L2 cache per core. Smaller ones may still be in cache when read.
+const STREAM_ABOVE_BYTES: usize = 4 << 20;
+
 /// Leading dimension of the blocks `Simulator::run_blocks` hands out.
 pub const BLOCK_LEN: usize = BLOCK;
 
@@ -162,10 +166,14 @@ impl Simulator {
         let mut stats = vec![RmsPeak::default(); rows.len()];
         // Written in place, once: the output product fills every element of every block, so
         // the result is never zeroed first (a pass over memory as long as the run itself).
-        let data = Columns::build(rows.len(), samples, |buf, ld| {
-            advise_huge_pages(buf);
-            self.drive(road, samples, rows, Destination::Whole(buf, ld, &mut stats))
-        })?;
+        // SAFETY: `drive` returns Ok only after writing every sample of every output
+        // (`OutputWeights::apply` and the fused pass write every element of each block).
+        let data = unsafe {
+            Columns::build(rows.len(), samples, |buf, ld| {
+                advise_huge_pages(buf);
+                self.drive(road, samples, rows, Destination::Whole(buf, ld, &mut stats))
+            })
+        }?;
         Ok(TimeResponse::new(
             self.dt,
             samples,
@@ -217,8 +225,9 @@ impl Simulator {
                 k0 += len;
                 continue;
             }
-            // A whole result is long and not read back soon: streamed past the cache.
-            let whole = matches!(dest, Destination::Whole(..));
+            // A whole result larger than the L2 cache would not be in cache when read anyway:
+            // streamed past it, which saves reading each line before writing it.
+            let stream = matches!(&dest, Destination::Whole(data, ..) if std::mem::size_of_val(*data) > STREAM_ABOVE_BYTES);
             let (out, ld): (&mut [MaybeUninit<f64>], usize) = match &mut dest {
                 Destination::Whole(data, ld, _) => (&mut data[k0..], *ld),
                 Destination::Blocks(_) => (&mut block, BLOCK),
@@ -226,7 +235,7 @@ impl Simulator {
             // The whole tiles in one fused pass where there is a kernel for the shape, the
             // rest (or all) in two stages: step into the history, then the output product.
             let fused = match &self.stepper {
-                Stepper::Modal(m) => plan.as_ref().map(|p| p.run(m, &mut state, &RoadSeries { u: &u, ud: &ud, stride }, len, out, ld, whole)),
+                Stepper::Modal(m) => plan.as_ref().map(|p| p.run(m, &mut state, &RoadSeries { u: &u, ud: &ud, stride }, len, out, ld, stream)),
                 Stepper::Dense(_) => None,
             };
             let done = fused.as_ref().map_or(0, |f| f.done);
@@ -284,10 +293,11 @@ impl Simulator {
     }
 }
 
-/// Asks the kernel to back a large, fresh result with 2 MiB pages. A result of every output is
-/// tens of MB that the process has never touched: with 4 KiB pages, zeroing and mapping them
-/// one fault at a time costs several times the simulation itself. Advice only: without it
-/// (other systems, or huge pages off) the run is the same, just slower.
+/// Asks the kernel to back a large result with 2 MiB pages. A result of every output is tens
+/// of MB, usually fresh from the system: with 4 KiB pages, zeroing and mapping them one fault at
+/// a time costs several times the simulation itself. (A result the allocator takes from its heap
+/// instead leaves that part of the heap so advised; harmless.) Advice only: without it (other
+/// systems, or huge pages off) the run is the same, just slower.
 fn advise_huge_pages(buf: &mut [MaybeUninit<f64>]) {
     #[cfg(target_os = "linux")]
     {
@@ -333,7 +343,7 @@ mod tests {
     /// the same; only the order of the output sums may differ from the general two-stage
     /// kernel, so the series agree to rounding (1e-13 of their peak) and the peaks exactly where
     /// they do. 1003 samples: whole blocks, then a part block whose last three samples are not a
-    /// whole tile.
+    /// whole tile; and one run long enough to be written with streaming stores.
     #[test]
     fn fused_pass_equals_the_two_stages() {
         for preset in ["saravanan-half-car", "saravanan-full-car"] {
@@ -347,8 +357,11 @@ mod tests {
                 .map(|&k| map.rows_of(k).take(8).collect())
                 .collect();
             sets.push(vec![0, 3, map.names.len() - 1]);
-            for rows in sets {
-                let run = |sim: &Simulator| sim.run(&mut SineRoad::new(&model, SineSpec::PAPER_DEFAULT).unwrap(), 1003, &rows).unwrap();
+            // A result above STREAM_ABOVE_BYTES, written with streaming stores.
+            let long: Vec<usize> = map.rows_of(OutputKind::Acceleration).take(8).collect();
+            let runs = sets.into_iter().map(|r| (r, 1003)).chain([(long, STREAM_ABOVE_BYTES / 64 + 3)]);
+            for (rows, samples) in runs {
+                let run = |sim: &Simulator| sim.run(&mut SineRoad::new(&model, SineSpec::PAPER_DEFAULT).unwrap(), samples, &rows).unwrap();
                 let before = fused::kernel_runs();
                 let (a, b) = (run(&fused), run(&two_stage));
                 #[cfg(target_arch = "x86_64")]
@@ -364,6 +377,19 @@ mod tests {
                     assert!((ra - rb).abs() <= 1e-13 * rb, "{preset}: {} r.m.s. {ra} vs {rb}", a.names[i]);
                     assert!((a.stats(i).peak() - b.stats(i).peak()).abs() <= 1e-13 * scale);
                 }
+                // The streamed form (blocks to a sink) takes the same paths.
+                let blocks = |sim: &Simulator| {
+                    let mut all = Vec::new();
+                    sim.run_blocks(&mut SineRoad::new(&model, SineSpec::PAPER_DEFAULT).unwrap(), 1003, &rows, &mut |_, len, b| {
+                        all.extend((0..rows.len()).flat_map(|r| b[r * BLOCK_LEN..r * BLOCK_LEN + len].to_vec()));
+                    })
+                    .unwrap();
+                    all
+                };
+                let (x, y) = (blocks(&fused), blocks(&two_stage));
+                let scale = y.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                let err = x.iter().zip(&y).map(|(p, q)| (p - q).abs()).fold(0.0, f64::max);
+                assert!(x.len() == y.len() && err <= 1e-13 * scale, "{preset}, blocks: {err:e} of {scale:e}");
             }
         }
     }

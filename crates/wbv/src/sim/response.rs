@@ -12,8 +12,8 @@ pub(crate) struct Line([f64; 8]);
 pub(crate) const LINE: usize = 8;
 
 /// Equal-length series stored one after another, each starting on a cache line (its stride
-/// rounded up to whole lines): a run writes them a line at a time, with streaming stores that
-/// skip reading the old contents (the result is tens of MB, rarely still in cache).
+/// rounded up to whole lines), so that the fused pass can write them a line at a time with
+/// streaming stores, which skip reading the old contents.
 #[derive(Debug, Clone)]
 pub(crate) struct Columns {
     lines: Vec<Line>,
@@ -24,8 +24,11 @@ pub(crate) struct Columns {
 
 impl Columns {
     /// Makes room for `series` series of `samples` each and has `write(buf, ld)` fill them:
-    /// series r at `buf[r·ld..r·ld + samples]`, every sample of every series, or fail.
-    pub(crate) fn build<E>(series: usize, samples: usize, write: impl FnOnce(&mut [MaybeUninit<f64>], usize) -> Result<(), E>) -> Result<Columns, E> {
+    /// series r at `buf[r·ld..r·ld + samples]`.
+    ///
+    /// # Safety
+    /// When `write` returns Ok, it has written every sample of every series.
+    pub(crate) unsafe fn build<E>(series: usize, samples: usize, write: impl FnOnce(&mut [MaybeUninit<f64>], usize) -> Result<(), E>) -> Result<Columns, E> {
         let ld = samples.div_ceil(LINE) * LINE;
         let n = series * ld / LINE;
         let mut lines: Vec<Line> = Vec::with_capacity(n);
