@@ -187,11 +187,8 @@ pub struct RandomResponse {
 /// on the same road and contact geometry (an optimiser's population).
 #[derive(Debug, Clone)]
 pub struct SpectralPlan {
-    road: RandomRoad,
     geometry: RoadGeometry,
-    delay: DelayModel,
     grid: FrequencyGrid,
-    pade: Vec<f64>,
     /// Grid frequencies, Hz, and angular frequencies, rad/s.
     freqs: Vec<f64>,
     omegas: Vec<f64>,
@@ -225,11 +222,8 @@ impl SpectralPlan {
             wk2: freqs.iter().map(|&f| Weighting::Wk.analog_response(f).0.powi(2)).collect(),
             gamma: freqs.iter().map(|&f| road.gamma(f)).collect(),
             tails: road.spectrum == RoadSpectrum::FirstOrder,
-            road,
             geometry,
-            delay,
             grid,
-            pade,
             freqs,
             omegas,
             weights,
@@ -285,8 +279,6 @@ pub struct SpectralEvaluator {
     env: Vec<f64>,
     /// The envelope at the last-but-one grid point.
     prev: Vec<f64>,
-    /// Delay factors of the contacts at the frequency of [`SpectralEvaluator::psd_at`].
-    ph: Vec<C64>,
 }
 
 impl SpectralEvaluator {
@@ -325,26 +317,12 @@ impl SpectralEvaluator {
             psd: vec![0.0; nr],
             prev: vec![0.0; nr],
             env: vec![0.0; nr],
-            ph: vec![C64::new(0.0, 0.0); nc],
         })
     }
 
     /// The grid, Hz.
     pub fn frequencies(&self) -> &[f64] {
         &self.plan.freqs
-    }
-
-    /// One-sided PSD of every selected output at `f_hz` for road PSD `g` (m²/Hz), in
-    /// (unit)²/Hz, into `out`. No allocation.
-    pub fn psd_at(&mut self, f_hz: f64, g: f64, out: &mut [f64]) -> Result<()> {
-        let omega = 2.0 * PI * f_hz;
-        let plan = &*self.plan;
-        for (p, &t) in self.ph.iter_mut().zip(&plan.geometry.delays_s) {
-            *p = phasor(plan.delay, &plan.pade, omega, t);
-        }
-        self.frf.eval(omega, &mut self.h)?;
-        psd_from_frf(&self.h, &self.ph, &plan.geometry.right, plan.road.gamma(f_hz), g, out, &mut self.env);
-        Ok(())
     }
 
     /// Variances of the selected outputs (into `var`, (unit)²) and of the weighted output
