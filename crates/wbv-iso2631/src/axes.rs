@@ -8,6 +8,7 @@ use std::str::FromStr;
 
 /// A measurement axis: translations x, y, z (m/s²) and rotations rx, ry, rz (rad/s²).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum Axis {
     /// Fore-and-aft (back to chest), m/s².
     X,

@@ -10,12 +10,14 @@
 //! * [`zones`]: ISO 2631-1 Annex B health guidance caution zones and Annex C comfort labels.
 //! * [`shock`]: ISO 2631-5:2018 multiple-shock (vertical) spinal dose.
 //! * [`record`]: streaming CSV and WAV readers of measured records.
-//! * [`assess`]: convenience assessments combining the above.
+//! * [`assess`]: one axis from raw samples to metrics, streaming.
+//! * [`assessment`]: the one multi-axis ISO 2631 assessment every verb renders.
 //!
 //! All quantities are SI: accelerations in m/s², rotational accelerations in rad/s², times in
 //! seconds unless a name says otherwise (`hours`, `_h`).
 
 pub mod assess;
+pub mod assessment;
 pub mod axes;
 mod complex;
 pub mod error;
@@ -26,7 +28,8 @@ pub mod shock;
 pub mod weighting;
 pub mod zones;
 
-pub use assess::{assess_seat_z, AxisProcessor, SeatAssessment};
+pub use assess::AxisProcessor;
+pub use assessment::{Assessment, Assessor, AxisSpec, Setup};
 pub use axes::{axis_weighting, vibration_total_value, Axis, Position, Purpose};
 pub use error::Iso2631Error;
 pub use exposure::Operation;

@@ -50,12 +50,17 @@ fn zone_boundaries() {
     assert_eq!(caution_zone_bounds_sqrt(8.0), (0.45, 0.90));
     let (lo, hi) = caution_zone_bounds_sqrt(2.0); // ×√4 = 2
     assert!((lo - 0.9).abs() < 1e-12 && (hi - 1.8).abs() < 1e-12);
-    let (lo4, _) = caution_zone_bounds_fourth(0.5); // ×16^¼ = 2
-    assert!((lo4 - 0.9).abs() < 1e-12);
+    // B.2 from the VDV zone through eVDV = 1.4·a_w·T^¼: at 8 h, 8.5/(1.4·28800^¼) = 0.4661
+    let (lo4, hi4) = caution_zone_bounds_fourth(8.0);
+    assert!((lo4 - 8.5 / (1.4 * 28800f64.powf(0.25))).abs() < 1e-12 && (lo4 - 0.4661).abs() < 1e-4, "{lo4}");
+    assert!((hi4 / lo4 - 2.0).abs() < 1e-12);
+    let (lo4h, _) = caution_zone_bounds_fourth(0.5); // ×16^¼ = 2
+    assert!((lo4h - 2.0 * lo4).abs() < 1e-12);
     assert_eq!(health_caution_zone_sqrt(0.449, 8.0), CautionZone::Below);
     assert_eq!(health_caution_zone_sqrt(0.45, 8.0), CautionZone::Inside);
     assert_eq!(health_caution_zone_sqrt(0.91, 8.0), CautionZone::Above);
-    assert_eq!(health_caution_zone_fourth(0.89, 0.5), CautionZone::Below);
+    assert_eq!(health_caution_zone_fourth(0.92, 0.5), CautionZone::Below);
+    assert_eq!(health_caution_zone_fourth(0.94, 0.5), CautionZone::Inside);
     assert_eq!(health_caution_zone_vdv(17.5), CautionZone::Above);
 }
 
@@ -101,12 +106,3 @@ fn iso2631_5_structure() {
     assert!(injury_probability(0.0) == 0.0 && injury_probability(3.0) > 0.5);
 }
 
-#[test]
-fn seat_assessment_runs() {
-    let fs = 500.0;
-    let x: Vec<f64> = (0..(fs as usize * 30)).map(|i| (2.0 * std::f64::consts::PI * 4.0 * i as f64 / fs).sin()).collect();
-    let s = wbv_iso2631::assess_seat_z(&x, fs, 8.0).unwrap();
-    assert!((s.a8 - s.metrics.aw).abs() < 1e-12);
-    assert!(s.metrics.msdv.is_some() && s.shock_dz.is_some());
-    assert!(wbv_iso2631::assess_seat_z(&x, fs, -1.0).is_err());
-}
