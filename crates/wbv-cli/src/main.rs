@@ -6,6 +6,7 @@
 mod commands;
 mod output;
 mod plot;
+mod render;
 mod report;
 mod table;
 

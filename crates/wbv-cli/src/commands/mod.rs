@@ -33,8 +33,9 @@ impl ModelArgs {
     }
 }
 
-/// Checks `--hours` (hours of such driving a day): more than 0, at most a day.
-pub fn check_hours(hours: f64) -> Result<()> {
+/// Checks `--hours` (hours of such driving a day), when given: more than 0, at most a day.
+pub fn check_hours(hours: Option<f64>) -> Result<()> {
+    let Some(hours) = hours else { return Ok(()) };
     if !(hours.is_finite() && hours > 0.0 && hours <= 24.0) {
         bail!("--hours must be more than 0 and at most 24, got {hours} h");
     }

@@ -17,6 +17,7 @@ use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use wbv::optimize::{self, Algorithm, Evaluation, Method, Metric, Outcome, Spec};
 use wbv_iso2631::exposure::{format_hours, ACTION_A8};
+use wbv_iso2631::Assessment;
 
 /// Optimise seat and suspension parameters of a model for the occupant's exposure.
 #[derive(Args)]
@@ -66,23 +67,6 @@ pub struct FigureRow {
     pub optimum_ok: Option<bool>,
 }
 
-/// ISO 2631-1 at the seat by time simulation, one design in one scenario.
-#[derive(Serialize, Clone)]
-pub struct SeatIso {
-    /// a_w, m/s².
-    pub aw: f64,
-    /// VDV over the scenario's duration, m/s^1.75.
-    pub vdv: f64,
-    /// A(8) for the spec's hours a day, m/s².
-    pub a8: f64,
-    /// Health guidance caution zone (Annex B, a_w·T^½).
-    pub caution_zone: wbv_iso2631::CautionZone,
-    /// Hours a day until A(8) reaches the action value 0.5 m/s² (`null`: never).
-    pub hours_to_action_value: Option<f64>,
-    /// Hours a day until A(8) reaches the limit value 1.15 m/s² (`null`: never).
-    pub hours_to_limit_value: Option<f64>,
-}
-
 /// One scenario, baseline against optimum.
 #[derive(Serialize)]
 pub struct ScenarioRow {
@@ -96,9 +80,10 @@ pub struct ScenarioRow {
     /// Every metric by the optimiser's method, SI units (`null`: not given by that method).
     pub metrics_baseline: Vec<(&'static str, Option<f64>)>,
     pub metrics_optimum: Vec<(&'static str, Option<f64>)>,
-    /// ISO 2631-1 by time simulation (`null` when it cannot be assessed).
-    pub iso_baseline: Option<SeatIso>,
-    pub iso_optimum: Option<SeatIso>,
+    /// ISO 2631 assessment by time simulation (docs/assessment.md; `null` when it cannot be
+    /// assessed).
+    pub iso_baseline: Option<Assessment>,
+    pub iso_optimum: Option<Assessment>,
 }
 
 /// A generation of the convergence history.
@@ -168,16 +153,9 @@ fn method_name(m: &Method) -> &'static str {
     }
 }
 
-fn iso(model: &wbv::Model, spec: &Spec, s: &optimize::Scenario, notes: &mut Vec<String>) -> Option<SeatIso> {
-    match optimize::evaluate::seat_assessment(model, &spec.seat, s, spec.hours) {
-        Ok(a) => Some(SeatIso {
-            aw: a.metrics.aw,
-            vdv: a.metrics.vdv,
-            a8: a.a8,
-            caution_zone: a.zone_sqrt,
-            hours_to_action_value: finite(a.hours_to_action_a8),
-            hours_to_limit_value: finite(a.hours_to_limit_a8),
-        }),
+fn iso(model: &wbv::Model, spec: &Spec, s: &optimize::Scenario, notes: &mut Vec<String>) -> Option<Assessment> {
+    match optimize::evaluate::seat_assessment(model, &spec.seat, s, Some(spec.hours)) {
+        Ok(a) => Some(a),
         Err(e) => {
             notes.push(format!("ISO 2631 in scenario '{}' not assessed: {e}", s.name));
             None
@@ -323,13 +301,25 @@ fn num(x: f64) -> String {
     }
 }
 
+/// One design's ISO row: scenario, design, seat a_w, A(8), VDV, B.1 zone, hours to the action value.
+fn iso_cells(scenario: &str, design: &str, a: &Assessment) -> [String; 7] {
+    let z = a.axis(wbv_iso2631::Axis::Z);
+    let e = a.exposure.as_ref();
+    [
+        scenario.to_string(),
+        design.to_string(),
+        z.map(|z| format!("{:.4}", z.aw)).unwrap_or_else(|| "–".into()),
+        e.and_then(|e| e.a8).map(|v| format!("{v:.4}")).unwrap_or_else(|| "–".into()),
+        z.map(|z| format!("{:.3}", z.vdv)).unwrap_or_else(|| "–".into()),
+        a.zones.as_ref().and_then(|z| z.sqrt.zone).map(|z| z.word().to_string()).unwrap_or_else(|| "–".into()),
+        hours(e.and_then(|e| e.hours_to_action_a8)),
+    ]
+}
+
 fn hours(h: Option<f64>) -> String {
     format_hours(h.unwrap_or(f64::INFINITY))
 }
 
-fn zone(z: wbv_iso2631::CautionZone) -> String {
-    format!("{z:?}").to_lowercase()
-}
 
 /// The tables for people.
 pub fn human(s: &Summary) -> String {
@@ -365,7 +355,7 @@ pub fn human(s: &Summary) -> String {
     for sc in &s.scenarios {
         for (label, iso) in [("baseline", &sc.iso_baseline), ("optimum", &sc.iso_optimum)] {
             match iso {
-                Some(i) => t.row([sc.name.clone(), label.into(), format!("{:.4}", i.aw), format!("{:.4}", i.a8), format!("{:.3}", i.vdv), zone(i.caution_zone), hours(i.hours_to_action_value)]),
+                Some(i) => t.row(iso_cells(&sc.name, label, i)),
                 None => t.row([sc.name.clone(), label.into(), "–".into(), "–".into(), "–".into(), "–".into(), "–".into()]),
             }
         }
@@ -476,18 +466,21 @@ fn report(s: &Summary, figs: &[(String, String)]) -> String {
     let mut rep = Report::new(&format!("wbv optimize: {} ({})", s.model, s.algorithm));
     let mut verdict = String::new();
     for sc in &s.scenarios {
-        if let (Some(b), Some(o)) = (&sc.iso_baseline, &sc.iso_optimum) {
+        if let (Some(bi), Some(oi)) = (&sc.iso_baseline, &sc.iso_optimum) {
+            let aw = |a: &Assessment| a.axis(wbv_iso2631::Axis::Z).map_or(0.0, |z| z.aw);
+            let a8 = |a: &Assessment| a.exposure.as_ref().and_then(|e| e.a8).unwrap_or(0.0);
+            let (b, o) = ((aw(bi), a8(bi)), (aw(oi), a8(oi)));
             verdict += &format!(
                 "<p class=\"verdict\">Scenario '{}': seat a_w {:.3} → {:.3} m/s² ({:+.1} %), A({}) {:.3} → {:.3} m/s²; the exposure action value ({ACTION_A8} m/s²) is reached after {} → {} of driving a day.</p>\n",
                 esc(&sc.name),
-                b.aw,
-                o.aw,
-                change(b.aw, o.aw),
+                b.0,
+                o.0,
+                change(b.0, o.0),
                 s.hours_per_day,
-                b.a8,
-                o.a8,
-                esc(&hours(b.hours_to_action_value)),
-                esc(&hours(o.hours_to_action_value))
+                b.1,
+                o.1,
+                esc(&hours(bi.exposure.as_ref().and_then(|e| e.hours_to_action_a8))),
+                esc(&hours(oi.exposure.as_ref().and_then(|e| e.hours_to_action_a8)))
             );
         }
     }
@@ -508,7 +501,7 @@ fn report(s: &Summary, figs: &[(String, String)]) -> String {
         .iter()
         .flat_map(|sc| {
             [("baseline", &sc.iso_baseline), ("optimum", &sc.iso_optimum)].into_iter().map(move |(l, i)| match i {
-                Some(i) => vec![sc.name.clone(), l.to_string(), format!("{:.4}", i.aw), format!("{:.4}", i.a8), format!("{:.3}", i.vdv), zone(i.caution_zone), hours(i.hours_to_action_value)],
+                Some(i) => iso_cells(&sc.name, l, i).to_vec(),
                 None => vec![sc.name.clone(), l.to_string(), "–".into(), "–".into(), "–".into(), "–".into(), "–".into()],
             })
         })

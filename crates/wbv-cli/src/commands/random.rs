@@ -57,9 +57,10 @@ pub struct RandomArgs {
     /// Order of the Padé approximant of the wheelbase delay (Lyapunov).
     #[arg(long, value_name = "N", default_value_t = 6)]
     pub pade: usize,
-    /// Hours of such driving per working day, for A(8).
-    #[arg(long, value_name = "H", default_value_t = 8.0, allow_hyphen_values = true)]
-    pub hours: f64,
+    /// Hours of such driving per working day, for A(8). Without it no day is assumed: the
+    /// verdict gives the hours a day to the action and limit values.
+    #[arg(long, value_name = "H", allow_hyphen_values = true)]
+    pub hours: Option<f64>,
     /// Print one JSON object on stdout instead of tables.
     #[arg(long)]
     pub json: bool,
@@ -83,13 +84,12 @@ struct Report {
     speed_mps: f64,
     method: String,
     outputs: Vec<Row>,
-    /// Seat Wk-weighted r.m.s., m/s².
+    /// Seat Wk-weighted r.m.s., m/s², by the main method.
     seat_aw: Option<f64>,
+    /// The same by Lyapunov, with `--method both`.
     seat_aw_lyapunov: Option<f64>,
-    hours_per_day: f64,
-    a8: Option<f64>,
-    hours_to_action_value: Option<f64>,
-    hours_to_limit_value: Option<f64>,
+    /// The ISO 2631 assessment of the seat (docs/assessment.md), from seat_aw.
+    iso2631: Option<wbv_iso2631::Assessment>,
 }
 
 /// Runs `wbv random`.
@@ -133,7 +133,15 @@ pub fn run(args: &RandomArgs) -> Result<()> {
         .map(|i| Row { name: main.names[i].clone(), quantity: main.kinds[i].name(), unit: main.units[i], rms: main.rms[i], rms_lyapunov: second.as_ref().map(|s| s.rms[i]) })
         .collect();
     let aw = main.weighted_rms;
-    let h = wbv_iso2631::exposure::hours_to_reach_a8;
+    let iso2631 = match (aw, model.seat_body()) {
+        (Some(a), Some(seat)) => {
+            use wbv_iso2631::assessment::{assess_levels, AxisLevels, AxisSpec, Setup, VdvBasis};
+            let spec = AxisSpec::new(wbv_iso2631::Axis::Z, format!("{seat} (vertical)"));
+            // A random road is stationary: its VDV over 8 h of it, for a Gaussian response.
+            Some(assess_levels(Setup::seat_health(args.hours), wbv_iso2631::exposure::EIGHT_HOURS_S, &[(spec, AxisLevels { aw: a, basis: VdvBasis::Gaussian })], Vec::new(), Vec::new())?)
+        }
+        _ => None,
+    };
     let report = Report {
         model: model.model.name.clone(),
         road: format!("ISO 8608, Gd(n0) = {:.4e} m³, w = {}, {}–{} cycles/m, tracks {:?}", profile.gd_n0_m3, profile.waviness, profile.n_min, profile.n_max, args.tracks).to_lowercase().replace("iso 8608", "ISO 8608").replace("gd(n0)", "Gd(n0)"),
@@ -141,10 +149,7 @@ pub fn run(args: &RandomArgs) -> Result<()> {
         method,
         seat_aw: aw,
         seat_aw_lyapunov: second.as_ref().and_then(|s| s.weighted_rms),
-        hours_per_day: args.hours,
-        a8: aw.map(|a| wbv_iso2631::exposure::a8(&[wbv_iso2631::exposure::Operation { aw: a, duration_s: args.hours * 3600.0 }])),
-        hours_to_action_value: aw.map(|a| h(a, wbv_iso2631::exposure::ACTION_A8)),
-        hours_to_limit_value: aw.map(|a| h(a, wbv_iso2631::exposure::LIMIT_A8)),
+        iso2631,
         outputs,
     };
     if args.json {
@@ -176,16 +181,12 @@ pub fn run(args: &RandomArgs) -> Result<()> {
             );
         }
     }
-    if let Some(a) = aw {
-        let f = wbv_iso2631::exposure::format_hours;
-        println!(
-            "\nSeat (Wk): a_w = {a:.3} m/s²{}; for {} h a day A(8) = {:.3} m/s²; the action value is reached after {}, the limit value after {}.",
-            report.seat_aw_lyapunov.map(|l| format!(" (Lyapunov {l:.3})")).unwrap_or_default(),
-            args.hours,
-            report.a8.unwrap_or(f64::NAN),
-            f(report.hours_to_action_value.unwrap_or(f64::INFINITY)),
-            f(report.hours_to_limit_value.unwrap_or(f64::INFINITY))
-        );
+    if let (Some(a), Some(l)) = (aw, report.seat_aw_lyapunov) {
+        println!("\nSeat (Wk): a_w = {a:.4} m/s² by the integral, {l:.4} m/s² by Lyapunov.");
+    }
+    if let Some(iso) = &report.iso2631 {
+        println!();
+        print!("{}", crate::render::assessment::assessment_text(iso, "Seat surface (frequency domain)"));
     }
     Ok(())
 }

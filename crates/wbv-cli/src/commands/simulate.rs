@@ -13,7 +13,8 @@ use wbv::model::Swaps;
 use wbv::road::{contact_delays, RoadDefaults, RoadInput, RoadSpec, SineRoad, SineSpec};
 use wbv::sim::{SimOptions, TimeResponse};
 use wbv::{LinearSystem, Model};
-use wbv_iso2631::SeatAssessment;
+use wbv_iso2631::assessment::{assess_levels, assess_series, Assessment, AxisLevels, AxisSpec, Finding, FindingKind, Setup, VdvBasis};
+use wbv_iso2631::Axis;
 
 
 /// The road: wbv's default sinusoid (PRESETS.md §1, wbv's choice), or any road by `--road`.
@@ -159,9 +160,13 @@ pub struct RunOptions {
     /// Sample rate, Hz.
     #[arg(long, default_value_t = 1000.0, value_name = "HZ", allow_hyphen_values = true)]
     pub rate: f64,
-    /// Hours of such driving per working day, for A(8) and the hours to the action value.
-    #[arg(long, default_value_t = 8.0, value_name = "H", allow_hyphen_values = true)]
-    pub hours: f64,
+    /// Hours of such driving per working day, for A(8). Without it no day is assumed: the
+    /// verdict gives the hours a day to the action and limit values.
+    #[arg(long, value_name = "H", allow_hyphen_values = true)]
+    pub hours: Option<f64>,
+    /// Leave the first S seconds (the start-up from rest) out of every ISO 2631 metric, s.
+    #[arg(long, default_value_t = 0.0, value_name = "S", allow_hyphen_values = true)]
+    pub settle: f64,
 }
 
 /// Simulate a model over a road; tabulate r.m.s. and peak absolute acceleration per DOF and the
@@ -242,79 +247,6 @@ pub struct RoadSummary {
     pub is_wbv_default: bool,
 }
 
-/// ISO 2631-1 judgement of the seat surface, flat, SI units (hours: h; `null`: never reached).
-#[derive(Serialize)]
-pub struct SeatIso {
-    /// The body whose acceleration was judged.
-    pub seat: String,
-    /// Frequency weighting applied (vertical, seat surface, k = 1).
-    pub weighting: &'static str,
-    /// Weighted r.m.s. acceleration a_w, m/s².
-    pub aw: f64,
-    /// Vibration dose value, m/s^1.75.
-    pub vdv: f64,
-    /// Maximum transient vibration value (1 s), m/s².
-    pub mtvv: f64,
-    /// Peak weighted acceleration, m/s².
-    pub peak: f64,
-    /// max|a_w(t)| / a_w.
-    pub crest_factor: f64,
-    /// Hours of such driving per day assumed, h.
-    pub hours_per_day: f64,
-    /// Daily exposure A(8), m/s².
-    pub a8: f64,
-    /// VDV over the working day, m/s^1.75.
-    pub vdv_day: f64,
-    /// ISO 2631-1 Annex B caution zone, a_w·T^½ form.
-    pub caution_zone_sqrt: wbv_iso2631::CautionZone,
-    /// ISO 2631-1 Annex B caution zone, a_w·T^¼ form.
-    pub caution_zone_fourth: wbv_iso2631::CautionZone,
-    /// ISO 2631-1 Annex C comfort labels that apply.
-    pub comfort: Vec<&'static str>,
-    /// Hours a day until A(8) reaches the Directive's action value 0.5 m/s².
-    pub hours_to_action_value: f64,
-    /// Hours a day until A(8) reaches the Directive's limit value 1.15 m/s².
-    pub hours_to_limit_value: f64,
-    /// Hours a day until the VDV reaches 9.1 m/s^1.75.
-    pub hours_to_action_value_vdv: f64,
-    /// Hours a day until the VDV reaches 21 m/s^1.75.
-    pub hours_to_limit_value_vdv: f64,
-    /// Whether ISO 2631-5 (multiple shocks) is called for by the crest factor.
-    pub iso2631_5_recommended: bool,
-    /// ISO 2631-5 daily acceleration dose D_zd, m/s², when computed.
-    pub iso2631_5_dzd: Option<f64>,
-    /// The standard's warnings ("the basic method alone is not sufficient").
-    pub warnings: Vec<String>,
-}
-
-impl SeatIso {
-    fn new(seat: &str, a: SeatAssessment) -> SeatIso {
-        let m = &a.metrics;
-        SeatIso {
-            seat: seat.to_string(),
-            weighting: "Wk",
-            aw: m.aw,
-            vdv: m.vdv,
-            mtvv: m.mtvv,
-            peak: m.peak,
-            crest_factor: m.crest_factor,
-            hours_per_day: a.hours_per_day,
-            a8: a.a8,
-            vdv_day: a.vdv_day,
-            caution_zone_sqrt: a.zone_sqrt,
-            caution_zone_fourth: a.zone_fourth,
-            comfort: a.comfort.clone(),
-            hours_to_action_value: a.hours_to_action_a8,
-            hours_to_limit_value: a.hours_to_limit_a8,
-            hours_to_action_value_vdv: a.hours_to_action_vdv,
-            hours_to_limit_value_vdv: a.hours_to_limit_vdv,
-            iso2631_5_recommended: a.shock_recommended,
-            iso2631_5_dzd: a.shock_dzd,
-            warnings: a.warnings,
-        }
-    }
-}
-
 /// Everything `wbv simulate` reports.
 #[derive(Serialize)]
 pub struct Summary {
@@ -326,8 +258,11 @@ pub struct Summary {
     pub road: RoadSummary,
     pub dofs: Vec<DofSummary>,
     pub links: Vec<LinkSummary>,
-    /// None when the model has no seat or the record cannot be assessed (see `notes`).
-    pub iso2631: Option<SeatIso>,
+    /// The body whose surface ISO 2631 judges (model.seat), if any.
+    pub seat: Option<String>,
+    /// The ISO 2631 assessment of the seat surface (docs/assessment.md); null when the model
+    /// has no seat or the run cannot be assessed (see `notes`).
+    pub iso2631: Option<Assessment>,
     /// Sources, corrections and assumptions of the model and the run.
     pub notes: Vec<String>,
 }
@@ -346,6 +281,7 @@ pub fn simulate(model: Model, road_args: &RoadArgs, opts: &RunOptions) -> Result
     let sim_opts = SimOptions { duration_s: opts.duration, rate_hz: opts.rate };
     wbv::sim::check_options(&sys, &sim_opts)?;
     super::check_hours(opts.hours)?;
+    check_settle(opts)?;
     let (mut road, road_summary) = road_args.build(&model, opts.duration)?;
     let sim = wbv::sim::Simulator::new(&sys, opts.rate);
     let rows: Vec<usize> = (0..sim.output_map().names.len()).collect();
@@ -363,8 +299,8 @@ pub fn simulate(model: Model, road_args: &RoadArgs, opts: &RunOptions) -> Result
         }
         Some(seat) => {
             let acc = response.get(seat, OutputKind::Acceleration).context("seat output")?;
-            match wbv_iso2631::assess_seat_z(acc, opts.rate, opts.hours) {
-                Ok(a) => Some(SeatIso::new(seat, a)),
+            match seat_assessment(seat, acc, opts) {
+                Ok(a) => Some(a),
                 Err(e) => {
                     notes.push(format!("ISO 2631: not assessed: {e}"));
                     None
@@ -380,10 +316,26 @@ pub fn simulate(model: Model, road_args: &RoadArgs, opts: &RunOptions) -> Result
         road: road_summary,
         dofs,
         links,
+        seat: model.seat_body().map(str::to_string),
         iso2631,
         notes,
     };
     Ok(Outcome { model, response, summary })
+}
+
+/// The seat's ISO 2631 assessment from its vertical acceleration `acc` (m/s² at `opts.rate`),
+/// leaving out the first `opts.settle` seconds.
+pub fn seat_assessment(seat: &str, acc: &[f64], opts: &RunOptions) -> Result<Assessment> {
+    let skip = ((opts.settle * opts.rate).round() as usize).min(acc.len());
+    let mut findings = Vec::new();
+    if opts.settle > 0.0 {
+        findings.push(Finding::new(
+            FindingKind::Settle,
+            format!("the first {} s of the run (its start-up from rest) are left out of the ISO 2631 metrics", opts.settle),
+        ));
+    }
+    let spec = AxisSpec::new(Axis::Z, format!("{seat} (vertical)"));
+    Ok(assess_series(Setup::seat_health(opts.hours), opts.rate, &[(spec, &acc[skip..])], findings, Vec::new(), skip as f64 / opts.rate)?)
 }
 
 /// The per-DOF and per-link figures from `stats(name, kind)` = (r.m.s., peak): shared by the
@@ -419,6 +371,17 @@ fn summaries(sys: &LinearSystem, stats: impl Fn(&str, OutputKind) -> (f64, f64))
     (dofs, links)
 }
 
+/// Checks `--settle`: at least 0 and leaving at least 1 s of the run (MTVV needs it).
+pub fn check_settle(opts: &RunOptions) -> Result<()> {
+    if !(opts.settle.is_finite() && opts.settle >= 0.0) {
+        anyhow::bail!("--settle must be a duration of at least 0 s, got {} s", opts.settle);
+    }
+    if opts.settle + 1.0 > opts.duration {
+        anyhow::bail!("--settle {} s leaves less than 1 s of the {} s run to assess (MTVV needs 1 s)", opts.settle, opts.duration);
+    }
+    Ok(())
+}
+
 /// The model's own notes, and the assumption behind wbv's default road when it is the one used
 /// (`road` is its description).
 fn model_notes(model: &Model, road_args: &RoadArgs, road: &str) -> Vec<String> {
@@ -452,30 +415,10 @@ pub fn dof_table(summary: &Summary, extra: Option<ExtraColumn>) -> String {
 
 /// The ISO 2631-1 block for people.
 pub fn iso_text(summary: &Summary) -> String {
-    let Some(iso) = &summary.iso2631 else {
-        return "ISO 2631-1: not assessed (see notes).\n".into();
-    };
-    let a = iso;
-    let h = wbv_iso2631::exposure::format_hours;
-    let mut s = format!("ISO 2631-1 at the seat surface ('{}', vertical, {}, k = 1):\n", iso.seat, iso.weighting);
-    s += &format!("  a_w = {:.3} m/s²   VDV = {:.2} m/s^1.75   MTVV = {:.3} m/s²   crest factor = {:.2}\n", a.aw, a.vdv, a.mtvv, a.crest_factor);
-    s += &format!("  for {} h a day: A(8) = {:.3} m/s², VDV(day) = {:.2} m/s^1.75\n", a.hours_per_day, a.a8, a.vdv_day);
-    s += &format!("  health guidance caution zone (Annex B): {} (a_w·T^½), {} (a_w·T^¼)\n", zone(a.caution_zone_sqrt), zone(a.caution_zone_fourth));
-    s += &format!("  comfort (Annex C): {}\n", a.comfort.join("; "));
-    s += &format!(
-        "  Directive 2002/44/EC: the action value (A(8) = 0.5 m/s²) is reached after {} a day; the limit value (1.15 m/s²) after {}\n",
-        h(a.hours_to_action_value),
-        h(a.hours_to_limit_value)
-    );
-    s += &format!("  by VDV: action value (9.1 m/s^1.75) after {}; limit value (21 m/s^1.75) after {}\n", h(a.hours_to_action_value_vdv), h(a.hours_to_limit_value_vdv));
-    for w in &a.warnings {
-        s += &format!("  warning: {w}\n");
+    match &summary.iso2631 {
+        None => "ISO 2631-1: not assessed (see notes).\n".into(),
+        Some(a) => crate::render::assessment::assessment_text(a, &format!("Seat surface ('{}')", summary.seat.as_deref().unwrap_or("seat"))),
     }
-    s
-}
-
-fn zone(z: wbv_iso2631::CautionZone) -> String {
-    format!("{z:?}").to_lowercase()
 }
 
 /// Writes timeseries.csv, summary.json, the SVG plots and report.html into `dir` (and PNG
@@ -588,7 +531,6 @@ mod csv_number {
 /// |Y|/√2, every peak |Y|; the seat's ISO 2631 figures follow from the sine identities
 /// (a_w = |Y||Wk(f)|/√2, VDV = |Y||Wk|(3T/8)^¼, MTVV = a_w, crest factor √2) over a day of it.
 pub fn steady_summary(model: &Model, road_args: &RoadArgs, opts: &RunOptions) -> Result<Summary> {
-    use wbv_iso2631::{exposure, zones};
     let sys = LinearSystem::assemble(model)?;
     super::check_hours(opts.hours)?;
     let (_, mut road_summary) = road_args.build(model, opts.duration)?;
@@ -609,30 +551,8 @@ pub fn steady_summary(model: &Model, road_args: &RoadArgs, opts: &RunOptions) ->
         None => None,
         Some(seat) => {
             let aw = wbv::freq::steady::steady_weighted_rms(&sys, seat, &road)?;
-            let day_s = opts.hours * 3600.0;
-            let vdv_day = root2 * aw * (3.0 * day_s / 8.0).powf(0.25);
-            Some(SeatIso {
-                seat: seat.to_string(),
-                weighting: "Wk",
-                aw,
-                vdv: root2 * aw * (3.0 * opts.duration / 8.0).powf(0.25),
-                mtvv: aw,
-                peak: root2 * aw,
-                crest_factor: root2,
-                hours_per_day: opts.hours,
-                a8: exposure::a8(&[exposure::Operation { aw, duration_s: day_s }]),
-                vdv_day,
-                caution_zone_sqrt: zones::health_caution_zone_sqrt(aw, opts.hours),
-                caution_zone_fourth: zones::health_caution_zone_fourth(aw, opts.hours),
-                comfort: zones::comfort_labels(aw),
-                hours_to_action_value: exposure::hours_to_reach_a8(aw, exposure::ACTION_A8),
-                hours_to_limit_value: exposure::hours_to_reach_a8(aw, exposure::LIMIT_A8),
-                hours_to_action_value_vdv: exposure::hours_to_reach_vdv(vdv_day, day_s, exposure::ACTION_VDV),
-                hours_to_limit_value_vdv: exposure::hours_to_reach_vdv(vdv_day, day_s, exposure::LIMIT_VDV),
-                iso2631_5_recommended: false,
-                iso2631_5_dzd: None,
-                warnings: Vec::new(),
-            })
+            let spec = AxisSpec::new(Axis::Z, format!("{seat} (vertical)"));
+            Some(assess_levels(Setup::seat_health(opts.hours), opts.duration, &[(spec, AxisLevels { aw, basis: VdvBasis::Sine })], Vec::new(), Vec::new())?)
         }
     };
     Ok(Summary {
@@ -643,6 +563,7 @@ pub fn steady_summary(model: &Model, road_args: &RoadArgs, opts: &RunOptions) ->
         road: road_summary,
         dofs,
         links,
+        seat: model.seat_body().map(str::to_string),
         iso2631,
         notes,
     })

@@ -1,63 +1,138 @@
-//! The report of a measured record (`wbv assess --out`).
+//! The ISO 2631 assessment on the page: the verdict box, what was found in the data, the axes,
+//! the Directive's exposure, the zones chart, comfort and ISO 2631-5. The same sections in the
+//! report of a measured record and of a simulation; they render only the data they are given.
 
-use super::{caution_zone_figure, esc, table, Figures, Report};
-use crate::commands::assess::{axis_cells, Summary, AXIS_COLUMNS};
+use super::{esc, table, zone_chart, Figures, Report};
+use crate::commands::assess::Summary;
+use crate::render::assessment::{axis_cells, hours, AXIS_COLUMNS};
 use anyhow::Result;
 use std::fmt::Write;
+use wbv_iso2631::assessment::{Assessment, VerdictState};
 
-/// Builds the page of an assessment; with `png_dir` also writes PNG copies of its pictures.
-pub fn assessment_report(s: &Summary, png_dir: Option<&std::path::Path>) -> Result<(Report, Vec<super::Figure>)> {
-    let mut rep = Report::new(&format!("wbv: ISO 2631-1 assessment of {}", s.file));
-    let mut figures = Figures { list: Vec::new(), png_dir };
-    rep.section("verdict", "Verdict", format!("<p class=\"verdict\">{}</p>", esc(&s.verdict)));
+/// The verdict box, coloured by the verdict, with the findings before it.
+pub fn verdict_html(a: &Assessment) -> String {
+    let class = match a.verdict.state {
+        VerdictState::BelowAction => "verdict ok",
+        VerdictState::AboveAction => "verdict action",
+        VerdictState::AboveLimit => "verdict limit",
+        VerdictState::PerDay | VerdictState::Comfort | VerdictState::NotJudged => "verdict info",
+    };
+    let mut b = String::new();
+    if !a.findings.is_empty() {
+        b.push_str("<div class=\"note\"><p><b>Found in the data</b> (said before the verdict):</p><ul>");
+        for f in &a.findings {
+            let _ = write!(b, "<li>{}</li>", esc(&f.message));
+        }
+        b.push_str("</ul></div>");
+    }
+    let _ = write!(b, "<p class=\"{class}\">{}</p>", esc(&a.verdict.text));
+    b
+}
+
+/// The assessment's body: axes, exposure, zones (with the chart), comfort, ISO 2631-5,
+/// warnings and notes.
+pub fn assessment_html(figures: &mut Figures, a: &Assessment) -> Result<String> {
+    let rows: Vec<Vec<String>> = a.axes.iter().map(|x| axis_cells(x).to_vec()).collect();
     let mut b = format!(
-        "<p>Record <b>{}</b> ({}), {} samples per axis at {} Hz, {:.1} s. Position: {}, purpose: {}.</p>",
-        esc(&s.file),
-        s.format,
-        s.samples,
-        s.rate_hz,
-        s.duration_s,
-        esc(&s.position),
-        esc(&s.purpose)
+        "<p>ISO 2631-1, {} at the {}; {:.1} s assessed{}.</p>",
+        esc(&a.purpose.to_string()),
+        esc(&a.position.to_string()),
+        a.duration_s,
+        if a.settle_s > 0.0 { format!(" after leaving out the first {} s (start-up)", a.settle_s) } else { String::new() }
     );
-    if !s.notes.is_empty() {
-        b.push_str("<p>Notes and assumptions:</p><ul>");
-        for n in &s.notes {
+    b += &table(&AXIS_COLUMNS, &rows);
+    let _ = write!(b, "<p>Vibration total value a_v = √Σ(k·a_w)² = {:.4} m/s².</p>", a.total_value);
+    if let Some(e) = &a.exposure {
+        let mut rows: Vec<Vec<String>> = e
+            .axes
+            .iter()
+            .map(|x| {
+                vec![
+                    format!("{} (k = {})", x.axis, x.k),
+                    format!("{:.3}", x.level),
+                    format!("{:.2}", x.vdv_level),
+                    x.a8.map(|v| format!("{v:.3}")).unwrap_or_else(|| "–".into()),
+                    x.vdv_day.map(|v| format!("{v:.2}")).unwrap_or_else(|| "–".into()),
+                ]
+            })
+            .collect();
+        rows.push(vec![
+            format!("governing: {} (a_w basis), {} (VDV basis)", e.governing_axis, e.vdv_governing_axis),
+            format!("{:.3}", e.level),
+            format!("{:.2}", e.vdv_level),
+            e.a8.map(|v| format!("{v:.3}")).unwrap_or_else(|| "–".into()),
+            e.vdv_day.map(|v| format!("{v:.2}")).unwrap_or_else(|| "–".into()),
+        ]);
+        b += &table(&["axis", "k·a_w (m/s²)", "k·VDV (m/s^1.75)", "A(8) (m/s²)", "VDV(day) (m/s^1.75)"], &rows);
+        b += &table(
+            &["Directive 2002/44/EC value", "reached after (a day)"],
+            &[
+                vec![format!("action value A(8) {} m/s²", e.action_value_a8), hours(e.hours_to_action_a8)],
+                vec![format!("limit value A(8) {} m/s²", e.limit_value_a8), hours(e.hours_to_limit_a8)],
+                vec![format!("action value VDV {} m/s^1.75", e.action_value_vdv), hours(e.hours_to_action_vdv)],
+                vec![format!("limit value VDV {} m/s^1.75", e.limit_value_vdv), hours(e.hours_to_limit_vdv)],
+            ],
+        );
+        let _ = write!(b, "<p>Basis: {}.</p>", esc(e.basis));
+    }
+    if let Some(z) = &a.zones {
+        let _ = write!(
+            b,
+            "<p>Health guidance caution zone (Annex B), k·a_w = {:.3} m/s² ({} axis). B.1: {}; B.2: {}.</p>",
+            z.level,
+            z.axis,
+            esc(z.sqrt.definition),
+            esc(z.fourth.definition)
+        );
+        let svg = zone_chart::caution_zone_chart(figures, z, a.hours_per_day)?;
+        let _ = write!(b, "<figure>{svg}<figcaption>ISO 2631-1 Figure B.1 redrawn: the two caution zones, the Directive's action and limit values as curves, and this exposure.</figcaption></figure>");
+    }
+    if let Some(c) = &a.comfort {
+        let _ = write!(b, "<p>Comfort (Annex C): a_v = {:.3} m/s², {} ({}).</p>", c.value, esc(&c.labels.join("; ")), esc(&c.basis));
+    }
+    if let Some(sh) = &a.iso2631_5 {
+        let _ = write!(
+            b,
+            "<p>ISO 2631-5 (vertical multiple shocks{}): D_z = {:.3} m/s² ({} peaks){}. Basis: {}.</p>",
+            if sh.recommended { ", called for by the crest factor above 9" } else { ", asked for" },
+            sh.dz,
+            sh.peaks,
+            match (sh.dzd, sh.sed_mpa) {
+                (Some(d), Some(s)) => format!(", daily dose D_zd = {d:.3} m/s², S_ed = {s:.3} MPa"),
+                _ => ", no daily dose without a daily duration".into(),
+            },
+            esc(sh.basis)
+        );
+    }
+    for w in &a.warnings {
+        let _ = write!(b, "<p class=\"note\">{}</p>", esc(w));
+    }
+    if !a.notes.is_empty() {
+        b.push_str("<p>Notes and assumptions of the assessment:</p><ul>");
+        for n in &a.notes {
             let _ = write!(b, "<li>{}</li>", esc(n));
         }
         b.push_str("</ul>");
     }
-    rep.section("record", "Record and assumptions", b);
-    let rows: Vec<Vec<String>> = s.axes.iter().map(|a| axis_cells(a).to_vec()).collect();
-    let mut b = table(&AXIS_COLUMNS, &rows);
-    let _ = write!(b, "<p>Vibration total value a_v = √Σ(k·a_w)² = {:.4} m/s².</p>", s.total_value);
-    for w in &s.warnings {
-        let _ = write!(b, "<p class=\"note\">{}</p>", esc(w));
-    }
-    rep.section("axes", "Per-axis metrics", b);
-    if let Some(e) = &s.exposure {
-        let h = wbv_iso2631::exposure::format_hours;
-        let mut b = table(
-            &["quantity", "value", "unit"],
-            &[
-                vec![format!("A(8) for {} h a day ({} axis governs)", e.hours_per_day, e.governing_axis), format!("{:.3}", e.a8), "m/s²".into()],
-                vec!["VDV over the day".into(), format!("{:.2}", e.vdv_day), "m/s^1.75".into()],
-                vec!["hours to the action value (A(8) 0.5 m/s²)".into(), h(e.hours_to_action_value), "h".into()],
-                vec!["hours to the limit value (A(8) 1.15 m/s²)".into(), h(e.hours_to_limit_value), "h".into()],
-                vec!["hours to the action value (VDV 9.1)".into(), h(e.hours_to_action_vdv), "h".into()],
-                vec!["hours to the limit value (VDV 21)".into(), h(e.hours_to_limit_vdv), "h".into()],
-            ],
-        );
-        let _ = write!(b, "<p>Basis: {}.</p>", esc(e.basis));
-        if let Some(z) = &s.zones {
-            let _ = write!(b, "<p>Caution zone (Annex B) at {} h a day, k·a_w = {:.3} m/s² ({} axis): {:?} by a_w·T^½, {:?} by a_w·T^¼. {}</p>", z.hours_per_day, z.aw, esc(&z.axis), z.zone_sqrt, z.zone_fourth, esc(z.meaning));
-            let svg = caution_zone_figure(&mut figures, z.hours_per_day, z.aw)?;
-            let _ = write!(b, "<figure>{svg}</figure>");
-        }
-        rep.section("exposure", "Daily exposure and Directive 2002/44/EC", b);
-    }
-    if let Some(c) = &s.comfort {
-        rep.section("comfort", "Comfort (ISO 2631-1 Annex C)", format!("<p>{}</p>", esc(&c.join("; "))));
-    }
+    Ok(b)
+}
+
+/// The page of a measured record (`wbv assess --out`); with `png_dir` also PNG copies.
+pub fn assessment_report(s: &Summary, png_dir: Option<&std::path::Path>) -> Result<(Report, Vec<super::Figure>)> {
+    let a = &s.assessment;
+    let mut rep = Report::new(&format!("wbv: ISO 2631-1 assessment of {}", s.file));
+    let mut figures = Figures { list: Vec::new(), png_dir };
+    rep.section("verdict", "Verdict", verdict_html(a));
+    let b = format!(
+        "<p>Record <b>{}</b> ({}), {} samples per axis{}, {:.1} s.</p>",
+        esc(&s.file),
+        s.format,
+        s.samples,
+        a.rate_hz.map(|r| format!(" at {r} Hz")).unwrap_or_default(),
+        a.duration_s
+    );
+    rep.section("record", "Record", b);
+    let body = assessment_html(&mut figures, a)?;
+    rep.section("assessment", "ISO 2631-1 assessment and Directive 2002/44/EC", body);
     Ok((rep, figures.list))
 }

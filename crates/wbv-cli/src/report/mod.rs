@@ -4,8 +4,9 @@
 pub mod assessment;
 pub mod schematic;
 pub mod simulation;
+pub mod zone_chart;
 
-use crate::plot::{svg, Chart, Scale, Series};
+use crate::plot::{svg, Chart};
 use anyhow::Result;
 
 use std::fmt::Write;
@@ -58,7 +59,7 @@ h1{font-size:1.6em}h2{font-size:1.25em;border-bottom:1px solid #ccc;padding-bott
 table{border-collapse:collapse;margin:.8em 0}th,td{border:1px solid #ccc;padding:.25em .6em;text-align:right}\
 th:first-child,td:first-child{text-align:left}thead{background:#f3f3f3}\
 .note{background:#fff8e1;border-left:4px solid #f0b400;padding:.4em .8em}\
-.verdict{font-size:1.15em;background:#eef6ee;border-left:4px solid #3a8a3a;padding:.5em .8em}\
+.verdict{font-size:1.15em;background:#eef2f6;border-left:6px solid #5a7a9a;padding:.5em .8em}.verdict.ok{background:#eef6ee;border-color:#3a8a3a}.verdict.action{background:#fff4e0;border-color:#e08a00}.verdict.limit{background:#fdecec;border-color:#c02020}\
 pre{background:#f7f7f7;padding:.6em;overflow-x:auto;font-size:.9em}figure{margin:1em 0}svg{max-width:100%;height:auto}\
 nav ul{columns:2}";
 
@@ -120,31 +121,4 @@ impl Figures<'_> {
         self.list.push(Figure { file_stem: stem.to_string(), svg: s.clone() });
         Ok(inline_svg(&s))
     }
-}
-
-/// The ISO 2631-1 Annex B caution-zone chart (both forms) with this day's point: a_w (m/s²)
-/// against the daily exposure duration (h), log–log.
-pub fn caution_zone_figure(figures: &mut Figures, hours_per_day: f64, aw: f64) -> Result<String> {
-    let hours: Vec<f64> = (0..=60).map(|i| 10f64.powf(-1.0 + i as f64 * (24f64.log10() + 1.0) / 60.0)).collect();
-    let bound = |f: fn(f64) -> (f64, f64), hi: bool| -> Vec<f64> { hours.iter().map(|&x| if hi { f(x).1 } else { f(x).0 }).collect() };
-    let (lo, hi) = (bound(wbv_iso2631::zones::caution_zone_bounds_sqrt, false), bound(wbv_iso2631::zones::caution_zone_bounds_sqrt, true));
-    let (lo4, hi4) = (bound(wbv_iso2631::zones::caution_zone_bounds_fourth, false), bound(wbv_iso2631::zones::caution_zone_bounds_fourth, true));
-    let (day, level) = ([hours_per_day], [aw]);
-    let chart = Chart {
-        title: "ISO 2631-1 Annex B health guidance caution zone",
-        x_label: "daily exposure duration (h)",
-        y_label: "weighted r.m.s. acceleration a_w (m/s²)",
-        x_scale: Scale::Log10,
-        y_scale: Scale::Log10,
-        series: vec![
-            Series { label: "zone lower bound (a_w·T^½)", x: &hours, y: &lo },
-            Series { label: "zone upper bound (a_w·T^½)", x: &hours, y: &hi },
-            Series { label: "zone lower bound (a_w·T^¼)", x: &hours, y: &lo4 },
-            Series { label: "zone upper bound (a_w·T^¼)", x: &hours, y: &hi4 },
-            Series { label: "this day", x: &day, y: &level },
-        ],
-        x_range: Some((0.1, 24.0)),
-        y_range: Some((0.05, 10.0)),
-    };
-    figures.add(&chart, "caution_zone", 900, 450)
 }

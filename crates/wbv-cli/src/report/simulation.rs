@@ -1,6 +1,6 @@
 //! The report of a simulation (`wbv run`, `wbv simulate --out`).
 
-use super::{caution_zone_figure, esc, inline_svg, schematic::schematic_svg, table, Figures, Report};
+use super::{esc, inline_svg, schematic::schematic_svg, table, Figures, Report};
 pub use super::Figure;
 use crate::commands::simulate::Outcome;
 use crate::plot::{Chart, Scale, Series};
@@ -29,19 +29,7 @@ pub fn simulation_report(outcome: &Outcome, paper: Option<PaperTable>, png_dir: 
 
     // Verdict first: what the driver needs to know.
     if let Some(iso) = &sum.iso2631 {
-        let h = wbv_iso2631::exposure::format_hours;
-        rep.section(
-            "verdict",
-            "Verdict",
-            format!(
-                "<p class=\"verdict\">At this level (seat a_w = {:.3} m/s²), the Directive 2002/44/EC exposure action value is reached after {} of driving a day and the limit value after {}. For {} h a day, A(8) = {:.3} m/s².</p>",
-                iso.aw,
-                esc(&h(iso.hours_to_action_value)),
-                esc(&h(iso.hours_to_limit_value)),
-                iso.hours_per_day,
-                iso.a8
-            ),
-        );
+        rep.section("verdict", "Verdict", super::assessment::verdict_html(iso));
     }
 
     // Scenario and every assumption.
@@ -136,34 +124,7 @@ pub fn simulation_report(outcome: &Outcome, paper: Option<PaperTable>, png_dir: 
 
     // ISO 2631.
     if let Some(iso) = &sum.iso2631 {
-        let h = wbv_iso2631::exposure::format_hours;
-        let zone_svg = caution_zone_figure(&mut figures, iso.hours_per_day, iso.aw)?;
-        let mut b = table(
-            &["quantity", "value", "unit"],
-            &[
-                vec!["a_w (Wk, seat, vertical)".into(), format!("{:.3}", iso.aw), "m/s²".into()],
-                vec!["VDV".into(), format!("{:.3}", iso.vdv), "m/s^1.75".into()],
-                vec!["MTVV".into(), format!("{:.3}", iso.mtvv), "m/s²".into()],
-                vec!["crest factor".into(), format!("{:.2}", iso.crest_factor), "–".into()],
-                vec![format!("A(8) for {} h a day", iso.hours_per_day), format!("{:.3}", iso.a8), "m/s²".into()],
-                vec!["VDV over the day".into(), format!("{:.2}", iso.vdv_day), "m/s^1.75".into()],
-                vec!["hours to the action value (A(8) 0.5 m/s²)".into(), h(iso.hours_to_action_value), "h".into()],
-                vec!["hours to the limit value (A(8) 1.15 m/s²)".into(), h(iso.hours_to_limit_value), "h".into()],
-                vec!["hours to the action value (VDV 9.1)".into(), h(iso.hours_to_action_value_vdv), "h".into()],
-                vec!["hours to the limit value (VDV 21)".into(), h(iso.hours_to_limit_value_vdv), "h".into()],
-            ],
-        );
-        let _ = write!(
-            b,
-            "<p>Caution zone (Annex B): {:?} by a_w·T^½, {:?} by a_w·T^¼. Comfort (Annex C): {}.</p>",
-            iso.caution_zone_sqrt,
-            iso.caution_zone_fourth,
-            esc(&iso.comfort.join("; "))
-        );
-        for w in &iso.warnings {
-            let _ = write!(b, "<p class=\"note\">{}</p>", esc(w));
-        }
-        let _ = write!(b, "<figure>{zone_svg}</figure>");
+        let b = super::assessment::assessment_html(&mut figures, iso)?;
         rep.section("iso2631", "ISO 2631-1 assessment and Directive 2002/44/EC", b);
     }
 

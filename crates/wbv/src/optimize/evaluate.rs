@@ -341,12 +341,14 @@ pub fn time_road(model: &Model, s: &Scenario) -> Result<Box<dyn RoadInput>> {
 
 /// ISO 2631-1 assessment of the seat of `model` in scenario `s` by time simulation (the same
 /// path as `wbv simulate`): the figures a before/after table needs.
-pub fn seat_assessment(model: &Model, seat: &str, s: &Scenario, hours: f64) -> Result<wbv_iso2631::SeatAssessment> {
+pub fn seat_assessment(model: &Model, seat: &str, s: &Scenario, hours: Option<f64>) -> Result<wbv_iso2631::Assessment> {
     let sys = LinearSystem::assemble(model)?;
     crate::sim::check_options(&sys, &crate::sim::SimOptions { duration_s: s.duration_s, rate_hz: s.rate_hz })?;
     let sim = Simulator::new(&sys, s.rate_hz);
     let row = sim.output_map().row(seat, OutputKind::Acceleration).ok_or_else(|| WbvError::Option(format!("no seat '{seat}'")))?;
     let mut road = time_road(model, s)?;
     let r = sim.run(road.as_mut(), (s.duration_s * s.rate_hz).round() as usize, &[row])?;
-    wbv_iso2631::assess_seat_z(r.series(0), s.rate_hz, hours).map_err(|e| WbvError::Option(format!("scenario '{}': {e}", s.name)))
+    use wbv_iso2631::assessment::{assess_series, AxisSpec, Setup};
+    let spec = AxisSpec::new(wbv_iso2631::Axis::Z, format!("{seat} (vertical)"));
+    assess_series(Setup::seat_health(hours), s.rate_hz, &[(spec, r.series(0))], Vec::new(), Vec::new(), 0.0).map_err(|e| WbvError::Option(format!("scenario '{}': {e}", s.name)))
 }

@@ -1,0 +1,3 @@
+//! Text for people, shared by the verbs.
+
+pub mod assessment;
