@@ -91,16 +91,17 @@ fn three_axis_sine_matches_closed_forms() {
     let e = &v["exposure"];
     assert_eq!(e["governing_axis"], "z");
     close(f(&e["a8"]), awz, 0.01, "A(8) at 8 h");
-    close(f(&e["a8_x"]), 1.4 * awx, 0.01, "A_x(8)");
-    close(f(&e["hours_to_action_value"]), 8.0 * (0.5 / awz).powi(2), 0.01, "hours to action value");
-    close(f(&e["hours_to_limit_value"]), 8.0 * (1.15 / awz).powi(2), 0.01, "hours to limit value");
+    let ex = e["axes"].as_array().unwrap().iter().find(|a| a["axis"] == "x").unwrap();
+    close(f(&ex["a8"]), 1.4 * awx, 0.01, "A_x(8)");
+    close(f(&e["hours_to_action_a8"]), 8.0 * (0.5 / awz).powi(2), 0.01, "hours to action value");
+    close(f(&e["hours_to_limit_a8"]), 8.0 * (1.15 / awz).powi(2), 0.01, "hours to limit value");
     assert!(f(&e["vdv_day"]) > f(&axis(&v, "z")["vdv"]));
-    assert_eq!(v["zones"]["zone_sqrt"], "Inside");
-    assert!(v["verdict"].as_str().unwrap().contains("action value"));
+    assert_eq!(v["zones"]["sqrt"]["zone"], "inside");
+    assert!(v["verdict"]["text"].as_str().unwrap().contains("action value"));
 }
 
 #[test]
-fn hours_scale_a8_and_default_is_the_record_length() {
+fn hours_scale_a8_and_without_hours_no_day_is_assumed() {
     let d = tempfile::tempdir().unwrap();
     let p = three_axis_csv(d.path(), 5.0);
     let awz = aw(Z, Weighting::Wk);
@@ -108,8 +109,11 @@ fn hours_scale_a8_and_default_is_the_record_length() {
     close(f(&v["exposure"]["a8"]), awz * (2.0f64 / 8.0).sqrt(), 0.01, "A(8) for 2 h");
     close(f(&v["exposure"]["hours_per_day"]), 2.0, 1e-12, "hours");
     let v = json(&wbv(&["assess", p.to_str().unwrap(), "--json"]));
-    close(f(&v["exposure"]["hours_per_day"]), 5.0 / 3600.0, 1e-9, "default hours");
-    close(f(&v["exposure"]["a8"]), awz * (5.0f64 / 8.0 / 3600.0).sqrt(), 0.02, "A(8) for the record");
+    assert!(v["hours_per_day"].is_null() && v["exposure"]["a8"].is_null() && v["exposure"]["hours_per_day"].is_null());
+    // 5 s: the weighting's start-up on a sine moves a_w by about 1 %, the hours by twice that
+    close(f(&v["exposure"]["hours_to_action_a8"]), 8.0 * (0.5 / awz).powi(2), 0.025, "hours to action value");
+    assert_eq!(v["verdict"]["state"], "per_day");
+    assert!(v["verdict"]["text"].as_str().unwrap().starts_with("At this level the Directive's exposure action value is reached after"));
 }
 
 #[test]
@@ -169,7 +173,7 @@ fn comfort_at_another_position() {
     assert_eq!(v["purpose"], "comfort");
     assert_eq!(f(&axis(&v, "z")["k"]), 0.4);
     assert!(v["zones"].is_null());
-    assert!(v["comfort"].is_array());
+    assert!(v["comfort"]["labels"].is_array());
 }
 
 #[test]

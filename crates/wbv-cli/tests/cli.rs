@@ -66,9 +66,10 @@ fn simulate_json_has_the_documented_fields_in_si_units() {
         }
         assert!(dof["peak_acceleration"].as_f64().unwrap() >= dof["rms_acceleration"].as_f64().unwrap());
     }
-    assert!(v["iso2631"]["aw"].as_f64().unwrap() > 0.0);
-    assert!(v["iso2631"]["hours_to_action_value"].as_f64().unwrap() > 0.0);
-    assert!(v["iso2631"]["a8"].as_f64().unwrap() > 0.0);
+    assert!(v["iso2631"]["axes"][0]["aw"].as_f64().unwrap() > 0.0);
+    assert!(v["iso2631"]["exposure"]["hours_to_action_a8"].as_f64().unwrap() > 0.0);
+    // no --hours: no day is assumed, so no A(8)
+    assert!(v["iso2631"]["exposure"]["a8"].is_null());
 }
 
 #[test]
@@ -250,9 +251,9 @@ fn steady_response_agrees_with_a_long_time_run() {
         let (a, b) = (steady["dofs"][i]["rms_acceleration"].as_f64().unwrap(), time["dofs"][i]["rms_acceleration"].as_f64().unwrap());
         assert!((a - b).abs() < 0.015 * b, "{}: steady {a} vs time {b}", steady["dofs"][i]["name"]);
     }
-    let (a, b) = (steady["iso2631"]["aw"].as_f64().unwrap(), time["iso2631"]["aw"].as_f64().unwrap());
+    let (a, b) = (steady["iso2631"]["axes"][0]["aw"].as_f64().unwrap(), time["iso2631"]["axes"][0]["aw"].as_f64().unwrap());
     assert!((a - b).abs() < 0.015 * b, "seat a_w: steady {a} vs time {b}");
-    let crest = steady["iso2631"]["crest_factor"].as_f64().unwrap();
+    let crest = steady["iso2631"]["axes"][0]["crest_factor"].as_f64().unwrap();
     assert!((crest - 2f64.sqrt()).abs() < 1e-12);
     // --steady with a random road or an output folder is a usage error.
     assert_eq!(wbv(&["simulate", "saravanan-half-car", "--steady", "--road", "iso8608:D"], d.path()).status.code(), Some(2));

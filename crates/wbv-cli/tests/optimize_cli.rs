@@ -58,7 +58,7 @@ fn a_run_writes_every_output_and_json() {
     assert_eq!(j["algorithm"], "ga");
     assert_eq!(j["variables"].as_array().unwrap().len(), 2);
     assert!(j["objectives"][0]["optimum"].as_f64().unwrap() <= j["objectives"][0]["baseline"].as_f64().unwrap());
-    assert!(j["scenarios"][0]["iso_optimum"]["aw"].as_f64().unwrap() > 0.0);
+    assert!(j["scenarios"][0]["iso_optimum"]["axes"][0]["aw"].as_f64().unwrap() > 0.0);
     assert_eq!(j["history"].as_array().unwrap().len(), 5);
     for f in ["optimised-model.toml", "summary.json", "convergence.csv", "convergence.svg", "report.html"] {
         assert!(out.join(f).exists(), "{f} missing");

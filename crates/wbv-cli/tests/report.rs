@@ -67,7 +67,7 @@ fn report_is_well_formed_and_has_every_section_in_order() {
         }
     }
     assert!(svgs >= 16 + 3, "{svgs} SVG files");
-    assert!(out.join("caution_zone.png").exists() && out.join("acceleration_seat.png").exists());
+    assert!(out.join("caution_zone.svg").exists() && out.join("acceleration_seat.png").exists());
 }
 
 fn chromium() -> Option<&'static str> {
@@ -134,7 +134,7 @@ fn assess_writes_a_report_with_its_sections() {
     let opts = roxmltree::ParsingOptions { allow_dtd: true, ..Default::default() };
     let doc = roxmltree::Document::parse_with_options(&html, opts).expect("well-formed");
     let ids: Vec<&str> = doc.descendants().filter(|n| n.has_tag_name("section")).filter_map(|n| n.attribute("id")).collect();
-    assert_eq!(ids, ["verdict", "record", "axes", "exposure"]);
+    assert_eq!(ids, ["verdict", "record", "assessment"]);
     assert!(html.contains("caution zone") && html.contains("<svg"));
     assert!(html.contains("Vibration total value a_v"), "the per-axis section lacks a_v");
     // Every warning of the assessment (e.g. the Directive's values reached) is in the report.

@@ -22,7 +22,7 @@ fn the_full_car_with_any_occupant_over_a_class_d_field_shows_pitch_and_roll() {
         assert!(dof(&v, name)["rms_acceleration"].as_f64().unwrap() > 0.01, "{name} moves");
         assert_eq!(dof(&v, name)["acceleration_unit"], "rad/s²");
     }
-    assert!(v["iso2631"]["aw"].as_f64().unwrap() > 0.0);
+    assert!(v["iso2631"]["axes"][0]["aw"].as_f64().unwrap() > 0.0);
     // Same seed, same run.
     let again = json(&wbv(&args, d.path()));
     assert_eq!(v["dofs"], again["dofs"]);

@@ -26,6 +26,10 @@ lower torso/seat, viscera/lower torso and head/upper torso depend on frequency a
 for five different frequencies (about 1.8, 9, 20, 24 and 43 Hz); below about 30 Hz this occupant's head always \
 moves more than its upper torso, the opposite of Table 2 (ERRATA.md). wbv is not tuned to Table 2.";
 
+/// The fraction of its start to which the slowest free motion has decayed when `wbv run`
+/// starts judging ISO 2631.
+const SETTLE_FRACTION: f64 = 0.01;
+
 /// The main job: the paper's 8-DOF half car, 120 s over wbv's default road, judged by ISO 2631.
 #[derive(Args)]
 #[command(after_help = "Examples:\n  wbv run\n  wbv run --out results/ --hours 6\n  wbv run --json\n  wbv run --road iso8608:C --speed 3 --seed 7")]
@@ -45,9 +49,25 @@ pub struct RunArgs {
 /// Runs `wbv run`.
 pub fn run(args: &RunArgs) -> Result<()> {
     let model = wbv::presets::load("saravanan-half-car", &[])?;
+    // Table 2 is the whole run's r.m.s., as the paper computes it; ISO 2631 judges the driver's
+    // day, of which the start-up from rest is no part: it is left out, for as long as the
+    // slowest mode takes to decay to 1 %.
+    let mut options = args.options.clone();
+    let mut settle_note = None;
+    if options.settle.is_none() {
+        let sys = wbv::LinearSystem::assemble(&model)?;
+        let t = wbv::freq::modes::modal_analysis(&sys)?.settling_time_s(SETTLE_FRACTION);
+        let t = if t.is_finite() { (t * 100.0).ceil() / 100.0 } else { 0.0 };
+        let t = t.min((options.duration - 1.0).max(0.0));
+        options.settle = Some(t);
+        settle_note = Some(format!(
+            "The r.m.s. table (beside Table 2) covers the whole run from rest, as the paper computes it; ISO 2631 judges the run after its first {t:.2} s, the time the slowest mode takes to decay to 1 % (give --settle to choose)."
+        ));
+    }
     let compute = || {
-        let mut outcome = simulate(model, &args.road, &args.options)?;
+        let mut outcome = simulate(model, &args.road, &options)?;
         outcome.summary.notes.push(WHY_DIFFERENT.into());
+        outcome.summary.notes.extend(settle_note.clone());
         Ok(outcome)
     };
     let write = |dir: &Path, outcome: &_| write_outputs(dir, outcome, Some(PaperTable { rows: &PAPER_TABLE_2, why: WHY_DIFFERENT }), args.png);

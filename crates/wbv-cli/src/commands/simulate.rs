@@ -164,9 +164,10 @@ pub struct RunOptions {
     /// verdict gives the hours a day to the action and limit values.
     #[arg(long, value_name = "H", allow_hyphen_values = true)]
     pub hours: Option<f64>,
-    /// Leave the first S seconds (the start-up from rest) out of every ISO 2631 metric, s.
-    #[arg(long, default_value_t = 0.0, value_name = "S", allow_hyphen_values = true)]
-    pub settle: f64,
+    /// Leave the first S seconds (the start-up from rest) out of every ISO 2631 metric, s
+    /// (simulate: default 0, the paper's form; run: default from the slowest mode's decay).
+    #[arg(long, value_name = "S", allow_hyphen_values = true)]
+    pub settle: Option<f64>,
 }
 
 /// Simulate a model over a road; tabulate r.m.s. and peak absolute acceleration per DOF and the
@@ -326,12 +327,13 @@ pub fn simulate(model: Model, road_args: &RoadArgs, opts: &RunOptions) -> Result
 /// The seat's ISO 2631 assessment from its vertical acceleration `acc` (m/s² at `opts.rate`),
 /// leaving out the first `opts.settle` seconds.
 pub fn seat_assessment(seat: &str, acc: &[f64], opts: &RunOptions) -> Result<Assessment> {
-    let skip = ((opts.settle * opts.rate).round() as usize).min(acc.len());
+    let settle = opts.settle.unwrap_or(0.0);
+    let skip = ((settle * opts.rate).round() as usize).min(acc.len());
     let mut findings = Vec::new();
-    if opts.settle > 0.0 {
+    if settle > 0.0 {
         findings.push(Finding::new(
             FindingKind::Settle,
-            format!("the first {} s of the run (its start-up from rest) are left out of the ISO 2631 metrics", opts.settle),
+            format!("the first {settle:.2} s of the run (its start-up from rest) are left out of the ISO 2631 metrics"),
         ));
     }
     let spec = AxisSpec::new(Axis::Z, format!("{seat} (vertical)"));
@@ -373,11 +375,12 @@ fn summaries(sys: &LinearSystem, stats: impl Fn(&str, OutputKind) -> (f64, f64))
 
 /// Checks `--settle`: at least 0 and leaving at least 1 s of the run (MTVV needs it).
 pub fn check_settle(opts: &RunOptions) -> Result<()> {
-    if !(opts.settle.is_finite() && opts.settle >= 0.0) {
-        anyhow::bail!("--settle must be a duration of at least 0 s, got {} s", opts.settle);
+    let Some(settle) = opts.settle else { return Ok(()) };
+    if !(settle.is_finite() && settle >= 0.0) {
+        anyhow::bail!("--settle must be a duration of at least 0 s, got {settle} s");
     }
-    if opts.settle + 1.0 > opts.duration {
-        anyhow::bail!("--settle {} s leaves less than 1 s of the {} s run to assess (MTVV needs 1 s)", opts.settle, opts.duration);
+    if settle + 1.0 > opts.duration {
+        anyhow::bail!("--settle {settle} s leaves less than 1 s of the {} s run to assess (MTVV needs 1 s)", opts.duration);
     }
     Ok(())
 }

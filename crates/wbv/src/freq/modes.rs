@@ -114,3 +114,18 @@ pub fn undamped_frequencies(sys: &LinearSystem) -> Result<Vec<f64>> {
     f.sort_by(|a, b| a.total_cmp(b));
     Ok(f)
 }
+
+impl ModalAnalysis {
+    /// Time for the slowest free motion to decay to `fraction` of its start, s:
+    /// ln(1/fraction)·τ_max with τ = 1/(−Re λ) over every root (a start-up transient is a sum of
+    /// such motions, so after this time it is at most `fraction` of its initial size, mode by mode).
+    /// Infinite when a root does not decay.
+    pub fn settling_time_s(&self, fraction: f64) -> f64 {
+        let slowest = self.modes.iter().map(|m| -m.lambda.re).chain(self.overdamped.iter().map(|r| 1.0 / r.time_constant_s)).fold(f64::INFINITY, f64::min);
+        if slowest > 0.0 {
+            (1.0 / fraction).ln() / slowest
+        } else {
+            f64::INFINITY
+        }
+    }
+}
