@@ -458,3 +458,35 @@ fn iso2631_5_is_left_out_of_a_smooth_record_unless_asked() {
     assert_eq!(v["iso2631_5"]["recommended"], false);
     assert!(v["iso2631_5"]["dz"].as_f64().unwrap() > 0.0);
 }
+
+#[test]
+fn exposure_combines_assess_summaries_axis_by_axis() {
+    let d = tempfile::tempdir().unwrap();
+    // condition A: the three-axis sine record; condition B: z only, twice as strong
+    let a = three_axis_csv(d.path(), 10.0);
+    let b = write_csv(d.path(), "b.csv", "t,z", (10.0 * FS) as usize, |k| {
+        let t = k as f64 / FS;
+        format!("{t:.3},{:.6}", 2.0 * sine(Z, t))
+    });
+    let sa = d.path().join("a.json");
+    let sb = d.path().join("b.json");
+    std::fs::write(&sa, stdout(&wbv(&["assess", a.to_str().unwrap(), "--json"]))).unwrap();
+    std::fs::write(&sb, stdout(&wbv(&["assess", b.to_str().unwrap(), "--json"]))).unwrap();
+    let (ja, jb) = (json(&wbv(&["assess", a.to_str().unwrap(), "--json"])), json(&wbv(&["assess", b.to_str().unwrap(), "--json"])));
+    let v = json(&wbv(&["exposure", "--summary", &format!("{}:5h", sa.display()), "--summary", &format!("{}:2h", sb.display()), "--json"]));
+    // per axis: A(8)² = Σ (k·a_w)² T / 8 h; x only in A, z in both
+    let (ax, az_a, az_b) = (f(&axis(&ja, "x")["aw"]), f(&axis(&ja, "z")["aw"]), f(&axis(&jb, "z")["aw"]));
+    let e = &v["exposure"];
+    let a8 = |axis: &str| f(&e["axes"].as_array().unwrap().iter().find(|a| a["axis"] == axis).unwrap()["a8"]);
+    close(a8("x"), (1.4f64 * 1.4 * ax * ax * 5.0 / 8.0).sqrt(), 1e-9, "A_x(8)");
+    close(a8("z"), ((az_a * az_a * 5.0 + az_b * az_b * 2.0) / 8.0).sqrt(), 1e-9, "A_z(8)");
+    close(f(&v["hours_per_day"]), 7.0, 1e-12, "the day's hours");
+    // the daily VDV of z: (Σ VDV⁴ T/T_meas)^¼
+    let (va, vb) = (f(&axis(&ja, "z")["vdv"]), f(&axis(&jb, "z")["vdv"]));
+    let vz = f(&e["axes"].as_array().unwrap().iter().find(|a| a["axis"] == "z").unwrap()["vdv_day"]);
+    close(vz, (va.powi(4) * 5.0 * 360.0 + vb.powi(4) * 2.0 * 360.0).powf(0.25), 1e-9, "VDV(day) z");
+    assert!(v["verdict"]["text"].as_str().unwrap().contains("For 7 h a day"));
+    // mixing with --op is a usage error; a file that is no summary is named
+    assert_eq!(wbv(&["exposure", "--summary", &format!("{}:5h", sa.display()), "--op", "0.5:1h"]).status.code(), Some(2));
+    refused(&wbv(&["exposure", "--summary", &format!("{}:5h", a.display())]), 1, &["not the summary of `wbv assess`"]);
+}

@@ -18,11 +18,16 @@ use wbv_iso2631::exposure::{self, format_hours, Operation, VdvOperation};
 /// `1h30min`. The VDV route takes `VDV:MEASURED:EXPOSURE`: a VDV (m/s^1.75) measured over
 /// MEASURED and the daily EXPOSURE at that condition, e.g. `12.5:30min:4h`.
 #[derive(Args)]
-#[command(after_help = "Examples:\n  wbv exposure --op 0.8:3h --op 0.4:2.5h\n  wbv exposure --op 1.1:90min --op 0.3:5h --json\n  wbv exposure --op 0.6:4h --vdv 12.5:30min:4h")]
+#[command(after_help = "Examples:\n  wbv exposure --op 0.8:3h --op 0.4:2.5h\n  wbv exposure --op 1.1:90min --op 0.3:5h --json\n  wbv exposure --op 0.6:4h --vdv 12.5:30min:4h\n  wbv exposure --summary ploughing/summary.json:5h --summary road/summary.json:2h")]
 pub struct ExposureArgs {
     /// An operation AW:DURATION (m/s², with h, min or s), e.g. 0.8:3h; repeatable.
-    #[arg(long = "op", value_name = "AW:DURATION", required_unless_present = "vdv", allow_hyphen_values = true)]
+    #[arg(long = "op", value_name = "AW:DURATION", required_unless_present_any = ["vdv", "summaries"], allow_hyphen_values = true)]
     pub ops: Vec<String>,
+    /// A measured condition: the summary.json of `wbv assess --out` (or its `--json` output) and
+    /// the hours a day spent in it, FILE:DURATION; repeatable. Combined axis by axis with their
+    /// k factors, then judged as one day.
+    #[arg(long = "summary", value_name = "FILE:DURATION", conflicts_with_all = ["ops", "vdv"])]
+    pub summaries: Vec<String>,
     /// A VDV operation VDV:MEASURED:EXPOSURE (m/s^1.75; durations as for --op), e.g. 12.5:30min:4h; repeatable.
     #[arg(long = "vdv", value_name = "VDV:MEASURED:EXPOSURE", allow_hyphen_values = true)]
     pub vdv: Vec<String>,
@@ -362,8 +367,75 @@ pub fn print_human(s: &Summary) {
     println!("Verdict: {}", s.verdict);
 }
 
+/// The fields of an assessment summary that a day needs.
+#[derive(serde::Deserialize)]
+struct SummaryFile {
+    duration_s: f64,
+    position: String,
+    purpose: String,
+    axes: Vec<SummaryAxis>,
+}
+
+#[derive(serde::Deserialize)]
+struct SummaryAxis {
+    axis: wbv_iso2631::Axis,
+    weighting: String,
+    k: f64,
+    aw: f64,
+    vdv: f64,
+}
+
+/// `FILE:DURATION` → one condition of the day (the duration is after the last ':').
+fn read_summary(text: &str) -> Result<(wbv_iso2631::assessment::DayPart, String, String)> {
+    let ctx = || format!("--summary '{text}' (expected FILE:DURATION, e.g. ride/summary.json:5h)");
+    let Some((file, d)) = text.rsplit_once(':') else {
+        bail!("{}: no ':' between the file and the hours a day", ctx());
+    };
+    let duration_s = parse_duration(d).with_context(ctx)?;
+    let body = std::fs::read_to_string(file).with_context(|| format!("--summary: cannot read {file}"))?;
+    let s: SummaryFile = serde_json::from_str(&body).with_context(|| format!("{file}: not the summary of `wbv assess` (summary.json or its --json output)"))?;
+    let mut axes = Vec::new();
+    for a in s.axes {
+        let weighting: wbv_iso2631::Weighting = a.weighting.parse().with_context(|| format!("{file}: axis {}", a.axis))?;
+        axes.push(wbv_iso2631::assessment::PartAxis { axis: a.axis, weighting, k: a.k, aw: a.aw, vdv: a.vdv });
+    }
+    Ok((wbv_iso2631::assessment::DayPart { source: file.to_string(), measured_s: s.duration_s, hours: duration_s / 3600.0, axes }, s.position, s.purpose))
+}
+
+/// The day of several measured conditions, judged once.
+pub fn combine_summaries(args: &ExposureArgs) -> Result<wbv_iso2631::Assessment> {
+    let mut parts = Vec::new();
+    let mut place: Option<(String, String)> = None;
+    for t in &args.summaries {
+        let (part, position, purpose) = read_summary(t)?;
+        match &place {
+            Some((p, q)) if *p != position || *q != purpose => {
+                bail!("--summary {}: assessed for {purpose} at the {position}, another condition for {q} at the {p}; a day is judged at one position for one purpose", part.source)
+            }
+            _ => place = Some((position, purpose)),
+        }
+        parts.push(part);
+    }
+    let (position, purpose) = place.context("--summary: no condition given")?;
+    let setup = wbv_iso2631::Setup {
+        position: position.parse()?,
+        purpose: purpose.parse()?,
+        ..wbv_iso2631::Setup::seat_health(None)
+    };
+    Ok(wbv_iso2631::assessment::combine_day(setup, &parts)?)
+}
+
 /// Runs `wbv exposure`.
 pub fn run(args: &ExposureArgs) -> Result<()> {
+    if !args.summaries.is_empty() {
+        let a = combine_summaries(args)?;
+        if args.json {
+            print_json(&a)?;
+        } else {
+            print!("{}", crate::render::assessment::assessment_text(&a, "Working day"));
+        }
+        return Ok(());
+    }
     let s = combine(args)?;
     if args.json {
         print_json(&s)?;

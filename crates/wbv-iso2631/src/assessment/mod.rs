@@ -13,10 +13,12 @@
 //!
 //! Field names, units and the JSON shape are documented in `docs/assessment.md`.
 
+mod day;
 mod findings;
 mod judge;
 mod streaming;
 
+pub use day::{combine_day, DayPart, PartAxis};
 pub use findings::{Finding, FindingKind};
 pub use judge::{judge, JudgeInput};
 pub use streaming::{assess_levels, assess_series, weighting_for, AxisLevels, Assessor, ShockPass};
