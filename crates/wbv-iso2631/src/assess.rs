@@ -34,10 +34,18 @@ impl AxisProcessor {
 
     /// Adds raw (unweighted) samples, m/s² (rad/s² for rotations).
     pub fn push_block(&mut self, x: &[f64]) {
+        self.push_block_observed(x, |_| {});
+    }
+
+    /// [`Self::push_block`] that also hands each block of weighted samples to `seen` (for the
+    /// report's pictures).
+    pub fn push_block_observed(&mut self, x: &[f64], mut seen: impl FnMut(&[f64])) {
         for chunk in x.chunks(1024) {
             let out = &mut self.buf[..chunk.len()];
             self.filter.filter_block(chunk, out);
             self.acc.push_block(out);
+            seen(out);
+            let out = &mut self.buf[..chunk.len()];
             if let Some((f, a)) = &mut self.sickness {
                 f.filter_block(chunk, out);
                 a.push_block(out);

@@ -9,7 +9,7 @@ use clap::Args;
 use serde::Serialize;
 use std::io::Write;
 use std::path::{Path, PathBuf};
-use wbv_iso2631::assessment::{Assessment, Assessor, AxisSpec, DeclaredUnits, Setup, ShockRequest};
+use wbv_iso2631::assessment::{Assessment, Assessor, AxisTrace, AxisSpec, DeclaredUnits, Setup, ShockRequest};
 use wbv_iso2631::record::{parse_mapping, CsvOptions, CsvRecord, RecordSource, Units, WavOptions, WavRecord};
 use wbv_iso2631::{Axis, Position, Purpose, Weighting};
 
@@ -84,6 +84,9 @@ pub struct Summary {
     /// The assessment, its fields at the top level.
     #[serde(flatten)]
     pub assessment: Assessment,
+    /// What the report draws of each axis (gathered only with --out).
+    #[serde(skip)]
+    pub traces: Vec<AxisTrace>,
 }
 
 fn is_wav(path: &Path) -> bool {
@@ -310,6 +313,9 @@ pub fn assess(args: &AssessArgs) -> Result<Summary> {
         bail!("{file}: no axis of the record can be assessed for {purpose} at the {position} (see --position, --purpose)");
     }
     let mut assessor = Assessor::new(setup, rate, specs).with_context(|| file.clone())?;
+    if args.output.out.is_some() {
+        assessor = assessor.with_traces().with_context(|| file.clone())?;
+    }
 
     // Stream the record through the filters, block by block.
     let mut bufs: Vec<Vec<f64>> = (0..src.axes().len()).map(|_| Vec::with_capacity(BLOCK)).collect();
@@ -342,8 +348,9 @@ pub fn assess(args: &AssessArgs) -> Result<Summary> {
             p.push(&bufs[col]);
         }
     }
+    let traces = assessor.traces();
     let assessment = assessor.finish(shock, Vec::new(), notes, 0.0).with_context(|| file.clone())?;
-    Ok(Summary { file, format, samples, assessment })
+    Ok(Summary { file, format, samples, assessment, traces })
 }
 
 /// Prints the report for people.

@@ -4,10 +4,11 @@
 
 use super::{esc, table, zone_chart, Figures, Report};
 use crate::commands::assess::Summary;
+use crate::plot::{Chart, Scale, Series};
 use crate::render::assessment::{axis_cells, hours, AXIS_COLUMNS};
 use anyhow::Result;
 use std::fmt::Write;
-use wbv_iso2631::assessment::{Assessment, VerdictState};
+use wbv_iso2631::assessment::{Assessment, AxisTrace, VerdictState};
 
 /// The verdict box, coloured by the verdict, with the findings before it.
 pub fn verdict_html(a: &Assessment) -> String {
@@ -134,5 +135,76 @@ pub fn assessment_report(s: &Summary, png_dir: Option<&std::path::Path>) -> Resu
     rep.section("record", "Record", b);
     let body = assessment_html(&mut figures, a)?;
     rep.section("assessment", "ISO 2631-1 assessment and Directive 2002/44/EC", body);
+    if !s.traces.is_empty() {
+        let body = record_pictures(&mut figures, a, &s.traces)?;
+        rep.section("pictures", "Each axis: weighted time history, running r.m.s., spectrum", body);
+    }
     Ok((rep, figures.list))
+}
+
+/// Per axis: the weighted time history (min/max envelope), the 1 s running r.m.s. with MTVV
+/// marked, and the one-third-octave spectrum of the record beside its weighted form.
+fn record_pictures(figures: &mut Figures, a: &Assessment, traces: &[AxisTrace]) -> Result<String> {
+    let mut b = String::new();
+    for t in traces {
+        let unit = a.axis(t.axis).map_or("m/s²", |x| x.unit);
+        let name = t.axis.name();
+        let times: Vec<f64> = (0..t.weighted_max.len()).map(|i| (i as f64 + 0.5) * t.dt_s).collect();
+        let title = format!("{name} axis: {}-weighted acceleration against time", t.weighting.name());
+        let y_label = format!("weighted acceleration ({unit})");
+        let chart = Chart {
+            title: &title,
+            x_label: "time (s)",
+            y_label: &y_label,
+            x_scale: Scale::Linear,
+            y_scale: Scale::Linear,
+            series: vec![Series { label: "highest in each interval", x: &times, y: &t.weighted_max }, Series { label: "lowest in each interval", x: &times, y: &t.weighted_min }],
+            x_range: None,
+            y_range: None,
+        };
+        let svg = figures.add(&chart, &format!("weighted_{name}"), 900, 300)?;
+        let _ = write!(b, "<figure>{svg}</figure>");
+        if !t.running_rms.is_empty() {
+            let rt: Vec<f64> = (0..t.running_rms.len()).map(|i| 1.0 + (i as f64 + 0.5) * t.running_dt_s).collect();
+            let mtvv = a.axis(t.axis).and_then(|x| x.mtvv).unwrap_or(0.0);
+            let (mx, my) = (vec![rt[0], *rt.last().unwrap_or(&rt[0])], vec![mtvv, mtvv]);
+            let aw = a.axis(t.axis).map_or(0.0, |x| x.aw);
+            let ay = vec![aw, aw];
+            let title = format!("{name} axis: 1 s running r.m.s.");
+            let mlabel = format!("MTVV = {mtvv:.3} {unit}");
+            let alabel = format!("a_w = {aw:.3} {unit}");
+            let y_label = format!("running r.m.s. ({unit})");
+            let chart = Chart {
+                title: &title,
+                x_label: "time (s)",
+                y_label: &y_label,
+                x_scale: Scale::Linear,
+                y_scale: Scale::Linear,
+                series: vec![Series { label: "1 s running r.m.s.", x: &rt, y: &t.running_rms }, Series { label: &mlabel, x: &mx, y: &my }, Series { label: &alabel, x: &mx, y: &ay }],
+                x_range: None,
+                y_range: None,
+            };
+            let svg = figures.add(&chart, &format!("running_rms_{name}"), 900, 300)?;
+            let _ = write!(b, "<figure>{svg}</figure>");
+        }
+        let fc: Vec<f64> = t.bands.iter().map(|x| x.0).collect();
+        let raw: Vec<f64> = t.bands.iter().map(|x| x.1.max(1e-9)).collect();
+        let weighted: Vec<f64> = t.bands.iter().map(|x| (x.1 * x.2).max(1e-9)).collect();
+        let wlabel = format!("weighted by {}", t.weighting.name());
+        let title = format!("{name} axis: one-third-octave spectrum");
+        let y_label = format!("band r.m.s. ({unit})");
+        let chart = Chart {
+            title: &title,
+            x_label: "band centre frequency (Hz)",
+            y_label: &y_label,
+            x_scale: Scale::Log10,
+            y_scale: Scale::Log10,
+            series: vec![Series { label: "unweighted", x: &fc, y: &raw }, Series { label: &wlabel, x: &fc, y: &weighted }],
+            x_range: None,
+            y_range: None,
+        };
+        let svg = figures.add(&chart, &format!("spectrum_{name}"), 900, 380)?;
+        let _ = write!(b, "<figure>{svg}<figcaption>The weighting multiplies each band by |W(f)|: the gap between the two lines is the weighting.</figcaption></figure>");
+    }
+    Ok(b)
 }

@@ -17,10 +17,12 @@ mod day;
 mod findings;
 mod judge;
 mod streaming;
+pub mod traces;
 
 pub use day::{combine_day, DayPart, PartAxis};
 pub use findings::{Finding, FindingKind};
 pub use judge::{judge, JudgeInput};
+pub use traces::AxisTrace;
 pub use streaming::{assess_levels, assess_series, weighting_for, AxisLevels, Assessor, ShockPass};
 
 use crate::axes::{Axis, Position, Purpose};

@@ -1,6 +1,7 @@
 //! The axes' metrics: from samples (streaming or in memory) or from frequency-domain levels.
 
 use super::findings::mean_findings;
+use super::traces::{AxisTrace, TraceRecorder};
 use super::*;
 use crate::assess::AxisProcessor;
 use crate::axes::axis_weighting;
@@ -32,6 +33,7 @@ struct Channel {
     proc: AxisProcessor,
     sum: f64,
     n: u64,
+    trace: Option<TraceRecorder>,
 }
 
 /// Streaming assessment of a record: push each axis's raw samples block by block (m/s², or
@@ -82,7 +84,7 @@ impl Assessor {
             let (weighting, k) = weighting_for(&setup, &spec, &mut notes)?;
             // Motion sickness (MSDV, Wf) concerns vertical motion only.
             let proc = AxisProcessor::new(weighting, rate_hz, spec.axis == Axis::Z, false)?;
-            channels.push(Channel { spec, weighting, k, proc, sum: 0.0, n: 0 });
+            channels.push(Channel { spec, weighting, k, proc, sum: 0.0, n: 0, trace: None });
         }
         if channels.is_empty() {
             return Err(Iso2631Error::invalid("axes", "no axis to assess"));
@@ -95,10 +97,30 @@ impl Assessor {
         self.channels.iter().map(|c| c.spec.axis).collect()
     }
 
+    /// Also gathers, per axis, what a report draws (the weighted time history, the running
+    /// r.m.s., the one-third-octave spectrum), in constant memory.
+    pub fn with_traces(mut self) -> Result<Assessor, Iso2631Error> {
+        for c in &mut self.channels {
+            c.trace = Some(TraceRecorder::new(c.spec.axis, c.weighting, self.rate_hz)?);
+        }
+        Ok(self)
+    }
+
+    /// The pictures' data, when [`Self::with_traces`] asked for it.
+    pub fn traces(&self) -> Vec<AxisTrace> {
+        self.channels.iter().filter_map(|c| c.trace.as_ref().map(|t| t.finish())).collect()
+    }
+
     /// Adds raw samples of axis `index`.
     pub fn push(&mut self, index: usize, block: &[f64]) {
         let c = &mut self.channels[index];
-        c.proc.push_block(block);
+        match &mut c.trace {
+            Some(t) => {
+                t.push_raw(block);
+                c.proc.push_block_observed(block, |y| t.push_weighted(y));
+            }
+            None => c.proc.push_block(block),
+        }
         c.sum += block.iter().sum::<f64>();
         c.n += block.len() as u64;
     }
