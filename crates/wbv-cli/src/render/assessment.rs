@@ -98,7 +98,7 @@ pub fn assessment_text(a: &Assessment, title: &str) -> String {
     }
     s += &format!("Vibration total value a_v = √Σ(k·a_w)² = {:.4} m/s²\n", a.total_value);
     if !a.findings.is_empty() {
-        s += "\nFound in the data:\n";
+        s += "\nChecks of the inputs (said before the verdict):\n";
         for f in &a.findings {
             s += &format!("  ! {}\n", f.message);
         }

@@ -20,7 +20,7 @@ pub fn verdict_html(a: &Assessment) -> String {
     };
     let mut b = String::new();
     if !a.findings.is_empty() {
-        b.push_str("<div class=\"note\"><p><b>Found in the data</b> (said before the verdict):</p><ul>");
+        b.push_str("<div class=\"note\"><p><b>Checks of the inputs</b> (said before the verdict):</p><ul>");
         for f in &a.findings {
             let _ = write!(b, "<li>{}</li>", esc(&f.message));
         }
