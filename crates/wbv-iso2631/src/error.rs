@@ -166,6 +166,50 @@ pub enum Iso2631Error {
         /// What is wrong, with the line where known.
         message: String,
     },
+    /// A sex that is not one of those of ISO 2631-5:2018 Annex C.
+    #[error("unknown sex '{name}' for the ISO 2631-5 risk model; valid: male, female")]
+    UnknownSex {
+        /// The name given.
+        name: String,
+    },
+    /// An exposure history (ISO 2631-5 Annex C) that the risk model cannot take.
+    #[error("ISO 2631-5 exposure history: {field} = {value} {reason}")]
+    ExposureHistory {
+        /// The field: "age at the start of exposure", "years of exposure", "days a year".
+        field: String,
+        /// The value given.
+        value: f64,
+        /// Why it is refused, in the user's terms.
+        reason: String,
+    },
+    /// The age-dependent ultimate strength of the Annex C model falls to the static stress within
+    /// the exposure history, so R is undefined.
+    #[error(
+        "ISO 2631-5 risk model: at age {age} the {sex} ultimate strength ({strength_mpa:.3} MPa) is no longer above \
+         the static stress ({static_mpa} MPa); the model does not extend to that age"
+    )]
+    StrengthExhausted {
+        /// "male" or "female".
+        sex: String,
+        /// Age at which it happens, years.
+        age: f64,
+        /// Ultimate strength S_u at that age, MPa.
+        strength_mpa: f64,
+        /// Static stress S_stat, MPa.
+        static_mpa: f64,
+    },
+    /// A daily exposure condition of ISO 2631-5 Formula (5) with an unusable value.
+    #[error("ISO 2631-5 daily condition {index}: {field} = {value} {reason}")]
+    DailyCondition {
+        /// 1-based position of the condition in the list.
+        index: usize,
+        /// The field: "D_z", "measurement duration", "daily duration".
+        field: String,
+        /// The value given.
+        value: f64,
+        /// Why it is refused.
+        reason: String,
+    },
 }
 
 impl Iso2631Error {

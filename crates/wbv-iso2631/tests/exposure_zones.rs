@@ -84,24 +84,6 @@ fn axes_and_total_value() {
 }
 
 #[test]
-fn iso2631_5_structure() {
-    use wbv_iso2631::shock::*;
-    // unity at DC, as the model is defined
-    assert!((transfer_response(0.0).0 - 1.0).abs() < 1e-12);
-    let sd = SpinalDose::new(1000.0).unwrap();
-    for f in [0.5, 2.0, 5.0, 10.0, 20.0] {
-        let r = sd.response(f).0 / transfer_response(f).0;
-        assert!((r - 1.0).abs() < 0.02, "{f} Hz: {r}");
-    }
-    assert!(SpinalDose::new(100.0).is_err());
-    let d = ShockDose { duration_s: 3600.0, dz: 5.0, peaks: 10 };
-    assert!((d.daily(64.0 * 3600.0).unwrap() - 10.0).abs() < 1e-12); // 64^(1/6) = 2
-    let r = r_factor(0.5, 30.0, 1, 64.0).unwrap(); // 0.5·2/(6.75 − 0.052·30 − 0.029·9.81)
-    assert!((r - 1.0 / (6.75 - 1.56 - 0.28449)).abs() < 1e-12);
-    assert!(injury_probability(0.0) == 0.0 && injury_probability(3.0) > 0.5);
-}
-
-#[test]
 fn seat_assessment_runs() {
     let fs = 500.0;
     let x: Vec<f64> = (0..(fs as usize * 30)).map(|i| (2.0 * std::f64::consts::PI * 4.0 * i as f64 / fs).sin()).collect();

@@ -11,17 +11,6 @@ pub mod tolerance;
 
 pub use digital::{Biquad, DigitalWeighting};
 
-/// A second-order analog factor (n0 + n1 s + n2 s²)/(d0 + d1 s + d2 s²), s in rad/s, for other
-/// modules of the crate that need the same digital design (ISO 2631-5).
-pub(crate) type AnalogSectionPub = AnalogSection;
-
-impl AnalogSection {
-    /// The matched-pole biquad of this section at `fs` Hz (corner matching).
-    pub(crate) fn design(&self, fs: f64) -> Biquad {
-        design::design_section(self, fs)
-    }
-}
-
 use crate::complex::C64;
 use crate::error::Iso2631Error;
 use std::f64::consts::{PI, SQRT_2};
