@@ -285,12 +285,16 @@ fn formula_1_matches_the_annex_d_digital_filter() {
         let k = if f <= 40.0 { 0 } else { 1 };
         worst[k] = worst[k].max(dev);
     }
+    eprintln!("|Formula 1| − |Annex D|: worst {:.4} to 40 Hz, {:.4} to 80 Hz; H(80 Hz) = {:?}", worst[0], worst[1], transfer_response(80.0));
     assert!(worst[0] <= 0.04 && worst[1] <= 0.08, "{worst:?}");
-    // and the two agree at 0 Hz and through the 5 Hz resonance much better than that
-    assert!(near(annex_d_magnitude(0.0), 1.0, 0.01), "{}", annex_d_magnitude(0.0));
+    // In fact they agree to 0.0016 everywhere (measured): the transcriptions are consistent.
+    assert!(worst[0].max(worst[1]) < 0.003, "{worst:?}");
+    assert!(near(annex_d_magnitude(0.0), 1.0, 0.003), "{}", annex_d_magnitude(0.0));
+    // and so does the streaming filter at the Annex D rate
     let sd = SpinalDose::new(256.0).unwrap();
-    for f in [1.0, 4.0, 5.0, 6.0, 10.0] {
-        assert!(near(sd.response(f).0, annex_d_magnitude(f), 0.02), "{f} Hz: {} vs {}", sd.response(f).0, annex_d_magnitude(f));
+    for i in 0..=160 {
+        let f = i as f64 * 0.5;
+        assert!(near(sd.response(f).0, annex_d_magnitude(f), 0.003), "{f} Hz: {} vs {}", sd.response(f).0, annex_d_magnitude(f));
     }
 }
 
@@ -308,4 +312,25 @@ fn streaming_response_matches_formula_1_in_magnitude_and_phase() {
             assert!(err < tol, "{fs} Hz at {f} Hz: {err:e}");
         }
     }
+}
+
+#[test]
+fn the_assessment_serialises_with_its_basis_and_assumptions() {
+    let h = ExposureHistory::new(22.0, 38, 200.0).unwrap();
+    let a = ShockAssessment::new(30.0, Sex::Female, &h).unwrap();
+    let v = serde_json::to_value(&a).unwrap();
+    assert_eq!(v["sex"], "female");
+    assert_eq!(v["history"]["years"], 38);
+    assert_eq!(v["history"]["days_per_year"], 200.0);
+    assert_eq!(v["constants"]["mz_mpa_per_m_s2"], 0.025);
+    assert_eq!(v["s_stat_mpa"], 0.281);
+    for k in ["dzd", "sed_mpa", "r", "probability", "notes", "basis", "assumptions", "strength_first_last_mpa"] {
+        assert!(!v[k].is_null(), "{k}");
+    }
+    // S_d = 0.025·30 = 0.75 MPa; P from R by Formula C.5.
+    assert!(near(v["sed_mpa"].as_f64().unwrap(), 0.75, 1e-12));
+    assert!(near(a.probability, injury_probability(a.r, Sex::Female), 1e-15));
+    let d = ShockDose::from_peaks(&[3.0], 60.0).unwrap();
+    let dv = serde_json::to_value(&d).unwrap();
+    assert!(dv["input_peak_m_s2"].is_null() && dv["dz"].as_f64().unwrap() > 3.2);
 }

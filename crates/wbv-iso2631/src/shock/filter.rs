@@ -215,13 +215,15 @@ fn solve(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Vec<f64> {
         if d == 0.0 {
             continue;
         }
-        for r in col + 1..n {
-            let f = a[r][col] / d;
+        let (top, rest) = a.split_at_mut(col + 1);
+        let pivot_row = &top[col];
+        for (r, row) in rest.iter_mut().enumerate() {
+            let f = row[col] / d;
             if f != 0.0 {
-                for c in col..n {
-                    a[r][c] -= f * a[col][c];
+                for (v, p) in row[col..].iter_mut().zip(&pivot_row[col..]) {
+                    *v -= f * p;
                 }
-                b[r] -= f * b[col];
+                b[col + 1 + r] -= f * b[col];
             }
         }
     }

@@ -53,7 +53,8 @@ pub const DOSE_FACTOR: f64 = 1.07;
 /// Lowest sampling rate accepted, Hz: the 0.01–80 Hz measurement bandwidth of the scope needs a
 /// Nyquist frequency of at least 80 Hz. At this rate the streaming filter matches Formula 1
 /// within 0.19 % r.m.s. over 0…80 Hz (the floor: at exactly fs/2 a real digital filter is real,
-/// while H(80 Hz) is not), and the dose of white noise agrees with Formula 2 by FFT to 0.05 %.
+/// while H(80 Hz) is not), and the dose of noise and shocks agrees with Formula 2 by FFT to
+/// 0.01 % (tests/shock_fft.rs).
 pub const MIN_RATE_HZ: f64 = 160.0;
 /// Measurement bandwidth of the scope (Hz): 0.01 to 80 — sourced (published abstract).
 pub const BANDWIDTH_HZ: (f64, f64) = (0.01, 80.0);
