@@ -67,6 +67,19 @@ pub struct AssessArgs {
     /// the crest factor is above 9, where the standard calls for it).
     #[arg(long)]
     pub shock: bool,
+    /// ISO 2631-5 Annex C: male or female constants.
+    #[arg(long, value_name = "SEX", default_value = "male")]
+    pub sex: String,
+    /// ISO 2631-5 Annex C: age at the start of the exposure, years (default: the Annex C
+    /// example's 20; with --years and --days-per-year, the same example's 20 years of 120 days).
+    #[arg(long, value_name = "YEARS", allow_hyphen_values = true)]
+    pub age: Option<f64>,
+    /// ISO 2631-5 Annex C: years of exposure (default 20, the Annex C example).
+    #[arg(long, value_name = "N")]
+    pub years: Option<u32>,
+    /// ISO 2631-5 Annex C: days of exposure a year (default 120, the Annex C example).
+    #[arg(long, value_name = "DAYS", allow_hyphen_values = true)]
+    pub days_per_year: Option<f64>,
     #[command(flatten)]
     pub output: OutputArgs,
 }
@@ -294,7 +307,26 @@ pub fn assess(args: &AssessArgs) -> Result<Summary> {
     } else {
         DeclaredUnits::MetresPerSecondSquared
     };
-    let setup = Setup { position, purpose, hours_per_day: args.hours, units: declared, shock: if args.shock { ShockRequest::Always } else { ShockRequest::Auto } };
+    let sex = match args.sex.trim().to_ascii_lowercase().as_str() {
+        "male" | "m" => wbv_iso2631::shock::Sex::Male,
+        "female" | "f" => wbv_iso2631::shock::Sex::Female,
+        other => bail!("--sex '{other}': give male or female (the ISO 2631-5 Annex C constants)"),
+    };
+    let example = wbv_iso2631::shock::ExposureHistory::ANNEX_C_EXAMPLE;
+    let history = wbv_iso2631::shock::ExposureHistory::new(
+        args.age.unwrap_or(example.start_age_years),
+        args.years.unwrap_or(example.years),
+        args.days_per_year.unwrap_or(example.days_per_year),
+    )
+    .context("--age, --years, --days-per-year")?;
+    let setup = Setup {
+        position,
+        purpose,
+        hours_per_day: args.hours,
+        units: declared,
+        shock: if args.shock { ShockRequest::Always } else { ShockRequest::Auto },
+        person: wbv_iso2631::assessment::Person { sex, history },
+    };
     // Axes the standard does not weight here are skipped with a note, unless the user named them.
     let mut specs = Vec::new();
     let mut index = Vec::new();

@@ -136,6 +136,20 @@ pub fn assessment_text(a: &Assessment, title: &str) -> String {
             },
             sh.basis
         );
+        if let Some(r) = &sh.risk {
+            s += &format!(
+                "  Annex C ({}, from age {} for {} years, {} days a year): R = {:.2}, probability of an adverse health effect {:.0} %\n",
+                r.sex.name(),
+                r.history.start_age_years,
+                r.history.years,
+                r.history.days_per_year,
+                r.r,
+                100.0 * r.probability
+            );
+        }
+        for n in &sh.notes {
+            s += &format!("  note: {n}\n");
+        }
     }
     s += &format!("\nVerdict: {}\n", a.verdict.text);
     for w in &a.warnings {

@@ -198,13 +198,21 @@ pub fn judge(input: JudgeInput) -> Assessment {
 
     let iso2631_5 = shock.map(|(d, recommended)| {
         let dzd = hours.and_then(|h| d.daily(h * 3600.0).ok());
+        let risk = dzd.and_then(|dzd| crate::shock::ShockAssessment::new(dzd, setup.person.sex, &setup.person.history).ok());
+        let mut shock_notes = d.notes.clone();
+        if let Some(r) = &risk {
+            shock_notes.extend(r.notes.iter().cloned());
+        }
         ShockSummary {
             recommended,
             dz: d.dz,
             peaks: d.peaks,
             dzd,
-            sed_mpa: dzd.map(crate::shock::daily_stress),
-            basis: "ISO 2631-5:2018 structure; the spinal transfer function and dose coefficients come from a public implementation and are not yet checked against the standard's text (assumption)",
+            sed_mpa: risk.as_ref().map(|r| r.sed_mpa),
+            largest_peak_m_s2: d.largest_peak_m_s2,
+            risk,
+            notes: shock_notes,
+            basis: "ISO 2631-5:2018: transfer function, dose and Annex C constants as transcribed by a public implementation, cross-checked but not against the standard's text (docs/iso2631-5.md)",
         }
     });
 

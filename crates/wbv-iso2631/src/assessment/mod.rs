@@ -66,12 +66,31 @@ pub struct Setup {
     pub units: DeclaredUnits,
     /// When to compute the ISO 2631-5 dose of the seat's z axis.
     pub shock: ShockRequest,
+    /// The person ISO 2631-5's risk factor is for (Annex C constants and exposure history).
+    pub person: Person,
+}
+
+/// The exposed person, for ISO 2631-5 Annex C.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Person {
+    /// Male or female constants.
+    pub sex: crate::shock::Sex,
+    /// Age at the start of exposure, years of it, days a year.
+    pub history: crate::shock::ExposureHistory,
+}
+
+impl Default for Person {
+    /// Male, with the Annex C example's history (from age 20, 20 years, 120 days a year) — a
+    /// stated default, said in the output.
+    fn default() -> Self {
+        Person { sex: crate::shock::Sex::Male, history: crate::shock::ExposureHistory::ANNEX_C_EXAMPLE }
+    }
 }
 
 impl Setup {
     /// Health on the seat, m/s², ISO 2631-5 when called for.
     pub fn seat_health(hours_per_day: Option<f64>) -> Setup {
-        Setup { position: Position::Seat, purpose: Purpose::Health, hours_per_day, units: DeclaredUnits::MetresPerSecondSquared, shock: ShockRequest::Auto }
+        Setup { position: Position::Seat, purpose: Purpose::Health, hours_per_day, units: DeclaredUnits::MetresPerSecondSquared, shock: ShockRequest::Auto, person: Person::default() }
     }
 }
 
@@ -292,8 +311,15 @@ pub struct ShockSummary {
     pub peaks: u64,
     /// Daily dose D_zd, m/s² (null without a daily duration).
     pub dzd: Option<f64>,
-    /// Daily compressive stress S_ed, MPa (null without a daily duration).
+    /// Daily compressive stress S_d, MPa (null without a daily duration).
     pub sed_mpa: Option<f64>,
+    /// Largest response peak, m/s².
+    pub largest_peak_m_s2: f64,
+    /// Annex C: R and the probability of an adverse health effect for the person (null without
+    /// a daily duration).
+    pub risk: Option<crate::shock::ShockAssessment>,
+    /// Where the record or the person lie outside what the method applies to.
+    pub notes: Vec<String>,
     /// What the figures rest on.
     pub basis: &'static str,
 }

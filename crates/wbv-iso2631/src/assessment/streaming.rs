@@ -51,18 +51,14 @@ pub struct Assessor {
 pub struct ShockPass {
     /// Which of the assessor's axes (its index) to push.
     pub axis_index: usize,
-    mean: f64,
     dose: SpinalDose,
     recommended: bool,
-    buf: Vec<f64>,
 }
 
 impl ShockPass {
     /// Adds raw samples of the vertical axis (the same values as in the first pass).
     pub fn push(&mut self, block: &[f64]) {
-        self.buf.clear();
-        self.buf.extend(block.iter().map(|v| v - self.mean));
-        self.dose.push_block(&self.buf);
+        self.dose.push_block(block);
     }
 
     fn finish(&self) -> Result<(ShockDose, bool), Iso2631Error> {
@@ -178,7 +174,7 @@ impl Assessor {
             self.notes.push(format!("ISO 2631-5 not computed: its spinal model needs at least {MIN_RATE_HZ} Hz, the record has {} Hz.", self.rate_hz));
             return Ok(None);
         }
-        Ok(Some(ShockPass { axis_index: index, mean: c.sum / c.n as f64, dose: SpinalDose::new(self.rate_hz)?, recommended, buf: Vec::with_capacity(4096) }))
+        Ok(Some(ShockPass { axis_index: index, dose: SpinalDose::new(self.rate_hz)?.with_offset(c.sum / c.n as f64)?, recommended }))
     }
 
     /// The assessment, with the ISO 2631-5 pass if one was made, the findings and notes of the
