@@ -194,7 +194,7 @@ mod tests {
     use super::*;
     use crate::{assembly::LinearSystem, presets};
 
-    /// The paper's equations (1)–(8) with the corrections of ERRATA.md (1: k_vl in eq. 3;
+    /// The paper's equations (1)–(8) with the corrections of docs/errata.md (1: k_vl in eq. 3;
     /// 2: C_cf in eq. 7; 3: k_r on the right of eq. 8), written out by hand from the paper.
     const CORRECTED: [&str; 8] = [
         "m_h·ÿ1 + C_h(ẏ1 − ẏ2) + k_h(y1 − y2) = 0",

@@ -1,5 +1,5 @@
 //! Frequency-domain analyses against closed forms, the state matrix, the time domain and the
-//! published occupant figures (PRESETS.md §3), and the two random-road methods against each
+//! published occupant figures (docs/models.md §4.4), and the two random-road methods against each
 //! other and against a long random run.
 
 mod support;

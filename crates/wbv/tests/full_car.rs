@@ -1,4 +1,4 @@
-//! The paper's full car (PRESETS.md §2): its equations against the corrected eqs. (9)–(20), its
+//! The paper's full car (docs/models.md §3): its equations against the corrected eqs. (9)–(20), its
 //! symmetry, its statics, its limit to the half car; and models from parts.
 
 use nalgebra::Complex;
@@ -20,11 +20,11 @@ fn full() -> Model {
 /// A deflection (upper point minus lower point) as (coefficient, coordinate) pairs.
 type Defl = &'static [(f64, &'static str)];
 
-// The deflections of the corrected full car, written from the geometry of PRESETS.md §2 with
+// The deflections of the corrected full car, written from the geometry of docs/models.md §3 with
 // ISO 8855 axes: a body point (x, y) moves z_b − x·θ + y·φ (θ nose down, φ right side down).
 // The paper writes pitch nose-up (z_b − aθ at the rear, + bθ at the front) and roll as θ̇
-// (ERRATA 10–11); these are the same physics in wbv's signs, with only the seat link seeing
-// the body's rotations, at its mount (−0.3, 0) (ERRATA 12).
+// (docs/errata.md §10–11); these are the same physics in wbv's signs, with only the seat link seeing
+// the body's rotations, at its mount (−0.3, 0) (docs/errata.md §12).
 const HEAD: Defl = &[(1.0, "z_h"), (-1.0, "z_u")];
 const UV: Defl = &[(1.0, "z_u"), (-1.0, "z_v")];
 const UL: Defl = &[(1.0, "z_u"), (-1.0, "z_l")];
@@ -58,11 +58,11 @@ fn corrected() -> Vec<(&'static str, &'static str, Vec<Share>, Vec<(f64, &'stati
         ("m_u", "z_u", vec![s(-1.0, "k_h", "c_h", HEAD), s(1.0, "k_uv", "c_uv", UV), s(1.0, "k_u", "c_u", UL)], vec![]),
         // (11) viscera
         ("m_v", "z_v", vec![s(-1.0, "k_uv", "c_uv", UV), s(1.0, "k_vl", "c_vl", VL)], vec![]),
-        // (12) lower torso: no body rotation in the occupant's springs (ERRATA 12)
+        // (12) lower torso: no body rotation in the occupant's springs (docs/errata.md §12)
         ("m_l", "z_l", vec![s(-1.0, "k_u", "c_u", UL), s(-1.0, "k_vl", "c_vl", VL), s(1.0, "k_l", "c_l", LS)], vec![]),
         // (13) seat: the body's pitch at the mount
         ("m_s", "z_s", vec![s(-1.0, "k_l", "c_l", LS), s(1.0, "k_s", "c_s", SEAT)], vec![]),
-        // (14) body heave: four corners (k_bfa … defined, ERRATA 13) and the seat
+        // (14) body heave: four corners (k_bfa … defined, docs/errata.md §13) and the seat
         (
             "m_b",
             "z_b",
@@ -70,7 +70,7 @@ fn corrected() -> Vec<(&'static str, &'static str, Vec<Share>, Vec<(f64, &'stati
             vec![],
         ),
         // (16) pitch: levers −x (front −1.146, rear +0.764, seat −(−0.3)·(−1) = −0.3); the
-        // damping moment uses the same lever as the stiffness (ERRATA 15)
+        // damping moment uses the same lever as the stiffness (docs/errata.md §15)
         (
             "I_yy,body",
             "θ_body",
@@ -83,15 +83,15 @@ fn corrected() -> Vec<(&'static str, &'static str, Vec<Share>, Vec<(f64, &'stati
             ],
             vec![],
         ),
-        // (15) roll φ (not θ, ERRATA 10): levers y, left +, right −; the seat on the centre line
-        // adds no moment; damping and stiffness moments share their signs (ERRATA 14)
+        // (15) roll φ (not θ, docs/errata.md §10): levers y, left +, right −; the seat on the centre line
+        // adds no moment; damping and stiffness moments share their signs (docs/errata.md §14)
         (
             "I_xx,body",
             "φ_body",
             vec![s(0.785, "k_bfa", "c_bfa", FA), s(-0.785, "k_bfb", "c_bfb", FB), s(0.985, "k_bra", "c_bra", RA), s(-0.985, "k_brb", "c_brb", RB)],
             vec![],
         ),
-        // (18), (20), (17), (19): wheels, the road through the tyre springs (ERRATA 16)
+        // (18), (20), (17), (19): wheels, the road through the tyre springs (docs/errata.md §16)
         ("m_fa", "z_fa", vec![s(-1.0, "k_bfa", "c_bfa", FA), (1.0, "k_fa", None, TFA)], vec![(1.0, "k_fa", "u_fa")]),
         ("m_fb", "z_fb", vec![s(-1.0, "k_bfb", "c_bfb", FB), (1.0, "k_fb", None, TFB)], vec![(1.0, "k_fb", "u_fb")]),
         ("m_ra", "z_ra", vec![s(-1.0, "k_bra", "c_bra", RA), (1.0, "k_ra", None, TRA)], vec![(1.0, "k_ra", "u_ra")]),
@@ -275,7 +275,7 @@ fn transmissibility_peak(preset: &str, head: &str) -> (f64, f64) {
 
 #[test]
 fn occupant_presets_alone_on_a_rigid_seat_give_their_published_transmissibility() {
-    // PRESETS.md §3: Wan & Schimmels ≈ 1.37 at ≈ 4.0 Hz, Boileau & Rakheja ≈ 1.78 at ≈ 4.65 Hz.
+    // docs/models.md §4.4: Wan & Schimmels ≈ 1.37 at ≈ 4.0 Hz, Boileau & Rakheja ≈ 1.78 at ≈ 4.65 Hz.
     let (t, f) = transmissibility_peak("wan-schimmels-4dof", "head");
     eprintln!("Wan & Schimmels: seat-to-head peak {t:.4} at {f:.4} Hz");
     assert!((t - 1.37).abs() < 0.015 && (f - 4.0).abs() < 0.1, "Wan & Schimmels: {t} at {f} Hz");

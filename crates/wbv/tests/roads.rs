@@ -53,8 +53,8 @@ fn iso8608_profile_psd_follows_its_class_line_over_the_band() {
 }
 
 #[test]
-fn iso8608_rms_heights_are_as_presets_md_says() {
-    // PRESETS.md §4: class A ≈ 3.8 mm over 0.011–2.83 cycles/m, doubling each class.
+fn iso8608_rms_heights_are_3_8_mm_for_class_a_doubling_each_class() {
+    // docs/models.md §7: class A ≈ 3.8 mm over 0.011–2.83 cycles/m, doubling each class.
     let mut previous = 0.0;
     for (i, class) in RoadClass::ALL.iter().enumerate() {
         let psd = Iso8608::class(*class);

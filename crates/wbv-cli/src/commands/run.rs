@@ -8,7 +8,7 @@ use clap::Args;
 use std::path::Path;
 
 /// The paper's Table 2: r.m.s. accelerations (m/s²) of each mass over 120 s, as printed.
-/// It cannot be reproduced by any single sinusoid (ERRATA.md); shown for comparison only.
+/// It cannot be reproduced by any single sinusoid (docs/errata.md, Table 2); shown for comparison only.
 const PAPER_TABLE_2: [(&str, f64); 8] = [
     ("head", 0.24),
     ("upper_torso", 0.30),
@@ -24,7 +24,7 @@ const WHY_DIFFERENT: &str = "Why the columns differ: the paper gives no excitati
 Table 2 cannot be reproduced by any single sinusoid of its own model: for a sinusoid the ratios seat/body, \
 lower torso/seat, viscera/lower torso and head/upper torso depend on frequency alone, and Table 2's ratios call \
 for five different frequencies (about 1.8, 9, 20, 24 and 43 Hz); below about 30 Hz this occupant's head always \
-moves more than its upper torso, the opposite of Table 2 (ERRATA.md). wbv is not tuned to Table 2.";
+moves more than its upper torso, the opposite of Table 2 (docs/errata.md, Table 2). wbv is not tuned to Table 2.";
 
 /// The main job: the paper's 8-DOF half car, 120 s over wbv's default road, judged by ISO 2631.
 #[derive(Args)]

@@ -16,7 +16,7 @@ use wbv::{LinearSystem, Model};
 use wbv_iso2631::SeatAssessment;
 
 
-/// The road: wbv's default sinusoid (PRESETS.md §1, wbv's choice), or any road by `--road`.
+/// The road: wbv's default sinusoid (docs/models.md §6, wbv's choice), or any road by `--road`.
 #[derive(Args, Clone, Debug)]
 pub struct RoadArgs {
     /// Any road, instead of the default sine: an inline spec or a road TOML file (see
@@ -424,7 +424,7 @@ fn summaries(sys: &LinearSystem, stats: impl Fn(&str, OutputKind) -> (f64, f64))
 fn model_notes(model: &Model, road_args: &RoadArgs, road: &str) -> Vec<String> {
     let mut notes = model.model.notes.clone();
     if road_args.is_default() {
-        notes.push(format!("Assumption (wbv): the paper gives no excitation; wbv's default is PRESETS.md §1: {road}."));
+        notes.push(format!("Assumption (wbv): the paper gives no excitation; wbv's default road (docs/models.md §6) is used: {road}."));
     }
     notes
 }

@@ -138,7 +138,7 @@ mod tests {
         assert_eq!("c".parse::<RoadClass>().unwrap(), RoadClass::C);
         assert!("Z".parse::<RoadClass>().is_err());
         assert_eq!(RoadClass::H.gd_n0(), 262144e-6);
-        // PRESETS.md §4: class A over 0.011–2.83 cycles/m has an r.m.s. height of about 3.8 mm.
+        // docs/models.md §7: class A over 0.011–2.83 cycles/m has an r.m.s. height of about 3.8 mm.
         let a = Iso8608::class(RoadClass::A).rms_height_m();
         assert!((a - 3.8e-3).abs() < 0.1e-3, "{a}");
         let b = Iso8608::class(RoadClass::B).rms_height_m();

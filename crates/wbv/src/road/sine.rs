@@ -19,7 +19,7 @@ pub struct SineSpec {
 }
 
 impl SineSpec {
-    /// The default excitation of PRESETS.md §1, wbv's choice (the paper gives none):
+    /// The default excitation of docs/models.md §6, wbv's choice (the paper gives none):
     /// A = 0.025 m, λ = 1.0 m, v = 2.0 m/s, i.e. 2 Hz.
     pub const PAPER_DEFAULT: SineSpec = SineSpec { amplitude_m: 0.025, wavelength_m: 1.0, speed_mps: 2.0, right_phase_rad: 0.0 };
 
