@@ -17,7 +17,7 @@ use wbv_iso2631::assessment::{assess_levels, assess_series, Assessment, AxisLeve
 use wbv_iso2631::Axis;
 
 
-/// The road: wbv's default sinusoid (PRESETS.md §1, wbv's choice), or any road by `--road`.
+/// The road: wbv's default sinusoid (docs/models.md §6, wbv's choice), or any road by `--road`.
 #[derive(Args, Clone, Debug)]
 pub struct RoadArgs {
     /// Any road, instead of the default sine: an inline spec or a road TOML file (see
@@ -390,7 +390,7 @@ pub fn check_settle(opts: &RunOptions) -> Result<()> {
 fn model_notes(model: &Model, road_args: &RoadArgs, road: &str) -> Vec<String> {
     let mut notes = model.model.notes.clone();
     if road_args.is_default() {
-        notes.push(format!("Assumption (wbv): the paper gives no excitation; wbv's default is PRESETS.md §1: {road}."));
+        notes.push(format!("Assumption (wbv): the paper gives no excitation; wbv's default road (docs/models.md §6) is used: {road}."));
     }
     notes
 }
