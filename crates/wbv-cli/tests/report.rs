@@ -1,6 +1,7 @@
 //! The report page: well-formed, every picture parses, every section there, and it loads in a
 //! real browser (headless Chromium, no network).
 
+use std::io::Write;
 use std::path::Path;
 use std::process::Command;
 
@@ -70,24 +71,32 @@ fn report_is_well_formed_and_has_every_section_in_order() {
     assert!(out.join("caution_zone.png").exists() && out.join("acceleration_seat.png").exists());
 }
 
-fn chromium() -> Option<&'static str> {
-    ["/usr/bin/chromium", "/usr/bin/chromium-browser"].into_iter().find(|p| Path::new(p).exists())
+/// Chromium's executable, looked up on `PATH` under the names Debian and other distributions give it.
+fn chromium() -> Option<std::path::PathBuf> {
+    let path = std::env::var_os("PATH")?;
+    std::env::split_paths(&path).flat_map(|dir| ["chromium", "chromium-browser"].map(|name| dir.join(name))).find(|p| p.is_file())
+}
+
+/// Whether the environment makes the browser test mandatory (`.ci/run` sets `WBV_REQUIRE_CHROMIUM=1`
+/// after installing Chromium): then a missing browser fails the test instead of skipping it.
+fn chromium_required() -> bool {
+    std::env::var("WBV_REQUIRE_CHROMIUM").is_ok_and(|v| v == "1")
 }
 
 #[test]
 fn report_loads_in_headless_chromium() {
     let Some(browser) = chromium() else {
-        if std::env::var_os("WBV_SKIP_BROWSER_TEST").is_some() {
-            eprintln!("skipped: no Chromium and WBV_SKIP_BROWSER_TEST is set");
-            return;
-        }
-        panic!("headless Chromium is needed for this test: `apt-get install chromium` (.ci/run does), or set WBV_SKIP_BROWSER_TEST=1");
+        assert!(!chromium_required(), "WBV_REQUIRE_CHROMIUM=1 but no `chromium` or `chromium-browser` on PATH: `apt-get install chromium` (.ci/run does)");
+        // Straight to the process's stderr, not through `eprintln!`, which the test harness
+        // captures and hides for a passing test: the skip must show in a plain `cargo test`.
+        let _ = writeln!(std::io::stderr(), "SKIPPED: report_loads_in_headless_chromium: chromium not found on PATH (install it, or set WBV_REQUIRE_CHROMIUM=1 to make this a failure)");
+        return;
     };
     let d = tempfile::tempdir().unwrap();
     run_into(d.path(), &[]);
     let page = d.path().join("out/report.html");
     let profile = d.path().join("profile");
-    let o = Command::new(browser)
+    let o = Command::new(&browser)
         .args([
             "--headless",
             "--no-sandbox",
