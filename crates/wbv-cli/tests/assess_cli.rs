@@ -2,15 +2,12 @@
 //! exposure arithmetic, output folders, and one test per refused input.
 
 mod support;
+use approx::{abs_diff_eq, assert_relative_eq, relative_eq};
 use support::{json, refused, stderr, stdout, wbv};
 use std::f64::consts::PI;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use wbv_iso2631::Weighting;
-
-fn close(got: f64, want: f64, rel: f64, what: &str) {
-    assert!(((got - want) / want).abs() < rel, "{what}: got {got}, want {want}");
-}
 
 const FS: f64 = 1000.0;
 /// Amplitudes (m/s²) and frequencies (Hz) of the test sines.
@@ -65,12 +62,12 @@ fn three_axis_sine_matches_closed_forms() {
     let d = tempfile::tempdir().unwrap();
     let p = three_axis_csv(d.path(), 20.0);
     let v = json(&wbv(&["assess", p.to_str().unwrap(), "--json", "--hours", "8"]));
-    close(f(&v["rate_hz"]), FS, 1e-6, "rate");
-    close(f(&v["duration_s"]), 20.0, 1e-9, "duration");
+    assert_relative_eq!(f(&v["rate_hz"]), FS, max_relative = 1e-6);
+    assert_relative_eq!(f(&v["duration_s"]), 20.0, max_relative = 1e-9);
     let (awx, awy, awz) = (aw(X, Weighting::Wd), aw(Y, Weighting::Wd), aw(Z, Weighting::Wk));
     for (name, want, w, k) in [("x", awx, "Wd", 1.4), ("y", awy, "Wd", 1.4), ("z", awz, "Wk", 1.0)] {
         let a = axis(&v, name);
-        close(f(&a["aw"]), want, 0.01, &format!("a_w {name}"));
+        assert!(relative_eq!(f(&a["aw"]), want, max_relative = 0.01), "a_w {name}: got {}, want {}", f(&a["aw"]), want);
         assert_eq!(a["weighting"], w);
         assert_eq!(f(&a["k"]), k);
         // A steady sine: MTVV = a_w and peak = √2·a_w, but the filter starts at rest, so the
@@ -80,20 +77,20 @@ fn three_axis_sine_matches_closed_forms() {
         assert!(cf > 0.99 * 2f64.sqrt() && cf < 1.6 * 2f64.sqrt(), "crest factor {name}: {cf}");
         // VDV of a sine: A·|W|·(3T/8)^¼.
         let vdv_sine = want * 2f64.sqrt() * (3.0 / 8.0f64 * 20.0).powf(0.25);
-        close(f(&a["vdv"]), vdv_sine, 0.02, &format!("VDV {name}"));
+        assert!(relative_eq!(f(&a["vdv"]), vdv_sine, max_relative = 0.02), "VDV {name}: got {}, want {}", f(&a["vdv"]), vdv_sine);
         assert!(a["peak"].is_number());
     }
     // MSDV only on the vertical axis (Wf path).
     assert!(f(&axis(&v, "z")["msdv"]) > 0.0);
     assert!(axis(&v, "x")["msdv"].is_null());
     let av = ((1.4 * awx).powi(2) + (1.4 * awy).powi(2) + awz.powi(2)).sqrt();
-    close(f(&v["total_value"]), av, 0.01, "total value");
+    assert_relative_eq!(f(&v["total_value"]), av, max_relative = 0.01);
     let e = &v["exposure"];
     assert_eq!(e["governing_axis"], "z");
-    close(f(&e["a8"]), awz, 0.01, "A(8) at 8 h");
-    close(f(&e["a8_x"]), 1.4 * awx, 0.01, "A_x(8)");
-    close(f(&e["hours_to_action_value"]), 8.0 * (0.5 / awz).powi(2), 0.01, "hours to action value");
-    close(f(&e["hours_to_limit_value"]), 8.0 * (1.15 / awz).powi(2), 0.01, "hours to limit value");
+    assert_relative_eq!(f(&e["a8"]), awz, max_relative = 0.01);
+    assert_relative_eq!(f(&e["a8_x"]), 1.4 * awx, max_relative = 0.01);
+    assert_relative_eq!(f(&e["hours_to_action_value"]), 8.0 * (0.5 / awz).powi(2), max_relative = 0.01);
+    assert_relative_eq!(f(&e["hours_to_limit_value"]), 8.0 * (1.15 / awz).powi(2), max_relative = 0.01);
     assert!(f(&e["vdv_day"]) > f(&axis(&v, "z")["vdv"]));
     assert_eq!(v["zones"]["zone_sqrt"], "Inside");
     assert!(v["verdict"].as_str().unwrap().contains("action value"));
@@ -105,11 +102,11 @@ fn hours_scale_a8_and_default_is_the_record_length() {
     let p = three_axis_csv(d.path(), 5.0);
     let awz = aw(Z, Weighting::Wk);
     let v = json(&wbv(&["assess", p.to_str().unwrap(), "--json", "--hours", "2"]));
-    close(f(&v["exposure"]["a8"]), awz * (2.0f64 / 8.0).sqrt(), 0.01, "A(8) for 2 h");
-    close(f(&v["exposure"]["hours_per_day"]), 2.0, 1e-12, "hours");
+    assert_relative_eq!(f(&v["exposure"]["a8"]), awz * (2.0f64 / 8.0).sqrt(), max_relative = 0.01);
+    assert_relative_eq!(f(&v["exposure"]["hours_per_day"]), 2.0, max_relative = 1e-12);
     let v = json(&wbv(&["assess", p.to_str().unwrap(), "--json"]));
-    close(f(&v["exposure"]["hours_per_day"]), 5.0 / 3600.0, 1e-9, "default hours");
-    close(f(&v["exposure"]["a8"]), awz * (5.0f64 / 8.0 / 3600.0).sqrt(), 0.02, "A(8) for the record");
+    assert_relative_eq!(f(&v["exposure"]["hours_per_day"]), 5.0 / 3600.0, max_relative = 1e-9);
+    assert_relative_eq!(f(&v["exposure"]["a8"]), awz * (5.0f64 / 8.0 / 3600.0).sqrt(), max_relative = 0.02);
 }
 
 #[test]
@@ -133,9 +130,9 @@ fn columns_mapping_and_units_g() {
         format!("{t:.3},{:.8},{:.8},{:.8}", sine(X, t) / g, sine(Y, t) / g, sine(Z, t) / g)
     });
     let v = json(&wbv(&["assess", p.to_str().unwrap(), "--columns", "x=fwd,y=lat,z=vert", "--units", "g", "--json"]));
-    close(f(&axis(&v, "z")["aw"]), aw(Z, Weighting::Wk), 0.01, "a_w z");
+    assert_relative_eq!(f(&axis(&v, "z")["aw"]), aw(Z, Weighting::Wk), max_relative = 0.01);
     assert_eq!(axis(&v, "z")["source"], "vert");
-    close(f(&axis(&v, "x")["aw"]), aw(X, Weighting::Wd), 0.02, "a_w x");
+    assert_relative_eq!(f(&axis(&v, "x")["aw"]), aw(X, Weighting::Wd), max_relative = 0.02);
 }
 
 #[test]
@@ -145,8 +142,8 @@ fn single_column_with_axis_and_rate() {
     let v = json(&wbv(&["assess", p.to_str().unwrap(), "--axis", "z", "--rate", "1000", "--json"]));
     assert_eq!(v["axes"].as_array().unwrap().len(), 1);
     assert_eq!(axis(&v, "z")["source"], "accel");
-    close(f(&axis(&v, "z")["aw"]), aw(Z, Weighting::Wk), 0.01, "a_w z");
-    close(f(&v["duration_s"]), 10.0, 1e-9, "duration");
+    assert_relative_eq!(f(&axis(&v, "z")["aw"]), aw(Z, Weighting::Wk), max_relative = 0.01);
+    assert_relative_eq!(f(&v["duration_s"]), 10.0, max_relative = 1e-9);
 }
 
 #[test]
@@ -158,7 +155,7 @@ fn weighting_override() {
     });
     let v = json(&wbv(&["assess", p.to_str().unwrap(), "--weighting", "z=Wd", "--json"]));
     assert_eq!(axis(&v, "z")["weighting"], "Wd");
-    close(f(&axis(&v, "z")["aw"]), aw(Z, Weighting::Wd), 0.01, "a_w z with Wd");
+    assert_relative_eq!(f(&axis(&v, "z")["aw"]), aw(Z, Weighting::Wd), max_relative = 0.01);
 }
 
 #[test]
@@ -185,8 +182,8 @@ fn wav_with_scale() {
     }
     w.finalize().unwrap();
     let v = json(&wbv(&["assess", p.to_str().unwrap(), "--axis", "z", "--scale", "2", "--json"]));
-    close(f(&v["rate_hz"]), 1000.0, 1e-12, "rate");
-    close(f(&axis(&v, "z")["aw"]), aw(Z, Weighting::Wk), 0.01, "a_w z from WAV");
+    assert_relative_eq!(f(&v["rate_hz"]), 1000.0, max_relative = 1e-12);
+    assert_relative_eq!(f(&axis(&v, "z")["aw"]), aw(Z, Weighting::Wk), max_relative = 0.01);
     assert_eq!(axis(&v, "z")["source"], "channel 1");
 }
 
@@ -220,20 +217,20 @@ fn out_writes_summary_and_metrics_and_leaves_no_temp_folder() {
 fn exposure_two_operations() {
     let v = json(&wbv(&["exposure", "--op", "0.8:3h", "--op", "0.4:2.5h", "--json"]));
     let a8 = ((0.8f64.powi(2) * 3.0 + 0.4f64.powi(2) * 2.5) / 8.0).sqrt();
-    close(f(&v["a8"]), a8, 1e-9, "A(8)");
-    close(f(&v["operations"][0]["partial_a8"]), 0.8 * (3.0f64 / 8.0).sqrt(), 1e-9, "partial 1");
-    close(f(&v["operations"][1]["partial_a8"]), 0.4 * (2.5f64 / 8.0).sqrt(), 1e-9, "partial 2");
+    assert_relative_eq!(f(&v["a8"]), a8, max_relative = 1e-9);
+    assert_relative_eq!(f(&v["operations"][0]["partial_a8"]), 0.8 * (3.0f64 / 8.0).sqrt(), max_relative = 1e-9);
+    assert_relative_eq!(f(&v["operations"][1]["partial_a8"]), 0.4 * (2.5f64 / 8.0).sqrt(), max_relative = 1e-9);
     assert_eq!(v["exceeds_action_value"], true);
     assert_eq!(v["exceeds_limit_value"], false);
     let eq = (a8 * a8 * 8.0 / 5.5).sqrt();
-    close(f(&v["equivalent_aw"]), eq, 1e-9, "equivalent level");
-    close(f(&v["hours_to_action_value"]), 8.0 * (0.5 / eq).powi(2), 1e-9, "hours to action");
-    close(f(&v["hours_to_limit_value"]), 8.0 * (1.15 / eq).powi(2), 1e-9, "hours to limit");
+    assert_relative_eq!(f(&v["equivalent_aw"]), eq, max_relative = 1e-9);
+    assert_relative_eq!(f(&v["hours_to_action_value"]), 8.0 * (0.5 / eq).powi(2), max_relative = 1e-9);
+    assert_relative_eq!(f(&v["hours_to_limit_value"]), 8.0 * (1.15 / eq).powi(2), max_relative = 1e-9);
     // The same day written in minutes, seconds and a compound duration.
     let w = json(&wbv(&["exposure", "--op", "0.8:180min", "--op", "0.4:2h30min", "--json"]));
-    close(f(&w["a8"]), a8, 1e-12, "A(8) in minutes");
+    assert_relative_eq!(f(&w["a8"]), a8, max_relative = 1e-12);
     let w = json(&wbv(&["exposure", "--op", "0.8:10800s", "--op", "0.4:9000s", "--json"]));
-    close(f(&w["a8"]), a8, 1e-12, "A(8) in seconds");
+    assert_relative_eq!(f(&w["a8"]), a8, max_relative = 1e-12);
     let o = wbv(&["exposure", "--op", "0.8:3h", "--op", "0.4:2.5h"]);
     assert!(stdout(&o).contains("A(8) = 0.539 m/s²"), "{}", stdout(&o));
 }
@@ -242,7 +239,7 @@ fn exposure_two_operations() {
 fn exposure_vdv_route() {
     let v = json(&wbv(&["exposure", "--vdv", "12:30min:4h", "--vdv", "6:1h:2h", "--json"]));
     let want = (12f64.powi(4) * 8.0 + 6f64.powi(4) * 2.0).powf(0.25);
-    close(f(&v["vdv"]["vdv_day"]), want, 1e-9, "VDV(day)");
+    assert_relative_eq!(f(&v["vdv"]["vdv_day"]), want, max_relative = 1e-9);
     assert!(v["a8"].is_null());
     assert_eq!(v["vdv"]["exceeds_action_value"], true);
 }
@@ -425,11 +422,11 @@ fn iso2631_5_is_computed_when_the_crest_factor_calls_for_it() {
     assert_eq!(sh["recommended"], true);
     let (dz, dzd) = (sh["dz"].as_f64().unwrap(), sh["dzd"].as_f64().unwrap());
     // The daily dose scales the record's by (8 h / 30 s)^(1/6), whatever the coefficients.
-    assert!((dzd / dz - (8.0 * 3600.0 / 30.0f64).powf(1.0 / 6.0)).abs() < 1e-9, "{dz} {dzd}");
+    assert!(abs_diff_eq!(dzd / dz, (8.0 * 3600.0 / 30.0f64).powf(1.0 / 6.0), epsilon = 1e-9), "{dz} {dzd}");
     assert!(sh["peaks"].as_u64().unwrap() >= 6);
     // The mean is removed before the spinal model: gravity does not change the dose.
     let without_gravity = dose(0.0)["iso2631_5"]["dz"].as_f64().unwrap();
-    assert!((dz - without_gravity).abs() < 1e-6 * dz, "with 1 g {dz}, without {without_gravity}");
+    assert!(relative_eq!(dz, without_gravity, max_relative = 1e-6), "with 1 g {dz}, without {without_gravity}");
 }
 
 #[test]

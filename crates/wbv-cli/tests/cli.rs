@@ -1,6 +1,7 @@
 //! The command line as a user meets it: the main job, JSON, and every bad input of issue 2.
 
 mod support;
+use approx::{assert_abs_diff_eq, relative_eq};
 use support::{fails_with, stderr, wbv_in as wbv};
 use std::path::Path;
 use std::process::Output;
@@ -251,9 +252,9 @@ fn steady_response_agrees_with_a_long_time_run() {
         assert!((a - b).abs() < 0.015 * b, "{}: steady {a} vs time {b}", steady["dofs"][i]["name"]);
     }
     let (a, b) = (steady["iso2631"]["aw"].as_f64().unwrap(), time["iso2631"]["aw"].as_f64().unwrap());
-    assert!((a - b).abs() < 0.015 * b, "seat a_w: steady {a} vs time {b}");
+    assert!(relative_eq!(a, b, max_relative = 0.015), "seat a_w: steady {a} vs time {b}");
     let crest = steady["iso2631"]["crest_factor"].as_f64().unwrap();
-    assert!((crest - 2f64.sqrt()).abs() < 1e-12);
+    assert_abs_diff_eq!(crest, 2f64.sqrt(), epsilon = 1e-12);
     // --steady with a random road or an output folder is a usage error.
     assert_eq!(wbv(&["simulate", "saravanan-half-car", "--steady", "--road", "iso8608:D"], d.path()).status.code(), Some(2));
 }

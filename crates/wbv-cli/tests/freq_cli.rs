@@ -2,6 +2,7 @@
 //! input (exit code 1 with a message naming the thing; clap usage errors exit 2).
 
 mod support;
+use approx::assert_abs_diff_eq;
 use support::{json, refused, stderr, wbv_in as wbv};
 
 const FREE: &str = "[[body]]\nname = \"floating\"\nmass = 10.0\n[[body]]\nname = \"mass\"\nmass = 10.0\n[[contact]]\nname = \"ground\"\n[[link]]\nupper = \"mass\"\nlower = \"ground\"\nk = 4000.0\n";
@@ -44,7 +45,7 @@ fn frf_json_and_folder() {
     let outs = v["outputs"].as_array().unwrap();
     assert_eq!(outs.len(), 3, "seat, seat-body deflection and force");
     // Transmissibility → 1 at low frequency.
-    assert!((outs[0]["magnitude"][0].as_f64().unwrap() - 1.0).abs() < 0.02);
+    assert_abs_diff_eq!(outs[0]["magnitude"][0].as_f64().unwrap(), 1.0, epsilon = 0.02);
     assert_eq!(v["contact_delays_s"][1][1].as_f64().unwrap(), 1.91 / 2.0);
     let dir = d.path().join("out");
     let csv = std::fs::read_to_string(dir.join("frf.csv")).unwrap();

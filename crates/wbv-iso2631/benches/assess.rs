@@ -1,4 +1,6 @@
 //! Kernel throughput: Wk biquad cascade + a_w / VDV / peak / running-r.m.s. accumulation.
+// A benchmark is no public API, and criterion_group! defines a public function without docs.
+#![allow(missing_docs)]
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use std::hint::black_box;
 use wbv_iso2631::{DigitalWeighting, MetricsAccumulator, Weighting};

@@ -1,6 +1,8 @@
 //! Speed of the frequency-domain fast paths: the frequency response at 1000 frequencies (target
 //! under 1 ms) for the paper's 8-DOF half car and the paper's 12-DOF full car, and one
 //! random-road evaluation by the Lyapunov equation (target under 2 ms).
+// A benchmark is no public API, and criterion_group! defines a public function without docs.
+#![allow(missing_docs)]
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;

@@ -3,6 +3,8 @@
 //! 8608 class C road with independent tracks at 4 m/s, seat a_w by the frequency integral
 //! (100 points per decade) with a seat travel constraint. Target: under 2 s on two cores.
 //! Also one candidate evaluation alone.
+// A benchmark is no public API, and criterion_group! defines a public function without docs.
+#![allow(missing_docs)]
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;

@@ -1,5 +1,7 @@
 //! Speed of the time simulation: the paper's 8-DOF half car, 120 s at 1 kHz (issue 2 target:
 //! under 2 ms with outputs), and 1 h of simulated time to show it is linear in duration.
+// A benchmark is no public API, and criterion_group! defines a public function without docs.
+#![allow(missing_docs)]
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use std::hint::black_box;

@@ -7,23 +7,48 @@ use thiserror::Error;
 pub enum WbvError {
     /// A model source that cannot be read (a missing file, a permission problem).
     #[error("cannot read model file '{path}': {reason}")]
-    Unreadable { path: String, reason: String },
+    Unreadable {
+        /// The file as the user named it.
+        path: String,
+        /// What the operating system said.
+        reason: String,
+    },
 
     /// A TOML syntax or schema error, with the location already in `message`.
     #[error("{source_name}: {message}")]
-    Parse { source_name: String, message: String },
+    Parse {
+        /// The file or preset the text came from.
+        source_name: String,
+        /// What is wrong and where (TOML line and column, or the table and key).
+        message: String,
+    },
 
     /// A model whose content is well-formed TOML but physically or logically invalid.
     #[error("{source_name}: {message}")]
-    Invalid { source_name: String, message: String },
+    Invalid {
+        /// The file or preset the model came from.
+        source_name: String,
+        /// The field at fault, its value and the rule it breaks.
+        message: String,
+    },
 
     /// An unknown preset name.
     #[error("unknown preset '{name}'; known presets: {known}")]
-    UnknownPreset { name: String, known: String },
+    UnknownPreset {
+        /// The name asked for.
+        name: String,
+        /// The known preset names, comma-separated.
+        known: String,
+    },
 
     /// A `--set PATH=VALUE` override that cannot be applied.
     #[error("--set {path}: {message}")]
-    Override { path: String, message: String },
+    Override {
+        /// The override's PATH (before the `=`; the whole argument when it has none).
+        path: String,
+        /// Why it cannot be applied.
+        message: String,
+    },
 
     /// A simulation or analysis option that is out of range.
     #[error("{0}")]

@@ -4,6 +4,7 @@
 
 mod support;
 
+use approx::{abs_diff_eq, assert_abs_diff_eq, assert_relative_eq};
 use support::{amplitude, model, Step};
 use std::f64::consts::PI;
 use wbv::assembly::OutputKind;
@@ -60,10 +61,10 @@ fn single_mass_modes_match_closed_form() {
     assert_eq!(a.modes.len(), 1);
     let wn = (k / m).sqrt();
     let zeta = c / (2.0 * (k * m).sqrt());
-    assert!((a.modes[0].frequency_hz - wn / (2.0 * PI)).abs() < 1e-10);
-    assert!((a.modes[0].damping_ratio - zeta).abs() < 1e-12);
-    assert!((a.modes[0].damped_frequency_hz - wn * (1.0 - zeta * zeta).sqrt() / (2.0 * PI)).abs() < 1e-10);
-    assert!((a.undamped_hz[0] - wn / (2.0 * PI)).abs() < 1e-10);
+    assert_abs_diff_eq!(a.modes[0].frequency_hz, wn / (2.0 * PI), epsilon = 1e-10);
+    assert_abs_diff_eq!(a.modes[0].damping_ratio, zeta, epsilon = 1e-12);
+    assert_abs_diff_eq!(a.modes[0].damped_frequency_hz, wn * (1.0 - zeta * zeta).sqrt() / (2.0 * PI), epsilon = 1e-10);
+    assert_abs_diff_eq!(a.undamped_hz[0], wn / (2.0 * PI), epsilon = 1e-10);
     assert_eq!(a.modes[0].shape[0].amplitude, 1.0);
 }
 
@@ -115,7 +116,7 @@ fn half_car_damped_modes_are_the_state_matrix_eigenvalues() {
         let l = m.lambda;
         // Two eigen-solvers (faer here, nalgebra there) agree to the conditioning of A (~1e-8).
         assert!(ev.iter().any(|e| (e - l).norm() < 1e-7 * l.norm()), "{l}");
-        assert!((m.frequency_hz - l.norm() / (2.0 * PI)).abs() < 1e-12 * m.frequency_hz);
+        assert_relative_eq!(m.frequency_hz, l.norm() / (2.0 * PI), max_relative = 1e-12);
         assert!((m.damping_ratio + l.re / l.norm()).abs() < 1e-12);
         // Eigenvector check on the full state: the shape is the displacement part.
         assert!(m.shape.iter().any(|s| (s.amplitude - 1.0).abs() < 1e-12));
@@ -196,7 +197,7 @@ fn frf_evaluator_equals_time_domain_steady_state() {
             let got = amplitude(r.series(i), rate, omega, 20.0);
             let rel = (got - y[i]).norm() / y[i].norm();
             assert!(rel < 1e-6, "{} {:?}: time {got} vs FRF {}: {rel:e}", map.names[row], map.kinds[row], y[i]);
-            assert!((rms_all[row] - y[i].norm() / 2f64.sqrt()).abs() < 1e-12 * rms_all[row]);
+            assert_relative_eq!(rms_all[row], y[i].norm() / 2f64.sqrt(), max_relative = 1e-12);
         }
     }
 }
@@ -211,10 +212,10 @@ fn steady_series_and_weighted_rms_agree() {
     let map = sys.outputs();
     let row = map.row("seat", OutputKind::Acceleration).unwrap();
     let all = steady_rms(&sys, &road).unwrap();
-    assert!((rms(&x) - all[row]).abs() < 1e-12 * all[row]);
+    assert_relative_eq!(rms(&x), all[row], max_relative = 1e-12);
     let aw = steady_weighted_rms(&sys, "seat", &road).unwrap();
     let wk = wbv_iso2631::Weighting::Wk.analog_response(2.0).0;
-    assert!((aw - all[row] * wk).abs() < 1e-12 * aw);
+    assert_relative_eq!(aw, all[row] * wk, max_relative = 1e-12);
     assert!(steady_acceleration_series(&sys, "nose", &road, 1000.0, 1).unwrap_err().to_string().contains("head"));
 }
 
@@ -226,7 +227,7 @@ fn occupant_peaks(m: &Model) -> (f64, f64, f64, f64) {
     let (j, _) = r.apparent_mass.iter().enumerate().map(|(i, h)| (i, h.norm())).max_by(|a, b| a.1.total_cmp(&b.1)).unwrap();
     // Apparent mass → the occupant's mass at low frequency.
     let low = occupant_response(m, "head", &[1e-3]).unwrap();
-    assert!((low.apparent_mass[0].norm() - r.occupant_mass_kg).abs() < 1e-4 * r.occupant_mass_kg);
+    assert_relative_eq!(low.apparent_mass[0].norm(), r.occupant_mass_kg, max_relative = 1e-4);
     (t, f[i], f[j], r.occupant_mass_kg)
 }
 
@@ -240,9 +241,9 @@ fn wan_schimmels_occupant_matches_presets_section_3() {
     assert_eq!(occ.seat_links, ["lower_torso-seat"]);
     let (t, ft, fm, mass) = occupant_peaks(&m);
     println!("Wan & Schimmels (viscera 5.5 kg): seat-to-head peak {t:.4} at {ft:.3} Hz; apparent-mass peak at {fm:.3} Hz; mass {mass} kg");
-    assert!((t - 1.37).abs() < 0.03, "peak {t}");
-    assert!((ft - 4.0).abs() < 0.25, "at {ft} Hz");
-    assert!((fm - 3.7).abs() < 0.3, "apparent mass peak at {fm} Hz");
+    assert!(abs_diff_eq!(t, 1.37, epsilon = 0.03), "peak {t}");
+    assert!(abs_diff_eq!(ft, 4.0, epsilon = 0.25), "at {ft} Hz");
+    assert!(abs_diff_eq!(fm, 3.7, epsilon = 0.3), "apparent mass peak at {fm} Hz");
 }
 
 const BOILEAU: &str = r#"
@@ -298,9 +299,9 @@ fn boileau_rakheja_occupant_matches_presets_section_3() {
     let m = model(BOILEAU);
     let (t, ft, fm, _) = occupant_peaks(&m);
     println!("Boileau & Rakheja: seat-to-head peak {t:.4} at {ft:.3} Hz; apparent-mass peak at {fm:.3} Hz");
-    assert!((t - 1.78).abs() < 0.04, "peak {t}");
-    assert!((ft - 4.65).abs() < 0.25, "at {ft} Hz");
-    assert!((fm - 4.6).abs() < 0.3, "apparent mass peak at {fm} Hz");
+    assert!(abs_diff_eq!(t, 1.78, epsilon = 0.04), "peak {t}");
+    assert!(abs_diff_eq!(ft, 4.65, epsilon = 0.25), "at {ft} Hz");
+    assert!(abs_diff_eq!(fm, 4.6, epsilon = 0.3), "apparent mass peak at {fm} Hz");
 }
 
 #[test]
@@ -363,10 +364,10 @@ fn lyapunov_equals_frequency_integral_half_car_with_pade_delays() {
         }
         let (a, b) = (lyap.weighted_rms.unwrap(), int.weighted_rms.unwrap());
         println!("v = {v}: seat a_w: Lyapunov {a:.6e}, integral {b:.6e}");
-        assert!((a - b).abs() < 5e-5 * a);
+        assert_relative_eq!(a, b, max_relative = 5e-5);
         // The exact delay differs from Padé [6/6] only where ωτ is large: a small change.
         let exact = random_response_integral(&sys, &map, &rows, Some(rows[0]), road, geom, DelayModel::Exact, grid).unwrap();
-        assert!((exact.rms[0] - int.rms[0]).abs() < 0.05 * int.rms[0]);
+        assert_relative_eq!(exact.rms[0], int.rms[0], max_relative = 0.05);
     }
 }
 
@@ -403,7 +404,7 @@ fn independent_tracks_halve_nothing_on_a_half_car_but_coherence_interpolates() {
     let grid = FrequencyGrid::default_for(&mk(TrackCorrelation::Identical), &sys);
     let a = random_response_integral(&sys, &map, &rows, None, mk(TrackCorrelation::Identical), geom.clone(), DelayModel::Exact, grid).unwrap();
     let b = random_response_integral(&sys, &map, &rows, None, mk(TrackCorrelation::Independent), geom.clone(), DelayModel::Exact, grid).unwrap();
-    assert!((a.rms[0] - b.rms[0]).abs() < 1e-12 * a.rms[0]);
+    assert_relative_eq!(a.rms[0], b.rms[0], max_relative = 1e-12);
     // Two contacts side by side on a rigid beam: identical tracks give heave only, independent
     // tracks give half the heave variance of the centre.
     let text = r#"

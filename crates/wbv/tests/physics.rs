@@ -2,6 +2,7 @@
 
 mod support;
 
+use approx::{assert_abs_diff_eq, assert_relative_eq, relative_eq};
 use nalgebra::Complex;
 use support::{amplitude, model, Step};
 use wbv::assembly::OutputKind;
@@ -50,14 +51,14 @@ fn single_mass_transmissibility_matches_closed_form() {
         let w = 2.0 * std::f64::consts::PI * f;
         let exact = ((k * k + (c * w).powi(2)) / ((k - m * w * w).powi(2) + (c * w).powi(2))).sqrt();
         let q = freq::dof_amplitudes(&sys, w, &[Complex::new(1.0, 0.0)]).unwrap();
-        assert!((q[0].norm() - exact).abs() < 1e-12 * exact);
+        assert_relative_eq!(q[0].norm(), exact, max_relative = 1e-12);
         // Time domain: drive with a sine through the same model (contact at x = none: no delay).
         let model = model(SINGLE);
         let mut road = SineRoad::new(&model, SineSpec { amplitude_m: 1.0, wavelength_m: 1.0, speed_mps: f, right_phase_rad: 0.0 }).unwrap();
         let rate = 20000.0;
         let r = Simulator::new(&sys, rate).run(&mut road, (15.0 * rate) as usize, &[0]).unwrap();
         let amp = amplitude(r.series(0), rate, w, 5.0).norm();
-        assert!((amp - exact).abs() < 1e-6 * exact, "f={f}: time {amp} vs closed form {exact}");
+        assert!(relative_eq!(amp, exact, max_relative = 1e-6), "f={f}: time {amp} vs closed form {exact}");
     }
 }
 
@@ -226,5 +227,5 @@ fn half_car_follows_the_road_quasi_statically() {
 #[test]
 fn rms_of_a_sine_is_amplitude_over_root_two() {
     let x: Vec<f64> = (0..1000).map(|i| (2.0 * std::f64::consts::PI * i as f64 / 100.0).sin()).collect();
-    assert!((rms(&x) - 1.0 / 2f64.sqrt()).abs() < 1e-12);
+    assert_abs_diff_eq!(rms(&x), 1.0 / 2f64.sqrt(), epsilon = 1e-12);
 }

@@ -32,20 +32,33 @@ impl MeasuredProfile {
         MeasuredProfile::parse(&path.display().to_string(), &text)
     }
 
-    /// Parses CSV text; `source` names it in messages.
+    /// Parses CSV text; `source` names it in messages, with the line (1-based, counting
+    /// comments and blank lines) and the field at fault.
     pub fn parse(source: &str, text: &str) -> Result<MeasuredProfile> {
-        let err = |line: usize, m: String| WbvError::Option(format!("profile file '{source}', line {line}: {m}"));
+        let err = |line: u64, m: String| WbvError::Option(format!("profile file '{source}', line {line}: {m}"));
+        // No header handling by the reader: a first row that is not numeric is taken as the
+        // header below. Flexible, so that a short or long row gets our message, not the crate's.
+        let mut reader = csv::ReaderBuilder::new().has_headers(false).flexible(true).trim(csv::Trim::All).comment(Some(b'#')).from_reader(text.as_bytes());
         let (mut distance, mut left, mut right) = (Vec::new(), Vec::new(), Vec::new());
         let mut columns = None;
         let mut first = true;
-        for (i, raw) in text.lines().enumerate() {
-            let line = i + 1;
-            let t = raw.trim();
-            if t.is_empty() || t.starts_with('#') {
+        let mut record = csv::StringRecord::new();
+        loop {
+            // From a `&str` with flexible rows the reader has no error left to report (no I/O,
+            // no invalid UTF-8, no row-length rule), but it is typed as fallible.
+            let more = reader.read_record(&mut record).map_err(|e| match e.position() {
+                Some(p) => err(p.line(), format!("not readable as CSV: {e}")),
+                None => WbvError::Option(format!("profile file '{source}': not readable as CSV: {e}")),
+            })?;
+            if !more {
+                break;
+            }
+            let line = record.position().map_or(0, |p| p.line());
+            // Blank rows, and comments indented by spaces (the reader knows only a `#` in the first column).
+            if record.iter().all(str::is_empty) || record.get(0).is_some_and(|c| c.starts_with('#')) {
                 continue;
             }
-            let cells: Vec<&str> = t.split(',').map(str::trim).collect();
-            let values: std::result::Result<Vec<f64>, _> = cells.iter().map(|c| c.parse::<f64>()).collect();
+            let values: std::result::Result<Vec<f64>, _> = record.iter().map(str::parse::<f64>).collect();
             let values = match values {
                 Ok(v) => v,
                 Err(_) if first => {
@@ -53,8 +66,8 @@ impl MeasuredProfile {
                     continue; // a header
                 }
                 Err(_) => {
-                    let bad = cells.iter().find(|c| c.parse::<f64>().is_err()).unwrap_or(&"");
-                    return Err(err(line, format!("'{bad}' is not a number (columns: distance m, left height m, right height m)")));
+                    let (k, bad) = record.iter().enumerate().find(|(_, c)| c.parse::<f64>().is_err()).unwrap_or((0, ""));
+                    return Err(err(line, format!("field {} '{bad}' is not a number (columns: distance m, left height m, right height m)", k + 1)));
                 }
             };
             first = false;
@@ -138,4 +151,41 @@ impl Profile for MeasuredProfile {
 /// A distance for messages: to the micrometre, without binary noise (1.91, not 1.9099999…).
 pub(crate) fn metres(x: f64) -> f64 {
     (x * 1e6).round() / 1e6
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn refused(text: &str) -> String {
+        MeasuredProfile::parse("p.csv", text).unwrap_err().to_string()
+    }
+
+    #[test]
+    fn header_comments_blank_lines_and_two_columns_are_read() {
+        let p = MeasuredProfile::parse("p.csv", "# a road\ndistance, height\n\n0, 0.01\n  # indented comment\n0.5,0.02\r\n\"1.0\",0.03\n").unwrap();
+        assert_eq!(p.distance, [0.0, 0.5, 1.0]);
+        assert_eq!(p.left, [0.01, 0.02, 0.03]);
+        assert_eq!(p.right, p.left, "two columns: one height for both tracks");
+        assert_eq!(p.length_m(), 1.0);
+    }
+
+    #[test]
+    fn errors_name_the_file_the_line_and_the_field() {
+        // Lines count comments and blank lines as a text editor does.
+        let e = refused("d,l,r\n# c\n\n0,0,0\n1,x,0\n");
+        assert!(e.contains("'p.csv', line 5") && e.contains("field 2 'x' is not a number"), "{e}");
+        let e = refused("0,0,0\n1,0\n");
+        assert!(e.contains("line 2") && e.contains("expected 3 columns like the first row, found 2"), "{e}");
+        let e = refused("0,0,0,0\n1,0,0,0\n");
+        assert!(e.contains("line 1") && e.contains("found 4"), "{e}");
+        let e = refused("0,0,0\n1,inf,0\n");
+        assert!(e.contains("line 2") && e.contains("value inf is not finite"), "{e}");
+        let e = refused("0,0,0\n0.1,0,0\n0.1,0,0\n");
+        assert!(e.contains("line 3") && e.contains("must increase"), "{e}");
+        let e = refused("distance,left,right\n0,0,0\n");
+        assert!(e.contains("needs at least two rows") && e.contains("found 1"), "{e}");
+        let e = refused("");
+        assert!(e.contains("found 0"), "{e}");
+    }
 }

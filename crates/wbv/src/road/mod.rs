@@ -43,7 +43,7 @@ pub trait RoadInput {
 /// `delay`.
 pub fn contact_delays(model: &Model, speed_mps: f64) -> Result<Vec<f64>> {
     let placed: Vec<f64> = model.contacts.iter().filter_map(|c| c.x).collect();
-    if !placed.is_empty() && !(speed_mps.is_finite() && speed_mps > 0.0) {
+    if !placed.is_empty() && (!speed_mps.is_finite() || speed_mps <= 0.0) {
         return Err(WbvError::Option(format!("speed must be positive and finite, got {speed_mps} m/s")));
     }
     let front = placed.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
