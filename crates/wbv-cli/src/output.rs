@@ -96,10 +96,7 @@ impl OutputDir {
         // Made and listed under the lock, so that an interrupt finds it listed or not at all.
         let temp = {
             let mut pending = pending();
-            let temp = tempfile::Builder::new()
-                .prefix(".wbv-tmp-")
-                .tempdir_in(&parent)
-                .with_context(|| format!("cannot write output folder '{}'", target.display()))?;
+            let temp = tempfile::Builder::new().prefix(".wbv-tmp-").tempdir_in(&parent).with_context(|| format!("cannot write output folder '{}'", target.display()))?;
             pending.push(temp.path().to_path_buf());
             temp
         };
@@ -180,11 +177,7 @@ pub fn out_default(help: &'static str, folder: &'static str) -> impl FnOnce(Arg)
 /// The shape of every verb that can write a folder: prepare `--out` before any work (so a bad
 /// folder fails fast), compute, write the files into the temporary folder, move it into place.
 /// Returns the result and the folder written, if any; on any error nothing is left behind.
-pub fn with_output<T>(
-    output: &OutputArgs,
-    compute: impl FnOnce() -> Result<T>,
-    write: impl FnOnce(&Path, &T) -> Result<()>,
-) -> Result<(T, Option<PathBuf>)> {
+pub fn with_output<T>(output: &OutputArgs, compute: impl FnOnce() -> Result<T>, write: impl FnOnce(&Path, &T) -> Result<()>) -> Result<(T, Option<PathBuf>)> {
     let dir = output.out.as_deref().map(|p| OutputDir::create(p, output.force)).transpose()?;
     let value = compute()?;
     let written = match dir {

@@ -117,8 +117,7 @@ pub fn svg(chart: &Chart, width: u32, height: u32) -> Result<String> {
     {
         let root = SVGBackend::with_string(&mut buf, (width, height)).into_drawing_area();
         draw_chart(&root, chart, false)?;
-        root.present()
-            .map_err(|e| anyhow!("finishing the SVG document: {e}"))?;
+        root.present().map_err(|e| anyhow!("finishing the SVG document: {e}"))?;
     }
     Ok(buf)
 }
@@ -130,8 +129,7 @@ pub fn svg(chart: &Chart, width: u32, height: u32) -> Result<String> {
 /// # Errors
 /// As [`svg`], or if the file can't be written; the message names `path`.
 pub fn write_svg(chart: &Chart, path: &Path, width: u32, height: u32) -> Result<()> {
-    let doc = svg(chart, width, height)
-        .with_context(|| format!("rendering SVG chart for {}", path.display()))?;
+    let doc = svg(chart, width, height).with_context(|| format!("rendering SVG chart for {}", path.display()))?;
     std::fs::write(path, doc).with_context(|| format!("writing SVG chart to {}", path.display()))
 }
 
@@ -148,29 +146,19 @@ pub fn write_png(chart: &Chart, path: &Path, width: u32, height: u32) -> Result<
     let ctx = || format!("writing PNG chart to {}", path.display());
     check_size(width, height).with_context(ctx)?;
     ensure_font().with_context(ctx)?;
-    let file_name = path
-        .file_name()
-        .ok_or_else(|| anyhow!("not a file path"))
-        .with_context(ctx)?;
+    let file_name = path.file_name().ok_or_else(|| anyhow!("not a file path")).with_context(ctx)?;
     // The bitmap encoder picks the format from the extension, so render to a
     // temporary `.png` next to the target and rename it into place (which
     // also means a failed render never leaves a truncated file behind).
     static COUNTER: AtomicU64 = AtomicU64::new(0);
-    let tmp = path.with_file_name(format!(
-        ".{}.{}-{}.tmp.png",
-        file_name.to_string_lossy(),
-        std::process::id(),
-        COUNTER.fetch_add(1, Ordering::Relaxed)
-    ));
+    let tmp = path.with_file_name(format!(".{}.{}-{}.tmp.png", file_name.to_string_lossy(), std::process::id(), COUNTER.fetch_add(1, Ordering::Relaxed)));
     let result = (|| -> Result<()> {
         {
             let root = BitMapBackend::new(&tmp, (width, height)).into_drawing_area();
             draw_chart(&root, chart, true)?;
-            root.present()
-                .map_err(|e| anyhow!("encoding or saving the PNG: {e}"))?;
+            root.present().map_err(|e| anyhow!("encoding or saving the PNG: {e}"))?;
         }
-        std::fs::rename(&tmp, path)
-            .with_context(|| format!("renaming {} into place", tmp.display()))?;
+        std::fs::rename(&tmp, path).with_context(|| format!("renaming {} into place", tmp.display()))?;
         Ok(())
     })();
     if result.is_err() {
@@ -188,9 +176,7 @@ fn ensure_font() -> Result<()> {
     static REGISTERED: OnceLock<bool> = OnceLock::new();
     let ok = *REGISTERED.get_or_init(|| {
         // The generic families plotters may ask for all map to DejaVu Sans.
-        ["sans-serif", "serif", "monospace"]
-            .iter()
-            .all(|name| register_font(name, FontStyle::Normal, FONT_BYTES).is_ok())
+        ["sans-serif", "serif", "monospace"].iter().all(|name| register_font(name, FontStyle::Normal, FONT_BYTES).is_ok())
     });
     if ok {
         Ok(())
@@ -209,9 +195,7 @@ fn check_size(width: u32, height: u32) -> Result<()> {
     Ok(())
 }
 
-fn to_anyhow<E: std::error::Error + Send + Sync + 'static>(
-    what: &'static str,
-) -> impl FnOnce(DrawingAreaErrorKind<E>) -> anyhow::Error {
+fn to_anyhow<E: std::error::Error + Send + Sync + 'static>(what: &'static str) -> impl FnOnce(DrawingAreaErrorKind<E>) -> anyhow::Error {
     move |e| anyhow!("{what}: {e}")
 }
 
@@ -260,11 +244,7 @@ fn padded_range(data: Option<(f64, f64)>, scale: Scale, margin: f64) -> (f64, f6
                 return (1.0, 10.0);
             };
             let span = hi - lo;
-            let (a, b) = if span <= 1e-12 {
-                (lo - 0.5, hi + 0.5)
-            } else {
-                (lo - margin * span, hi + margin * span)
-            };
+            let (a, b) = if span <= 1e-12 { (lo - 0.5, hi + 0.5) } else { (lo - margin * span, hi + margin * span) };
             (10f64.powf(a), 10f64.powf(b))
         }
     }
@@ -282,12 +262,7 @@ fn include(acc: &mut Option<(f64, f64)>, v: f64) {
 fn ranges(chart: &Chart) -> Result<((f64, f64), (f64, f64))> {
     for s in &chart.series {
         if s.x.len() != s.y.len() {
-            bail!(
-                "series '{}' has {} x values but {} y values",
-                s.label,
-                s.x.len(),
-                s.y.len()
-            );
+            bail!("series '{}' has {} x values but {} y values", s.label, s.x.len(), s.y.len());
         }
     }
     let visible = |x: f64, y: f64| transform(x, chart.x_scale).zip(transform(y, chart.y_scale));
@@ -339,11 +314,7 @@ fn tick_label(v: f64, zero_eps: f64) -> String {
         let s = format!("{v:.3e}");
         match s.split_once('e') {
             Some((m, e)) => {
-                let m = if m.contains('.') {
-                    m.trim_end_matches('0').trim_end_matches('.')
-                } else {
-                    m
-                };
+                let m = if m.contains('.') { m.trim_end_matches('0').trim_end_matches('.') } else { m };
                 format!("{m}e{e}")
             }
             None => s,
@@ -372,13 +343,7 @@ impl AxisMap {
         // Ranges were validated, so both ends transform.
         let t_lo = transform(range.0, scale).unwrap_or(0.0);
         let t_hi = transform(range.1, scale).unwrap_or(1.0);
-        Self {
-            scale,
-            t_lo,
-            t_hi,
-            p_lo: f64::from(p_lo),
-            p_hi: f64::from(p_hi),
-        }
+        Self { scale, t_lo, t_hi, p_lo: f64::from(p_lo), p_hi: f64::from(p_hi) }
     }
 
     fn map(&self, v: f64) -> Option<f64> {
@@ -429,21 +394,11 @@ fn decimate(pts: &[(f64, f64)]) -> Vec<(f64, f64)> {
 /// Clips segment `a`–`b` to the rectangle (Liang–Barsky). Returns the
 /// clipped ends and whether each end is the original point.
 #[allow(clippy::type_complexity)]
-fn clip_segment(
-    a: (f64, f64),
-    b: (f64, f64),
-    (x0, x1): (f64, f64),
-    (y0, y1): (f64, f64),
-) -> Option<((f64, f64), (f64, f64), bool, bool)> {
+fn clip_segment(a: (f64, f64), b: (f64, f64), (x0, x1): (f64, f64), (y0, y1): (f64, f64)) -> Option<((f64, f64), (f64, f64), bool, bool)> {
     let (dx, dy) = (b.0 - a.0, b.1 - a.1);
     let mut t0 = 0.0f64;
     let mut t1 = 1.0f64;
-    for (p, q) in [
-        (-dx, a.0 - x0),
-        (dx, x1 - a.0),
-        (-dy, a.1 - y0),
-        (dy, y1 - a.1),
-    ] {
+    for (p, q) in [(-dx, a.0 - x0), (dx, x1 - a.0), (-dy, a.1 - y0), (dy, y1 - a.1)] {
         if p == 0.0 {
             if q < 0.0 {
                 return None;
@@ -526,33 +481,13 @@ where
     let ys = yr.0..yr.1;
     match (chart.x_scale, chart.y_scale) {
         (Scale::Linear, Scale::Linear) => draw_with(root, chart, segmentwise, xs, ys, xr, yr),
-        (Scale::Linear, Scale::Log10) => {
-            draw_with(root, chart, segmentwise, xs, ys.log_scale(), xr, yr)
-        }
-        (Scale::Log10, Scale::Linear) => {
-            draw_with(root, chart, segmentwise, xs.log_scale(), ys, xr, yr)
-        }
-        (Scale::Log10, Scale::Log10) => draw_with(
-            root,
-            chart,
-            segmentwise,
-            xs.log_scale(),
-            ys.log_scale(),
-            xr,
-            yr,
-        ),
+        (Scale::Linear, Scale::Log10) => draw_with(root, chart, segmentwise, xs, ys.log_scale(), xr, yr),
+        (Scale::Log10, Scale::Linear) => draw_with(root, chart, segmentwise, xs.log_scale(), ys, xr, yr),
+        (Scale::Log10, Scale::Log10) => draw_with(root, chart, segmentwise, xs.log_scale(), ys.log_scale(), xr, yr),
     }
 }
 
-fn draw_with<DB, XS, YS>(
-    root: &DrawingArea<DB, Shift>,
-    chart: &Chart,
-    segmentwise: bool,
-    x_spec: XS,
-    y_spec: YS,
-    xr: (f64, f64),
-    yr: (f64, f64),
-) -> Result<()>
+fn draw_with<DB, XS, YS>(root: &DrawingArea<DB, Shift>, chart: &Chart, segmentwise: bool, x_spec: XS, y_spec: YS, xr: (f64, f64), yr: (f64, f64)) -> Result<()>
 where
     DB: DrawingBackend,
     DB::ErrorType: 'static,
@@ -563,14 +498,11 @@ where
 {
     let (w, h) = root.dim_in_pixel();
     // Sizes scale with the image; 1.0 at 800×500.
-    let k = (f64::from(w) / 800.0)
-        .min(f64::from(h) / 500.0)
-        .clamp(0.6, 4.0);
+    let k = (f64::from(w) / 800.0).min(f64::from(h) / 500.0).clamp(0.6, 4.0);
     let px = |v: f64| (v * k).round().max(1.0);
     let font = |size: f64| ("sans-serif", px(size)).into_font();
 
-    root.fill(&WHITE)
-        .map_err(to_anyhow("filling the background"))?;
+    root.fill(&WHITE).map_err(to_anyhow("filling the background"))?;
 
     let mut ctx = ChartBuilder::on(root)
         .caption(chart.title, font(20.0))
@@ -615,11 +547,7 @@ where
     let legend = chart.series.len() > 1;
     for (i, s) in chart.series.iter().enumerate() {
         let color = PALETTE[i % PALETTE.len()];
-        let pts: Vec<(f64, f64)> =
-            s.x.iter()
-                .zip(s.y)
-                .filter_map(|(&x, &y)| xm.map(x).zip(ym.map(y)))
-                .collect();
+        let pts: Vec<(f64, f64)> = s.x.iter().zip(s.y).filter_map(|(&x, &y)| xm.map(x).zip(ym.map(y))).collect();
         let pts = decimate(&pts);
         // Dense data (a time history) reads better with a thinner line.
         let dense = pts.len() as f64 > 1.5 * (xb.1 - xb.0);
@@ -627,19 +555,16 @@ where
         let style = color.stroke_width(stroke);
         for piece in clip_polyline(&pts, xb, yb) {
             if piece.len() == 1 {
-                root.draw(&Circle::new(piece[0], px(2.5) as i32, color.filled()))
-                    .map_err(to_anyhow("drawing a series"))?;
+                root.draw(&Circle::new(piece[0], px(2.5) as i32, color.filled())).map_err(to_anyhow("drawing a series"))?;
             } else if segmentwise && stroke > 1 {
                 // plotters' bitmap rasteriser joins wide polylines with
                 // unbounded miters, which throws spikes off dense, zig-zag
                 // data; separate segments have no joins.
                 for seg in piece.windows(2) {
-                    root.draw(&PathElement::new(seg.to_vec(), style))
-                        .map_err(to_anyhow("drawing a series"))?;
+                    root.draw(&PathElement::new(seg.to_vec(), style)).map_err(to_anyhow("drawing a series"))?;
                 }
             } else {
-                root.draw(&PathElement::new(piece, style))
-                    .map_err(to_anyhow("drawing a series"))?;
+                root.draw(&PathElement::new(piece, style)).map_err(to_anyhow("drawing a series"))?;
             }
         }
 
@@ -672,16 +597,7 @@ mod tests {
     use super::*;
 
     fn chart<'a>(title: &'a str, series: Vec<Series<'a>>) -> Chart<'a> {
-        Chart {
-            title,
-            x_label: "Time (s)",
-            y_label: "Acceleration (m/s²)",
-            x_scale: Scale::Linear,
-            y_scale: Scale::Linear,
-            series,
-            x_range: None,
-            y_range: None,
-        }
+        Chart { title, x_label: "Time (s)", y_label: "Acceleration (m/s²)", x_scale: Scale::Linear, y_scale: Scale::Linear, series, x_range: None, y_range: None }
     }
 
     /// Deterministic pseudo-noise in [-1, 1).
@@ -732,11 +648,7 @@ mod tests {
                 continue;
             }
             if let Some(name) = tag.strip_prefix('/') {
-                assert_eq!(
-                    stack.pop().as_deref(),
-                    Some(name.trim()),
-                    "mismatched </{name}>"
-                );
+                assert_eq!(stack.pop().as_deref(), Some(name.trim()), "mismatched </{name}>");
             } else {
                 let name = tag.split_whitespace().next().unwrap().to_string();
                 stack.push(name);
@@ -750,21 +662,7 @@ mod tests {
         let x: Vec<f64> = (0..500).map(|i| i as f64 * 0.01).collect();
         let y1: Vec<f64> = x.iter().map(|t| (t * 7.0).sin()).collect();
         let y2: Vec<f64> = x.iter().map(|t| 0.5 * (t * 3.0).cos()).collect();
-        let c = chart(
-            "Seat acceleration z",
-            vec![
-                Series {
-                    label: "unweighted",
-                    x: &x,
-                    y: &y1,
-                },
-                Series {
-                    label: "Wk weighted",
-                    x: &x,
-                    y: &y2,
-                },
-            ],
-        );
+        let c = chart("Seat acceleration z", vec![Series { label: "unweighted", x: &x, y: &y1 }, Series { label: "Wk weighted", x: &x, y: &y2 }]);
         let doc = svg(&c, 800, 500).unwrap();
         assert!(doc.trim_start().starts_with("<svg"), "{}", &doc[..80]);
         assert!(doc.trim_end().ends_with("</svg>"));
@@ -780,11 +678,7 @@ mod tests {
     fn decimate_keeps_extremes_of_spiky_series() {
         // 120 000 points over 600 columns with a few isolated spikes.
         let n = 120_000;
-        let mut pts: Vec<(f64, f64)> = noise(n)
-            .into_iter()
-            .enumerate()
-            .map(|(i, v)| (i as f64 * 600.0 / n as f64, 100.0 + v))
-            .collect();
+        let mut pts: Vec<(f64, f64)> = noise(n).into_iter().enumerate().map(|(i, v)| (i as f64 * 600.0 / n as f64, 100.0 + v)).collect();
         pts[12_345].1 = 1000.0;
         pts[77_777].1 = -900.0;
         pts[77_778].1 = 950.0;
@@ -809,14 +703,7 @@ mod tests {
         let mut y: Vec<f64> = noise(n).into_iter().map(|v| 0.3 * v).collect();
         y[40_000] = 5.0;
         y[90_001] = -4.0;
-        let mut c = chart(
-            "120k samples",
-            vec![Series {
-                label: "a",
-                x: &x,
-                y: &y,
-            }],
-        );
+        let mut c = chart("120k samples", vec![Series { label: "a", x: &x, y: &y }]);
         let doc = svg(&c, 1000, 500).unwrap();
         assert!(doc.len() < 300_000, "SVG is {} bytes", doc.len());
         let drawn = polylines(&doc, "#1F77B4");
@@ -826,22 +713,12 @@ mod tests {
         // The same extremes drawn as a 3-point line must reach the same pixels.
         let (rx, ry) = ranges(&c).unwrap();
         let (ex, ey) = ([0.0, 40.0, 90.001], [0.0, 5.0, -4.0]);
-        c.series = vec![Series {
-            label: "a",
-            x: &ex,
-            y: &ey,
-        }];
+        c.series = vec![Series { label: "a", x: &ex, y: &ey }];
         c.x_range = Some(rx);
         c.y_range = Some(ry);
         let reference = svg(&c, 1000, 500).unwrap();
-        let rys = polylines(&reference, "#1F77B4")
-            .into_iter()
-            .flatten()
-            .map(|p| p.1);
-        assert_eq!(
-            (top, bottom),
-            (rys.clone().min().unwrap(), rys.max().unwrap())
-        );
+        let rys = polylines(&reference, "#1F77B4").into_iter().flatten().map(|p| p.1);
+        assert_eq!((top, bottom), (rys.clone().min().unwrap(), rys.max().unwrap()));
     }
 
     #[test]
@@ -863,23 +740,10 @@ mod tests {
             })
             .collect();
         let all_nan = vec![f64::NAN; 100];
-        for (sx, sy) in [
-            (&x[..], &zeros[..]),
-            (&x[..], &fives[..]),
-            (&fives[..], &x[..]),
-            (&one_x[..], &one_y[..]),
-            (&x[..], &nan_y[..]),
-            (&x[..], &all_nan[..]),
-            (&[][..], &[][..]),
-        ] {
-            let c = chart(
-                "constant",
-                vec![Series {
-                    label: "c",
-                    x: sx,
-                    y: sy,
-                }],
-            );
+        for (sx, sy) in
+            [(&x[..], &zeros[..]), (&x[..], &fives[..]), (&fives[..], &x[..]), (&one_x[..], &one_y[..]), (&x[..], &nan_y[..]), (&x[..], &all_nan[..]), (&[][..], &[][..])]
+        {
+            let c = chart("constant", vec![Series { label: "c", x: sx, y: sy }]);
             let doc = svg(&c, 640, 400).unwrap();
             assert_balanced(&doc);
             let mut c = c;
@@ -895,14 +759,7 @@ mod tests {
     fn log_axes_and_fixed_ranges() {
         let f: Vec<f64> = (0..2000).map(|i| i as f64 * 0.05).collect(); // includes 0 Hz
         let g: Vec<f64> = f.iter().map(|f| 1.0 / (1.0 + (f / 8.0).powi(2))).collect();
-        let mut c = chart(
-            "Weighting",
-            vec![Series {
-                label: "Wk",
-                x: &f,
-                y: &g,
-            }],
-        );
+        let mut c = chart("Weighting", vec![Series { label: "Wk", x: &f, y: &g }]);
         c.x_label = "Frequency (Hz)";
         c.y_label = "Gain (-)";
         c.x_scale = Scale::Log10;
@@ -918,26 +775,16 @@ mod tests {
         let lines = polylines(&doc, "#1F77B4");
         assert!(!lines.is_empty());
         let all: Vec<_> = lines.into_iter().flatten().collect();
-        let (x0, x1) = (
-            all.iter().map(|p| p.0).min().unwrap(),
-            all.iter().map(|p| p.0).max().unwrap(),
-        );
+        let (x0, x1) = (all.iter().map(|p| p.0).min().unwrap(), all.iter().map(|p| p.0).max().unwrap());
         assert!(x0 > 50 && x1 < 800, "{x0}..{x1}");
 
         c.x_range = Some((0.0, 20.0));
-        assert!(
-            svg(&c, 800, 500).is_err(),
-            "log axis from 0 must be rejected"
-        );
+        assert!(svg(&c, 800, 500).is_err(), "log axis from 0 must be rejected");
         c.x_range = Some((5.0, 1.0));
         assert!(svg(&c, 800, 500).is_err());
         c.x_range = None;
         let short = [1.0];
-        c.series = vec![Series {
-            label: "bad",
-            x: &f,
-            y: &short,
-        }];
+        c.series = vec![Series { label: "bad", x: &f, y: &short }];
         assert!(svg(&c, 800, 500).is_err());
     }
 
@@ -956,14 +803,7 @@ mod tests {
         std::fs::create_dir_all(&dir).unwrap();
         let x: Vec<f64> = (0..5000).map(|i| i as f64 * 0.002).collect();
         let y: Vec<f64> = x.iter().map(|t| (t * 40.0).sin() * (-t).exp()).collect();
-        let c = chart(
-            "PNG test",
-            vec![Series {
-                label: "a",
-                x: &x,
-                y: &y,
-            }],
-        );
+        let c = chart("PNG test", vec![Series { label: "a", x: &x, y: &y }]);
 
         let png = dir.join("chart.png");
         write_png(&c, &png, 800, 500).unwrap();
@@ -973,15 +813,11 @@ mod tests {
         // Extension does not matter.
         let other = dir.join("chart.img");
         write_png(&c, &other, 400, 300).unwrap();
-        assert!(std::fs::read(&other)
-            .unwrap()
-            .starts_with(b"\x89PNG\r\n\x1a\n"));
+        assert!(std::fs::read(&other).unwrap().starts_with(b"\x89PNG\r\n\x1a\n"));
 
         let svg_path = dir.join("chart.svg");
         write_svg(&c, &svg_path, 800, 500).unwrap();
-        assert!(std::fs::read_to_string(&svg_path)
-            .unwrap()
-            .starts_with("<svg"));
+        assert!(std::fs::read_to_string(&svg_path).unwrap().starts_with("<svg"));
 
         // Errors name the path.
         let bad = dir.join("missing-dir").join("x.png");
@@ -992,11 +828,7 @@ mod tests {
         assert!(write_png(&c, &png, 10, 10).is_err());
 
         // No temporary files left behind.
-        let left: Vec<_> = std::fs::read_dir(&dir)
-            .unwrap()
-            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-            .filter(|n| n.contains(".tmp"))
-            .collect();
+        let left: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).filter(|n| n.contains(".tmp")).collect();
         assert!(left.is_empty(), "{left:?}");
         std::fs::remove_dir_all(&dir).ok();
     }

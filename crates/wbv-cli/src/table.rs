@@ -21,15 +21,15 @@ impl Table {
     /// The table as text, one line per row.
     pub fn render(&self) -> String {
         let ncol = self.header.len();
-        let width: Vec<usize> = (0..ncol)
-            .map(|c| self.rows.iter().chain(std::iter::once(&self.header)).map(|r| r.get(c).map_or(0, |s| s.chars().count())).max().unwrap_or(0))
-            .collect();
+        let width: Vec<usize> =
+            (0..ncol).map(|c| self.rows.iter().chain(std::iter::once(&self.header)).map(|r| r.get(c).map_or(0, |s| s.chars().count())).max().unwrap_or(0)).collect();
         let numeric: Vec<bool> = (0..ncol)
             .map(|c| {
-                c > 0 && self.rows.iter().filter_map(|r| r.get(c)).all(|s| {
-                    let t = s.trim_start_matches(['−', '-', '+', '>', '<', ' ']);
-                    t.is_empty() || t == "–" || t.starts_with(|ch: char| ch.is_ascii_digit()) || t == "inf" || t == "never"
-                })
+                c > 0
+                    && self.rows.iter().filter_map(|r| r.get(c)).all(|s| {
+                        let t = s.trim_start_matches(['−', '-', '+', '>', '<', ' ']);
+                        t.is_empty() || t == "–" || t.starts_with(|ch: char| ch.is_ascii_digit()) || t == "inf" || t == "never"
+                    })
             })
             .collect();
         let line = |r: &Vec<String>| {
@@ -37,7 +37,11 @@ impl Table {
                 .map(|c| {
                     let s = r.get(c).cloned().unwrap_or_default();
                     let pad = width[c].saturating_sub(s.chars().count());
-                    if numeric[c] { format!("{}{s}", " ".repeat(pad)) } else { format!("{s}{}", " ".repeat(pad)) }
+                    if numeric[c] {
+                        format!("{}{s}", " ".repeat(pad))
+                    } else {
+                        format!("{s}{}", " ".repeat(pad))
+                    }
                 })
                 .collect();
             cells.join("  ").trim_end().to_string()

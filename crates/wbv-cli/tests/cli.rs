@@ -1,13 +1,19 @@
 //! The command line as a user meets it: the main job, JSON, and every bad input of issue 2.
 
 mod support;
-use support::{fails_with, stderr, wbv_in as wbv};
+use approx::{assert_abs_diff_eq, relative_eq};
 use std::path::Path;
 use std::process::Output;
+use support::{fails_with, stderr, wbv_in as wbv};
 
 /// No output folder and no temporary leftovers in `dir`.
 fn nothing_written(dir: &Path) {
-    let left: Vec<_> = std::fs::read_dir(dir).unwrap().filter_map(|e| e.ok()).map(|e| e.file_name().to_string_lossy().into_owned()).filter(|n| n.starts_with(".wbv-tmp") || n == "out").collect();
+    let left: Vec<_> = std::fs::read_dir(dir)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with(".wbv-tmp") || n == "out")
+        .collect();
     assert!(left.is_empty(), "left behind: {left:?}");
 }
 
@@ -203,7 +209,10 @@ fn rate_too_low_for_the_highest_mode_says_the_figure() {
 #[test]
 fn set_to_a_path_that_does_not_exist() {
     let d = tempfile::tempdir().unwrap();
-    fails_with(&wbv(&["simulate", "saravanan-half-car", "--set", "seat-bdy.k=3000"], d.path()), &["--set seat-bdy.k", "no body, link or contact is named 'seat-bdy'", "did you mean 'seat-body'"]);
+    fails_with(
+        &wbv(&["simulate", "saravanan-half-car", "--set", "seat-bdy.k=3000"], d.path()),
+        &["--set seat-bdy.k", "no body, link or contact is named 'seat-bdy'", "did you mean 'seat-body'"],
+    );
     fails_with(&wbv(&["simulate", "saravanan-half-car", "--set", "seat-body.stiffness=3000"], d.path()), &["has no field 'stiffness'"]);
     fails_with(&wbv(&["simulate", "saravanan-half-car", "--set", "seat-body.k"], d.path()), &["expected PATH=VALUE"]);
     fails_with(&wbv(&["simulate", "saravanan-half-car", "--set", "seat-body.k=-3"], d.path()), &["k must be finite and not negative"]);
@@ -252,9 +261,9 @@ fn steady_response_agrees_with_a_long_time_run() {
         assert!((a - b).abs() < 0.015 * b, "{}: steady {a} vs time {b}", steady["dofs"][i]["name"]);
     }
     let (a, b) = (steady["iso2631"]["axes"][0]["aw"].as_f64().unwrap(), time["iso2631"]["axes"][0]["aw"].as_f64().unwrap());
-    assert!((a - b).abs() < 0.015 * b, "seat a_w: steady {a} vs time {b}");
+    assert!(relative_eq!(a, b, max_relative = 0.015), "seat a_w: steady {a} vs time {b}");
     let crest = steady["iso2631"]["axes"][0]["crest_factor"].as_f64().unwrap();
-    assert!((crest - 2f64.sqrt()).abs() < 1e-12);
+    assert_abs_diff_eq!(crest, 2f64.sqrt(), epsilon = 1e-12);
     // --steady with a random road or an output folder is a usage error.
     assert_eq!(wbv(&["simulate", "saravanan-half-car", "--steady", "--road", "iso8608:D"], d.path()).status.code(), Some(2));
 }

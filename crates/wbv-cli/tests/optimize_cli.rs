@@ -1,9 +1,9 @@
 //! `wbv optimize` end to end: the outputs of a run, and one test per refused input.
 
 mod support;
-use support::{refused, stderr, wbv};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
+use support::{refused, stderr, wbv};
 
 const BASE: &str = r#"model = "saravanan-half-car"
 

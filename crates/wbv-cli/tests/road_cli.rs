@@ -2,8 +2,8 @@
 //! bad input, each a clear message with exit code 1 and no panic.
 
 mod support;
-use support::{fails_with, json, stderr, wbv_in as wbv};
 use std::path::Path;
+use support::{fails_with, json, stderr, wbv_in as wbv};
 
 fn dof<'a>(v: &'a serde_json::Value, name: &str) -> &'a serde_json::Value {
     v["dofs"].as_array().unwrap().iter().find(|d| d["name"] == name).unwrap_or_else(|| panic!("no DOF {name}"))
@@ -65,7 +65,11 @@ fn the_default_road_is_unchanged_and_every_road_kind_runs() {
     assert_eq!(v["road"]["kind"], "csv");
     assert!(dof(&v, "body_roll")["rms_acceleration"].as_f64().unwrap() > 0.0);
     // A road file.
-    std::fs::write(d.path().join("road.toml"), "[[profile]]\nkind = \"iso8608\"\nclass = \"C\"\nseed = 3\n\n[[profile]]\nkind = \"bump\"\nheight = 0.05\nlength = 0.5\nat = 4\n").unwrap();
+    std::fs::write(
+        d.path().join("road.toml"),
+        "[[profile]]\nkind = \"iso8608\"\nclass = \"C\"\nseed = 3\n\n[[profile]]\nkind = \"bump\"\nheight = 0.05\nlength = 0.5\nat = 4\n",
+    )
+    .unwrap();
     let v = json(&wbv(&["simulate", "saravanan-half-car", "--road", "road.toml", "--duration", "5", "--json"], d.path()));
     assert_eq!(v["road"]["kind"], "sum");
     // wbv run keeps the half car and takes any road.
@@ -121,11 +125,8 @@ fn the_full_car_s_equations_and_the_presets_list() {
     }
     // A parts file of the user's, with parts from files and presets.
     std::fs::write(d.path().join("seat.toml"), wbv_preset("saravanan-seat", d.path()).replace("2943.0", "4000.0")).unwrap();
-    std::fs::write(
-        d.path().join("mine.toml"),
-        "[model]\nname = \"mine\"\n[parts]\nvehicle = \"quarter-car\"\nseat = \"seat.toml\"\noccupant = \"wan-schimmels-4dof\"\n",
-    )
-    .unwrap();
+    std::fs::write(d.path().join("mine.toml"), "[model]\nname = \"mine\"\n[parts]\nvehicle = \"quarter-car\"\nseat = \"seat.toml\"\noccupant = \"wan-schimmels-4dof\"\n")
+        .unwrap();
     let v = json(&wbv(&["simulate", "mine.toml", "--duration", "2", "--json"], d.path()));
     assert_eq!(v["dofs"].as_array().unwrap().len(), 7);
 }

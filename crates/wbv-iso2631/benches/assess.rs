@@ -1,4 +1,6 @@
 //! Kernel throughput: Wk biquad cascade + a_w / VDV / peak / running-r.m.s. accumulation.
+// A benchmark is no public API, and criterion_group! defines a public function without docs.
+#![allow(missing_docs)]
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use std::hint::black_box;
 use wbv_iso2631::{DigitalWeighting, MetricsAccumulator, Weighting};
@@ -6,8 +8,13 @@ use wbv_iso2631::{DigitalWeighting, MetricsAccumulator, Weighting};
 fn kernel(c: &mut Criterion) {
     let fs = 1000.0;
     let n = 1 << 22; // 4.2 M samples (70 min at 1 kHz)
-    // Deterministic broadband-ish input without a dependency: sum of incommensurate sines.
-    let x: Vec<f64> = (0..n).map(|i| { let t = i as f64 / fs; (2.0 * t).sin() + 0.5 * (13.7 * t).sin() + 0.2 * (91.3 * t).sin() }).collect();
+                     // Deterministic broadband-ish input without a dependency: sum of incommensurate sines.
+    let x: Vec<f64> = (0..n)
+        .map(|i| {
+            let t = i as f64 / fs;
+            (2.0 * t).sin() + 0.5 * (13.7 * t).sin() + 0.2 * (91.3 * t).sin()
+        })
+        .collect();
     let mut g = c.benchmark_group("assess");
     g.throughput(Throughput::Elements(n as u64));
     // The design (a few hundred microseconds of match-frequency search) is done once, as a

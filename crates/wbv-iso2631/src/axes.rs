@@ -62,10 +62,11 @@ impl FromStr for Axis {
     type Err = Iso2631Error;
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         let t = s.trim();
-        Axis::ALL.iter().copied().find(|a| a.name().eq_ignore_ascii_case(t)).ok_or_else(|| Iso2631Error::UnknownAxis {
-            name: s.to_string(),
-            known: Axis::ALL.iter().map(|a| a.name()).collect::<Vec<_>>().join(", "),
-        })
+        Axis::ALL
+            .iter()
+            .copied()
+            .find(|a| a.name().eq_ignore_ascii_case(t))
+            .ok_or_else(|| Iso2631Error::UnknownAxis { name: s.to_string(), known: Axis::ALL.iter().map(|a| a.name()).collect::<Vec<_>>().join(", ") })
     }
 }
 
@@ -88,8 +89,7 @@ pub enum Position {
 
 impl Position {
     /// All positions.
-    pub const ALL: [Position; 6] =
-        [Position::Seat, Position::SeatBack, Position::Feet, Position::Standing, Position::Recumbent, Position::RecumbentHead];
+    pub const ALL: [Position; 6] = [Position::Seat, Position::SeatBack, Position::Feet, Position::Standing, Position::Recumbent, Position::RecumbentHead];
     /// Name as accepted by [`FromStr`] ("seat", "seat-back").
     pub fn name(self) -> &'static str {
         match self {
@@ -115,10 +115,11 @@ impl FromStr for Position {
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         let t = s.trim().to_ascii_lowercase().replace(['_', ' '], "-");
         let t = if t == "seatback" { "seat-back".to_string() } else { t };
-        Position::ALL.iter().copied().find(|p| p.name() == t).ok_or_else(|| Iso2631Error::UnknownPosition {
-            name: s.to_string(),
-            known: Position::ALL.iter().map(|p| p.name()).collect::<Vec<_>>().join(", "),
-        })
+        Position::ALL
+            .iter()
+            .copied()
+            .find(|p| p.name() == t)
+            .ok_or_else(|| Iso2631Error::UnknownPosition { name: s.to_string(), known: Position::ALL.iter().map(|p| p.name()).collect::<Vec<_>>().join(", ") })
     }
 }
 

@@ -64,9 +64,7 @@ pub enum Iso2631Error {
         tolerance_percent: f64,
     },
     /// The sampling rate cannot represent the weighting within ISO 8041-1 tolerance.
-    #[error(
-        "weighting {weighting} needs a sampling rate of at least {min_hz} Hz; {fs_hz} Hz was given ({reason})"
-    )]
+    #[error("weighting {weighting} needs a sampling rate of at least {min_hz} Hz; {fs_hz} Hz was given ({reason})")]
     RateTooLow {
         /// Weighting name.
         weighting: String,

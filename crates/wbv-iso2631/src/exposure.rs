@@ -39,11 +39,7 @@ impl Operation {
 /// A(8) = √(Σ a_i² T_i / 8 h), m/s². Operations with negative or non-finite values contribute
 /// nothing; use [`a8_checked`] to reject them.
 pub fn a8(ops: &[Operation]) -> f64 {
-    let s: f64 = ops
-        .iter()
-        .filter(|o| o.aw.is_finite() && o.duration_s.is_finite() && o.duration_s >= 0.0)
-        .map(|o| o.aw * o.aw * o.duration_s)
-        .sum();
+    let s: f64 = ops.iter().filter(|o| o.aw.is_finite() && o.duration_s.is_finite() && o.duration_s >= 0.0).map(|o| o.aw * o.aw * o.duration_s).sum();
     (s / EIGHT_HOURS_S).sqrt()
 }
 
@@ -94,9 +90,7 @@ pub fn a8_directive(ops: &[AxisOperation]) -> Result<DirectiveA8, Iso2631Error> 
     let x = axis(&|o| K_HORIZONTAL * o.awx)?;
     let y = axis(&|o| K_HORIZONTAL * o.awy)?;
     let z = axis(&|o| o.awz)?;
-    let (governing, governing_axis) = [(x, 'x'), (y, 'y'), (z, 'z')]
-        .into_iter()
-        .fold((f64::NEG_INFINITY, 'z'), |b, c| if c.0 > b.0 { c } else { b });
+    let (governing, governing_axis) = [(x, 'x'), (y, 'y'), (z, 'z')].into_iter().fold((f64::NEG_INFINITY, 'z'), |b, c| if c.0 > b.0 { c } else { b });
     Ok(DirectiveA8 { x, y, z, governing, governing_axis })
 }
 

@@ -111,7 +111,15 @@ fn annex_b_zones_each_from_their_own_definition() {
     assert!((1.4 * level * (zn.fourth.above_after_h.unwrap() * 3600.0).powf(0.25) - 17.0).abs() < 1e-9);
     assert!((zn.fourth.bounds_8h.0 - 0.4661).abs() < 1e-4 && (zn.fourth.bounds_8h.1 - 0.9322).abs() < 1e-4);
     // the zone at the day is consistent with the enter/above times
-    let expect = |enter: f64, above: f64| if 6.0 < enter { "below" } else if 6.0 <= above { "inside" } else { "above" };
+    let expect = |enter: f64, above: f64| {
+        if 6.0 < enter {
+            "below"
+        } else if 6.0 <= above {
+            "inside"
+        } else {
+            "above"
+        }
+    };
     assert_eq!(zn.sqrt.zone.unwrap().word(), expect(t1, zn.sqrt.above_after_h.unwrap()));
     assert_eq!(zn.fourth.zone.unwrap().word(), expect(t2, zn.fourth.above_after_h.unwrap()));
     // outside 4–8 h a note says the zone is an extrapolation
@@ -191,7 +199,8 @@ fn steady_sine_levels_equal_the_time_domain_sine() {
     let (amp, f, secs) = (1.2, 4.0, 100.0);
     let time = assess(&[(Axis::Z, &sine(amp, f, secs))], Some(8.0));
     let aw = sine_aw(amp, f, Weighting::Wk);
-    let lev = assess_levels(Setup::seat_health(Some(8.0)), secs, &[(AxisSpec::new(Axis::Z, "seat"), AxisLevels { aw, basis: VdvBasis::Sine })], Vec::new(), Vec::new()).unwrap();
+    let lev = assess_levels(Setup::seat_health(Some(8.0)), secs, &[(AxisSpec::new(Axis::Z, "seat"), AxisLevels { aw, basis: VdvBasis::Sine })], Vec::new(), Vec::new())
+        .unwrap();
     let (t, l) = (time.axis(Axis::Z).unwrap(), lev.axis(Axis::Z).unwrap());
     assert!((t.vdv / l.vdv - 1.0).abs() < 0.01, "{} {}", t.vdv, l.vdv);
     // the peak also sees the weighting's own start-up on a sine that starts with a slope (the
@@ -207,7 +216,9 @@ fn gaussian_levels_vdv_matches_gaussian_noise_within_its_statistics() {
     let x = noise(3, 1.0, secs);
     let time = assess(&[(Axis::Z, &x)], None);
     let t = time.axis(Axis::Z).unwrap();
-    let lev = assess_levels(Setup::seat_health(None), secs, &[(AxisSpec::new(Axis::Z, "seat"), AxisLevels { aw: t.aw, basis: VdvBasis::Gaussian })], Vec::new(), Vec::new()).unwrap();
+    let lev =
+        assess_levels(Setup::seat_health(None), secs, &[(AxisSpec::new(Axis::Z, "seat"), AxisLevels { aw: t.aw, basis: VdvBasis::Gaussian })], Vec::new(), Vec::new())
+            .unwrap();
     // the sample kurtosis of 200 random-phase sines over 400 s is 3 within a few per cent; VDV ∝ kurtosis^¼
     assert!((t.vdv / lev.axes[0].vdv - 1.0).abs() < 0.03, "{} {}", t.vdv, lev.axes[0].vdv);
     assert!(lev.notes.iter().any(|n| n.contains("Gaussian")));

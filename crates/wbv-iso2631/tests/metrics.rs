@@ -36,7 +36,12 @@ fn sine_identities() {
 #[test]
 fn streaming_equals_whole_record() {
     let fs = 500.0;
-    let x: Vec<f64> = (0..20_000).map(|i| { let t = i as f64 / fs; (3.0 * t).sin() + 0.3 * (17.0 * t).cos() + if i == 7000 { 8.0 } else { 0.0 } }).collect();
+    let x: Vec<f64> = (0..20_000)
+        .map(|i| {
+            let t = i as f64 / fs;
+            (3.0 * t).sin() + 0.3 * (17.0 * t).cos() + if i == 7000 { 8.0 } else { 0.0 }
+        })
+        .collect();
     let whole = weighted_metrics(&x, fs, Weighting::Wk).unwrap();
     let mut d = DigitalWeighting::new(Weighting::Wk, fs).unwrap();
     let mut acc = MetricsAccumulator::new(fs);
@@ -47,7 +52,9 @@ fn streaming_equals_whole_record() {
         let n = (k * 37 % 251 + 1).min(x.len() - i);
         let mut y = vec![0.0; n];
         d.filter_block(&x[i..i + n], &mut y);
-        for v in &y[..n / 2] { acc.push(*v); }
+        for v in &y[..n / 2] {
+            acc.push(*v);
+        }
         acc.push_block(&y[n / 2..]);
         i += n;
         k += 1;
@@ -62,7 +69,9 @@ fn streaming_equals_whole_record() {
 fn shock_triggers_the_warnings() {
     let fs = 500.0;
     let mut x = sine(0.1, 5.0, fs, 30.0);
-    for v in &mut x[7000..7010] { *v += 30.0; }
+    for v in &mut x[7000..7010] {
+        *v += 30.0;
+    }
     let m = weighted_metrics(&x, fs, Weighting::Wk).unwrap();
     assert!(m.crest_factor > 9.0, "{}", m.crest_factor);
     assert!(m.mtvv_ratio > 1.5 && m.vdv_ratio > 1.75, "{} {}", m.mtvv_ratio, m.vdv_ratio);
@@ -85,7 +94,10 @@ fn msdv_for_wf() {
 fn too_short_and_empty_records_are_errors() {
     assert!(matches!(weighted_metrics(&[], 500.0, Weighting::Wk), Err(Iso2631Error::EmptyRecord { .. })));
     match weighted_metrics(&vec![0.1; 400], 500.0, Weighting::Wk) {
-        Err(Iso2631Error::TooShort { needed_s, got_s, .. }) => { assert_eq!(needed_s, 1.0); assert!((got_s - 0.8).abs() < 1e-12); }
+        Err(Iso2631Error::TooShort { needed_s, got_s, .. }) => {
+            assert_eq!(needed_s, 1.0);
+            assert!((got_s - 0.8).abs() < 1e-12);
+        }
         other => panic!("{other:?}"),
     }
     assert!(MetricsAccumulator::new(f64::NAN).finish().is_err());

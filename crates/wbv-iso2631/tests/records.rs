@@ -15,8 +15,12 @@ fn read_all(r: &mut dyn RecordSource) -> Result<Vec<Vec<f64>>, Iso2631Error> {
     let mut buf = vec![Vec::new(); n];
     loop {
         let k = r.next_block(&mut buf, 3)?;
-        if k == 0 { return Ok(all); }
-        for (a, b) in all.iter_mut().zip(&buf) { a.extend_from_slice(b); }
+        if k == 0 {
+            return Ok(all);
+        }
+        for (a, b) in all.iter_mut().zip(&buf) {
+            a.extend_from_slice(b);
+        }
     }
 }
 
@@ -59,7 +63,10 @@ fn csv_bad_inputs() {
     assert!(matches!(open_err("", rate()), Iso2631Error::EmptyRecord { .. }));
     assert!(matches!(open_err("z\n", rate()), Iso2631Error::EmptyRecord { .. }));
     match open_err("z\n1\nabc\n", rate()) {
-        Iso2631Error::NotANumber { line, column, .. } => { assert_eq!(line, 3); assert_eq!(column, "z"); }
+        Iso2631Error::NotANumber { line, column, .. } => {
+            assert_eq!(line, 3);
+            assert_eq!(column, "z");
+        }
         e => panic!("{e:?}"),
     }
     match open_err("z\n1\nNaN\n", rate()) {
@@ -68,11 +75,17 @@ fn csv_bad_inputs() {
     }
     assert!(matches!(open_err("t,z\n0,1\n0.01,1\n0.01,2\n", CsvOptions::default()), Iso2631Error::TimeNotIncreasing { line: 4, .. }));
     match open_err("t,z\n0,1\n0.01,1\n0.02,1\n0.0305,1\n0.04,1\n", CsvOptions::default()) {
-        Iso2631Error::TimeNotUniform { line, jitter_percent, .. } => { assert_eq!(line, 5); assert!((jitter_percent - 5.0).abs() < 0.01); }
+        Iso2631Error::TimeNotUniform { line, jitter_percent, .. } => {
+            assert_eq!(line, 5);
+            assert!((jitter_percent - 5.0).abs() < 0.01);
+        }
         e => panic!("{e:?}"),
     }
     match open_err("a,b\n1,2\n", CsvOptions { rate_hz: Some(100.0), mapping: parse_mapping("z=c").unwrap(), ..Default::default() }) {
-        Iso2631Error::UnknownColumn { name, known, .. } => { assert_eq!(name, "c"); assert_eq!(known, "a, b"); }
+        Iso2631Error::UnknownColumn { name, known, .. } => {
+            assert_eq!(name, "c");
+            assert_eq!(known, "a, b");
+        }
         e => panic!("{e:?}"),
     }
     assert!(matches!(open_err("z\n1\n", CsvOptions::default()), Iso2631Error::UnknownColumn { .. }));
@@ -85,7 +98,10 @@ fn wav_int_and_float() {
     let p = d.path().join("a.wav");
     let spec = hound::WavSpec { channels: 2, sample_rate: 1000, bits_per_sample: 16, sample_format: hound::SampleFormat::Int };
     let mut w = hound::WavWriter::create(&p, spec).unwrap();
-    for i in 0..10 { w.write_sample((i * 1000) as i16).unwrap(); w.write_sample(-16384i16).unwrap(); }
+    for i in 0..10 {
+        w.write_sample((i * 1000) as i16).unwrap();
+        w.write_sample(-16384i16).unwrap();
+    }
     w.finalize().unwrap();
     let mut r = WavRecord::open(&p, &WavOptions { scale: 20.0, channel_axes: vec![Axis::Z, Axis::X], ..Default::default() }).unwrap();
     assert_eq!(r.rate_hz(), 1000.0);

@@ -259,12 +259,10 @@ fn bad_input_gives_typed_errors_naming_the_value() {
 
 /// ISO 2631-5:2018 Annex D, Table D.1: a digital realisation of Formula 1 at 256 Hz (b, a), as
 /// transcribed by phonometry. Two transcriptions of the standard's figures checking each other.
-const ANNEX_D_B: [f64; 12] = [
-    -0.000005710, 0.000020010, 0.001373900, 0.014541920, 0.025152310, -0.014242050, -0.044262840, -0.008888510, 0.017715720, 0.010216420, 0.002030740, 0.000055980,
-];
-const ANNEX_D_A: [f64; 12] = [
-    1.000000000, -3.323217600, 4.256126150, -1.980417270, -1.488735470, 3.329511290, -2.949072140, 1.653403410, -0.635677800, 0.167519420, -0.028076980, 0.002348730,
-];
+const ANNEX_D_B: [f64; 12] =
+    [-0.000005710, 0.000020010, 0.001373900, 0.014541920, 0.025152310, -0.014242050, -0.044262840, -0.008888510, 0.017715720, 0.010216420, 0.002030740, 0.000055980];
+const ANNEX_D_A: [f64; 12] =
+    [1.000000000, -3.323217600, 4.256126150, -1.980417270, -1.488735470, 3.329511290, -2.949072140, 1.653403410, -0.635677800, 0.167519420, -0.028076980, 0.002348730];
 
 fn annex_d_magnitude(f: f64) -> f64 {
     let w = 2.0 * PI * f / 256.0;
@@ -308,7 +306,13 @@ fn streaming_response_matches_formula_1_in_magnitude_and_phase() {
             let (ma, pa) = transfer_response(f);
             // |H_d − H_a| is at most 6·10⁻³ at 160 Hz (at Nyquist), 6·10⁻⁴ at 200 Hz.
             let err = ((m * p.cos() - ma * pa.cos()).powi(2) + (m * p.sin() - ma * pa.sin()).powi(2)).sqrt();
-            let tol = if fs < 200.0 { 6e-3 } else if fs < 500.0 { 6e-4 } else { 1e-6 };
+            let tol = if fs < 200.0 {
+                6e-3
+            } else if fs < 500.0 {
+                6e-4
+            } else {
+                1e-6
+            };
             assert!(err < tol, "{fs} Hz at {f} Hz: {err:e}");
         }
     }

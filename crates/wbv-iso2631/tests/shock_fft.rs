@@ -102,7 +102,13 @@ fn fft_dose(x: &[f64], fs: f64) -> (f64, u64) {
         let (mag, phase) = transfer_response(kk.abs() * fs / n as f64);
         let (re, im) = (mag * phase.cos(), mag * phase.sin());
         // H(−f) = H(f)*; at the Nyquist bin of an even length only the real part is defined.
-        let h = if 2 * k == n { Complex64::new(re, 0.0) } else if kk < 0.0 { Complex64::new(re, -im) } else { Complex64::new(re, im) };
+        let h = if 2 * k == n {
+            Complex64::new(re, 0.0)
+        } else if kk < 0.0 {
+            Complex64::new(re, -im)
+        } else {
+            Complex64::new(re, im)
+        };
         *c *= h;
     }
     planner.plan_fft_inverse(n).process(&mut buf);

@@ -6,7 +6,13 @@ use wbv_iso2631::{DigitalWeighting, Iso2631Error, Weighting};
 fn table(w: Weighting) -> Vec<(f64, f64)> {
     let path = format!("{}/tests/data/table_{}_iso8041.csv", env!("CARGO_MANIFEST_DIR"), w);
     let text = std::fs::read_to_string(&path).expect("reference table present");
-    text.lines().skip(1).map(|l| { let c: Vec<&str> = l.split(',').collect(); (c[0].parse().unwrap(), c[1].parse().unwrap()) }).collect()
+    text.lines()
+        .skip(1)
+        .map(|l| {
+            let c: Vec<&str> = l.split(',').collect();
+            (c[0].parse().unwrap(), c[1].parse().unwrap())
+        })
+        .collect()
 }
 
 #[test]
@@ -37,7 +43,13 @@ fn analog_reproduces_annex_b_within_0_1_percent() {
 
 fn tol_band(w: Weighting, f: f64) -> Option<(f64, f64)> {
     let ((ilo, ihi), (olo, ohi)) = tolerance::tolerance_bands_hz(w);
-    if f >= ilo * 0.9999 && f <= ihi * 1.0001 { Some(INNER_TOL) } else if f >= olo * 0.9999 && f <= ohi * 1.0001 { Some(OUTER_TOL) } else { None }
+    if f >= ilo * 0.9999 && f <= ihi * 1.0001 {
+        Some(INNER_TOL)
+    } else if f >= olo * 0.9999 && f <= ohi * 1.0001 {
+        Some(OUTER_TOL)
+    } else {
+        None
+    }
 }
 
 #[test]
@@ -47,7 +59,9 @@ fn digital_within_iso8041_tolerance_at_lowest_rate_against_annex_b() {
         let d = DigitalWeighting::new(w, fs).unwrap();
         let mut checked = 0;
         for (f, want) in table(w) {
-            if f >= fs / 2.0 { continue; }
+            if f >= fs / 2.0 {
+                continue;
+            }
             if let Some((lo, hi)) = tol_band(w, f) {
                 let r = d.response(f).0 / want;
                 assert!(r >= lo * 0.999 && r <= hi * 1.001, "{w} at fs {fs}, {f} Hz: ratio {r}");
@@ -80,7 +94,9 @@ fn digital_within_1_percent_to_80_hz_from_500_hz_up() {
         for fs in [500.0, 512.0, 1000.0, 1024.0, 2000.0, 4096.0, 10000.0] {
             let d = DigitalWeighting::new(w, fs).unwrap();
             for (f, want) in table(w) {
-                if f > 80.0 || tol_band(w, f).is_none() { continue; }
+                if f > 80.0 || tol_band(w, f).is_none() {
+                    continue;
+                }
                 let r = d.response(f).0 / w.analog_response(f).0;
                 assert!((r - 1.0).abs() < 0.01, "{w} fs {fs} at {f} Hz: {r}");
                 let _ = want;
@@ -94,7 +110,9 @@ fn digital_within_1_percent_of_annex_b_at_1khz() {
     for w in Weighting::ALL.into_iter().filter(|w| *w != Weighting::Wh) {
         let d = DigitalWeighting::new(w, 1000.0).unwrap();
         for (f, want) in table(w) {
-            if f > 80.0 || tol_band(w, f).is_none() { continue; }
+            if f > 80.0 || tol_band(w, f).is_none() {
+                continue;
+            }
             let r = d.response(f).0 / want;
             assert!((r - 1.0).abs() < 0.011, "{w} at {f} Hz: {r}");
         }

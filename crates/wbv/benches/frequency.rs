@@ -1,6 +1,8 @@
 //! Speed of the frequency-domain fast paths: the frequency response at 1000 frequencies (target
 //! under 1 ms) for the paper's 8-DOF half car and the paper's 12-DOF full car, and one
 //! random-road evaluation by the Lyapunov equation (target under 2 ms).
+// A benchmark is no public API, and criterion_group! defines a public function without docs.
+#![allow(missing_docs)]
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
@@ -10,7 +12,6 @@ use wbv::freq::random::{random_response_integral, random_response_lyapunov, Dela
 use wbv::freq::C64;
 use wbv::road::iso8608::{Iso8608, RoadClass};
 use wbv::{presets, LinearSystem};
-
 
 fn frf(c: &mut Criterion) {
     let f = log_grid(0.1, 100.0, 1000).unwrap();

@@ -3,6 +3,8 @@
 //! 8608 class C road with independent tracks at 4 m/s, seat a_w by the frequency integral
 //! (100 points per decade) with a seat travel constraint. Target: under 2 s on two cores.
 //! Also one candidate evaluation alone.
+// A benchmark is no public API, and criterion_group! defines a public function without docs.
+#![allow(missing_docs)]
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
@@ -50,7 +52,8 @@ threads = 2
 fn bench(c: &mut Criterion) {
     let full = parse_spec("bench.toml", SPEC, None).unwrap();
     // The same problem on the 8-DOF half car (its suspension links are named differently).
-    let half_text = SPEC.replace("saravanan-full-car", "saravanan-half-car").replace("body-front_left_wheel", "body-front_wheel").replace("body-rear_left_wheel", "body-rear_wheel");
+    let half_text =
+        SPEC.replace("saravanan-full-car", "saravanan-half-car").replace("body-front_left_wheel", "body-front_wheel").replace("body-rear_left_wheel", "body-rear_wheel");
     let half = parse_spec("bench.toml", &half_text, None).unwrap();
     for (name, spec) in [("full car", &full), ("half car", &half)] {
         let ev = optimize::Evaluator::new(spec).unwrap();

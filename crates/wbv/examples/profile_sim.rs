@@ -42,7 +42,9 @@ fn main() {
         }));
     }
     println!("ms per 120 s run, 300 runs: p10 / median / p90 / mean");
-    for (what, mut t) in [("8 accelerations stored, r.m.s. and peak", stored), ("stepping only", stepping), ("8 accelerations streamed", streamed), ("road alone", road_only)] {
+    for (what, mut t) in
+        [("8 accelerations stored, r.m.s. and peak", stored), ("stepping only", stepping), ("8 accelerations streamed", streamed), ("road alone", road_only)]
+    {
         let mean = t.iter().sum::<f64>() / t.len() as f64;
         t.sort_by(f64::total_cmp);
         println!("  {what:40} {:.3} / {:.3} / {:.3} / {mean:.3}", t[30], t[150], t[270]);

@@ -74,8 +74,7 @@ pub fn equations(sys: &LinearSystem) -> Vec<Equation> {
                     // A unit lever is folded into the bracket so the own coordinate comes first
                     // with a plus sign, as the paper writes (y2 − y1) in the equation of y2.
                     let (factor, sign) = if ai.abs() == 1.0 { (1.0, ai) } else { (ai, 1.0) };
-                    let mut bracket: Vec<(f64, String)> =
-                        (0..sys.n()).filter(|&j| l.a[j] != 0.0).map(|j| (sign * l.a[j], sym(j))).collect();
+                    let mut bracket: Vec<(f64, String)> = (0..sys.n()).filter(|&j| l.a[j] != 0.0).map(|j| (sign * l.a[j], sym(j))).collect();
                     // Own coordinate first.
                     if let Some(pos) = bracket.iter().position(|(_, s)| *s == sym(i)) {
                         let own = bracket.remove(pos);

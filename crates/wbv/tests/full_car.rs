@@ -7,9 +7,9 @@ use wbv::assembly::OutputKind;
 use wbv::equations::{equations, TermKind};
 use wbv::freq::dof_amplitudes;
 use wbv::model::{parts, static_deflection, static_link_deflections, Swaps};
-use wbv::road::{RandomProfile, RoadInput, SineRoad, SineSpec, TrackRelation};
 use wbv::road::iso8608::{Iso8608, RoadClass};
 use wbv::road::ProfileRoad;
+use wbv::road::{RandomProfile, RoadInput, SineRoad, SineSpec, TrackRelation};
 use wbv::sim::Simulator;
 use wbv::{presets, LinearSystem, Model};
 
@@ -157,7 +157,20 @@ fn full_car_matrices_are_symmetric_and_have_twelve_dofs() {
     let names: Vec<&str> = sys.dofs.iter().map(|d| d.name.as_str()).collect();
     assert_eq!(
         names,
-        ["head", "upper_torso", "viscera", "lower_torso", "seat", "body", "body_pitch", "body_roll", "front_left_wheel", "front_right_wheel", "rear_left_wheel", "rear_right_wheel"]
+        [
+            "head",
+            "upper_torso",
+            "viscera",
+            "lower_torso",
+            "seat",
+            "body",
+            "body_pitch",
+            "body_roll",
+            "front_left_wheel",
+            "front_right_wheel",
+            "rear_left_wheel",
+            "rear_right_wheel"
+        ]
     );
     for m in [&sys.m, &sys.c, &sys.k] {
         assert_eq!((m - m.transpose()).amax(), 0.0);
@@ -238,7 +251,7 @@ fn static_deflections_equal_the_hand_sums_of_the_masses_above() {
     let d: BTreeMap<String, f64> = static_link_deflections(&sys, g).unwrap().into_iter().collect();
     let occupant = 4.17 + 15.0 + 5.15 + 36.0;
     let top = occupant + 4.537; // carried by the seat link, at x = −0.3
-    // Axle loads by moments about the rear axle (x = −0.764; front axle at +1.146).
+                                // Axle loads by moments about the rear axle (x = −0.764; front axle at +1.146).
     let front = g * (1794.0 * 0.764 + top * (-0.3 + 0.764)) / 1.910;
     let rear = g * (1794.0 + top) - front;
     let close = |name: &str, want: f64| {
@@ -253,7 +266,14 @@ fn static_deflections_equal_the_hand_sums_of_the_masses_above() {
         close(&format!("front_{side}_tyre"), -(front / 2.0 + 43.575 * g) / 50557.5);
         close(&format!("rear_{side}_tyre"), -(rear / 2.0 + 70.2 * g) / 50557.5);
     }
-    eprintln!("static: front tyre {:.2} mm, rear tyre {:.2} mm, front suspension {:.2} mm, rear suspension {:.2} mm, seat {:.2} mm", 1e3 * d["front_left_tyre"], 1e3 * d["rear_left_tyre"], 1e3 * d["body-front_left_wheel"], 1e3 * d["body-rear_left_wheel"], 1e3 * d["seat-body"]);
+    eprintln!(
+        "static: front tyre {:.2} mm, rear tyre {:.2} mm, front suspension {:.2} mm, rear suspension {:.2} mm, seat {:.2} mm",
+        1e3 * d["front_left_tyre"],
+        1e3 * d["rear_left_tyre"],
+        1e3 * d["body-front_left_wheel"],
+        1e3 * d["body-rear_left_wheel"],
+        1e3 * d["seat-body"]
+    );
     let q = static_deflection(&sys, g).unwrap();
     assert!(q[7].abs() < 1e-15, "no static roll: {}", q[7]);
 }

@@ -130,9 +130,7 @@ generations = 20
     let spec = parse_spec("c.toml", text, None).unwrap();
     let out = optimize::optimize(&spec, &no_stop(), &mut |_| {}).unwrap();
     let ev = optimize::Evaluator::new(&spec).unwrap();
-    let scan = (0..2001)
-        .map(|i| optimize::evaluate(&spec, &ev, &[spec.variables[0].value(i as f64 / 2000.0)]).unwrap().objectives[0])
-        .fold(f64::INFINITY, f64::min);
+    let scan = (0..2001).map(|i| optimize::evaluate(&spec, &ev, &[spec.variables[0].value(i as f64 / 2000.0)]).unwrap().objectives[0]).fold(f64::INFINITY, f64::min);
     assert!(out.optimum.objectives[0] <= scan * 1.001, "GA {} vs scan {scan}", out.optimum.objectives[0]);
 }
 

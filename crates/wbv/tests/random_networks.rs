@@ -31,7 +31,15 @@ fn network() -> impl Strategy<Value = String> {
             for (i, (parent, k, c, x)) in tree.iter().enumerate() {
                 // Each body hangs from an earlier body or the road, at two points so a pitching
                 // body is held in rotation too.
-                let lower = if i == 0 || parent % (i + 1) == i { if parent % 2 == 0 { "front".to_string() } else { "rear".to_string() } } else { format!("b{}", parent % i) };
+                let lower = if i == 0 || parent % (i + 1) == i {
+                    if parent % 2 == 0 {
+                        "front".to_string()
+                    } else {
+                        "rear".to_string()
+                    }
+                } else {
+                    format!("b{}", parent % i)
+                };
                 for (side, xs) in [("a", *x), ("b", -x - 0.5)] {
                     t += &format!("[[link]]\nname = \"l{i}{side}\"\nupper = \"b{i}\"\nlower = \"{lower}\"\nupper_at = {{ x = {xs}, y = 0.0 }}\nk = {k}\nc = {c}\n\n");
                 }
@@ -75,7 +83,10 @@ fn invariants_hold(text: &str) -> Result<(), TestCaseError> {
         let sys = match LinearSystem::assemble(&model) {
             Ok(s) => s,
             // A random network may leave a rotation free; that must be an error, not a panic.
-            Err(e) => { prop_assert!(e.to_string().contains("no elastic path")); return Ok(()); }
+            Err(e) => {
+                prop_assert!(e.to_string().contains("no elastic path"));
+                return Ok(());
+            }
         };
         let n = sys.n();
         for m in [&sys.m, &sys.c, &sys.k] {

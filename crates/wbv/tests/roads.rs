@@ -175,7 +175,9 @@ fn a_sine_profile_is_the_paper_s_sine_road() {
 
 #[test]
 fn obstacles_have_their_height_length_place_and_track() {
-    let spec = RoadSpec::parse("bump:height=0.05,length=0.5,at=10,track=left+pothole:depth=0.04,length=0.6,at=20+step:height=0.03,length=0.2,at=30", &RoadDefaults::default()).unwrap();
+    let spec =
+        RoadSpec::parse("bump:height=0.05,length=0.5,at=10,track=left+pothole:depth=0.04,length=0.6,at=20+step:height=0.03,length=0.2,at=30", &RoadDefaults::default())
+            .unwrap();
     let mut p = spec.profile().unwrap();
     let at = |p: &mut Box<dyn Profile>, track, s: f64| {
         let (mut h, mut sl) = ([0.0], [0.0]);

@@ -9,7 +9,7 @@ use clap::Args;
 use serde::Serialize;
 use std::io::Write;
 use std::path::{Path, PathBuf};
-use wbv_iso2631::assessment::{Assessment, Assessor, AxisTrace, AxisSpec, DeclaredUnits, Setup, ShockRequest};
+use wbv_iso2631::assessment::{Assessment, Assessor, AxisSpec, AxisTrace, DeclaredUnits, Setup, ShockRequest};
 use wbv_iso2631::record::{parse_mapping, CsvOptions, CsvRecord, RecordSource, Units, WavOptions, WavRecord};
 use wbv_iso2631::{Axis, Position, Purpose, Weighting};
 
@@ -25,7 +25,9 @@ const BLOCK: usize = 4096;
 /// mapped with --columns. WAV (.wav): one channel per axis (x, y, z by default), integer
 /// samples normalised to ±1 full scale and multiplied by --scale.
 #[derive(Args)]
-#[command(after_help = "Examples:\n  wbv assess ride.csv\n  wbv assess ride.csv --columns x=acc_fwd,y=acc_lat,z=acc_vert --units g --hours 6\n  wbv assess seat_z.csv --axis z --rate 1000 --json\n  wbv assess ride.wav --scale 49.05 --out ride-report/\n  wbv assess backrest.csv --position seat-back --purpose comfort --weighting x=Wc")]
+#[command(
+    after_help = "Examples:\n  wbv assess ride.csv\n  wbv assess ride.csv --columns x=acc_fwd,y=acc_lat,z=acc_vert --units g --hours 6\n  wbv assess seat_z.csv --axis z --rate 1000 --json\n  wbv assess ride.wav --scale 49.05 --out ride-report/\n  wbv assess backrest.csv --position seat-back --purpose comfort --weighting x=Wc"
+)]
 #[command(mut_arg("out", out_help("Write summary.json and metrics.csv (one row per axis) to this folder")))]
 pub struct AssessArgs {
     /// The record: a CSV file, or a WAV file (by its .wav extension).
@@ -170,9 +172,12 @@ fn open_record(args: &AssessArgs, units: Units, notes: &mut Vec<String>) -> Resu
                 if only.is_some_and(|o| o != axis) {
                     continue;
                 }
-                let n: usize = ch.trim_start_matches(|c: char| c.is_ascii_alphabetic()).parse().ok().filter(|&n| n >= 1).with_context(|| {
-                    format!("--columns {axis}={ch}: a WAV channel is a number from 1 to {channels} ({file})")
-                })?;
+                let n: usize = ch
+                    .trim_start_matches(|c: char| c.is_ascii_alphabetic())
+                    .parse()
+                    .ok()
+                    .filter(|&n| n >= 1)
+                    .with_context(|| format!("--columns {axis}={ch}: a WAV channel is a number from 1 to {channels} ({file})"))?;
                 if n > channels {
                     bail!("--columns {axis}={ch}: {file} has {channels} channel(s)");
                 }
@@ -189,10 +194,7 @@ fn open_record(args: &AssessArgs, units: Units, notes: &mut Vec<String>) -> Resu
         } else {
             sel = rec.axes().iter().enumerate().map(|(i, &a)| (i, a, format!("channel {}", i + 1))).collect();
             if channels > 1 {
-                notes.push(format!(
-                    "WAV channels taken as axes {} in order (map them with --columns).",
-                    sel.iter().map(|s| s.1.name()).collect::<Vec<_>>().join(", ")
-                ));
+                notes.push(format!("WAV channels taken as axes {} in order (map them with --columns).", sel.iter().map(|s| s.1.name()).collect::<Vec<_>>().join(", ")));
             }
         }
         return Ok((Box::new(rec), sel, explicit, "wav"));
@@ -265,9 +267,7 @@ pub fn assess(args: &AssessArgs) -> Result<Summary> {
         Some(p) => p.parse().context("--purpose")?,
         None if position == Position::Seat => Purpose::Health,
         None => {
-            notes.push(format!(
-                "ISO 2631-1 gives health guidance (Annex B) for the seat surface only; the {position} is assessed for comfort."
-            ));
+            notes.push(format!("ISO 2631-1 gives health guidance (Annex B) for the seat surface only; the {position} is assessed for comfort."));
             Purpose::Comfort
         }
     };
@@ -294,10 +294,7 @@ pub fn assess(args: &AssessArgs) -> Result<Summary> {
     }
     for (a, _) in &overrides {
         if !sel.iter().any(|s| s.1 == *a) {
-            bail!(
-                "--weighting {a}=…: {file} has no {a} axis being assessed (axes: {})",
-                sel.iter().map(|s| s.1.name()).collect::<Vec<_>>().join(", ")
-            );
+            bail!("--weighting {a}=…: {file} has no {a} axis being assessed (axes: {})", sel.iter().map(|s| s.1.name()).collect::<Vec<_>>().join(", "));
         }
     }
     let declared = if format == "wav" && args.scale.is_none() {
@@ -407,10 +404,7 @@ pub fn write_outputs(dir: &Path, s: &Summary) -> Result<()> {
     }
     write_json(dir, "summary.json", s)?;
     let mut w = create_file(dir, "metrics.csv")?;
-    writeln!(
-        w,
-        "axis,source,weighting,k,unit,aw,mtvv,mtvv_exponential,vdv [m/s^1.75],msdv [m/s^1.5],peak,crest_factor,mtvv_ratio,vdv_ratio"
-    )?;
+    writeln!(w, "axis,source,weighting,k,unit,aw,mtvv,mtvv_exponential,vdv [m/s^1.75],msdv [m/s^1.5],peak,crest_factor,mtvv_ratio,vdv_ratio")?;
     for a in &s.assessment.axes {
         let src = if a.source.contains([',', '"']) { format!("\"{}\"", a.source.replace('"', "\"\"")) } else { a.source.clone() };
         writeln!(

@@ -18,7 +18,9 @@ use wbv_iso2631::exposure::{self, format_hours, Operation, VdvOperation};
 /// `1h30min`. The VDV route takes `VDV:MEASURED:EXPOSURE`: a VDV (m/s^1.75) measured over
 /// MEASURED and the daily EXPOSURE at that condition, e.g. `12.5:30min:4h`.
 #[derive(Args)]
-#[command(after_help = "Examples:\n  wbv exposure --op 0.8:3h --op 0.4:2.5h\n  wbv exposure --op 1.1:90min --op 0.3:5h --json\n  wbv exposure --op 0.6:4h --vdv 12.5:30min:4h\n  wbv exposure --summary ploughing/summary.json:5h --summary road/summary.json:2h")]
+#[command(
+    after_help = "Examples:\n  wbv exposure --op 0.8:3h --op 0.4:2.5h\n  wbv exposure --op 1.1:90min --op 0.3:5h --json\n  wbv exposure --op 0.6:4h --vdv 12.5:30min:4h\n  wbv exposure --summary ploughing/summary.json:5h --summary road/summary.json:2h"
+)]
 pub struct ExposureArgs {
     /// An operation AW:DURATION (m/s², with h, min or s), e.g. 0.8:3h; repeatable.
     #[arg(long = "op", value_name = "AW:DURATION", required_unless_present_any = ["vdv", "summaries"], allow_hyphen_values = true)]
@@ -310,13 +312,7 @@ pub fn print_human(s: &Summary) {
     if let Some(a8) = s.a8 {
         let mut t = Table::new(["operation", "a_w (m/s²)", "duration", "partial A(8) (m/s²)", "share of dose (%)"]);
         for (i, o) in s.operations.iter().enumerate() {
-            t.row([
-                format!("{}", i + 1),
-                format!("{:.3}", o.aw),
-                format_hours(o.duration_h),
-                format!("{:.3}", o.partial_a8),
-                format!("{:.1}", o.share_percent),
-            ]);
+            t.row([format!("{}", i + 1), format!("{:.3}", o.aw), format_hours(o.duration_h), format!("{:.3}", o.partial_a8), format!("{:.1}", o.share_percent)]);
         }
         t.row(["day".to_string(), format!("{:.3}", s.equivalent_aw.unwrap_or(0.0)), format_hours(s.total_duration_h), format!("{a8:.3}"), "100.0".into()]);
         print!("{}", t.render());
@@ -410,18 +406,17 @@ pub fn combine_summaries(args: &ExposureArgs) -> Result<wbv_iso2631::Assessment>
         let (part, position, purpose) = read_summary(t)?;
         match &place {
             Some((p, q)) if *p != position || *q != purpose => {
-                bail!("--summary {}: assessed for {purpose} at the {position}, another condition for {q} at the {p}; a day is judged at one position for one purpose", part.source)
+                bail!(
+                    "--summary {}: assessed for {purpose} at the {position}, another condition for {q} at the {p}; a day is judged at one position for one purpose",
+                    part.source
+                )
             }
             _ => place = Some((position, purpose)),
         }
         parts.push(part);
     }
     let (position, purpose) = place.context("--summary: no condition given")?;
-    let setup = wbv_iso2631::Setup {
-        position: position.parse()?,
-        purpose: purpose.parse()?,
-        ..wbv_iso2631::Setup::seat_health(None)
-    };
+    let setup = wbv_iso2631::Setup { position: position.parse()?, purpose: purpose.parse()?, ..wbv_iso2631::Setup::seat_health(None) };
     Ok(wbv_iso2631::assessment::combine_day(setup, &parts)?)
 }
 

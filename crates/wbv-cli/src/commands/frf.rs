@@ -29,7 +29,9 @@ pub enum Quantity {
 
 /// Frequency response from the road (or the seat) to DOFs and links.
 #[derive(Args)]
-#[command(after_help = "Examples:\n  wbv frf saravanan-half-car --to seat,head\n  wbv frf saravanan-half-car --from front --to body,seat-body --fmax 30 --out frf/\n  wbv frf saravanan-half-car --seat-to-head --json")]
+#[command(
+    after_help = "Examples:\n  wbv frf saravanan-half-car --to seat,head\n  wbv frf saravanan-half-car --from front --to body,seat-body --fmax 30 --out frf/\n  wbv frf saravanan-half-car --seat-to-head --json"
+)]
 #[command(mut_arg("out", out_help("Write frf.csv and magnitude/phase plots to this folder")))]
 pub struct FrfArgs {
     #[command(flatten)]
@@ -139,9 +141,11 @@ pub fn compute(args: &FrfArgs) -> Result<FrfSummary> {
         let d = contact_delays(&model, args.speed).map_err(|_| anyhow::anyhow!("--speed must be positive and finite, got {} m/s", args.speed))?;
         ("all".to_string(), d.clone(), d, Some(args.speed))
     } else {
-        let j = sys.contacts.iter().position(|c| c == &args.from).with_context(|| {
-            format!("unknown contact '{}' for --from; the model's contacts are: {} (or 'all')", args.from, names(sys.contacts.iter().cloned()))
-        })?;
+        let j = sys
+            .contacts
+            .iter()
+            .position(|c| c == &args.from)
+            .with_context(|| format!("unknown contact '{}' for --from; the model's contacts are: {} (or 'all')", args.from, names(sys.contacts.iter().cloned())))?;
         let mut sel = vec![f64::NAN; sys.contacts.len()];
         sel[j] = 0.0;
         (args.from.clone(), sel, vec![], None)

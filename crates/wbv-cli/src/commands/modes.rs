@@ -108,7 +108,13 @@ pub fn run(args: &ModesArgs) -> Result<()> {
     println!();
     let mut t = Table::new(["mode", "natural freq. (Hz)", "damped freq. (Hz)", "damping ratio", "undamped (Hz)", "largest DOF"]);
     for (i, m) in an.modes.iter().enumerate() {
-        let top = m.shape.iter().find(|s| s.amplitude == 1.0).or_else(|| m.shape.iter().max_by(|a, b| a.amplitude.total_cmp(&b.amplitude))).map(|s| s.dof.clone()).unwrap_or_default();
+        let top = m
+            .shape
+            .iter()
+            .find(|s| s.amplitude == 1.0)
+            .or_else(|| m.shape.iter().max_by(|a, b| a.amplitude.total_cmp(&b.amplitude)))
+            .map(|s| s.dof.clone())
+            .unwrap_or_default();
         let und = an.undamped_hz.get(i).map(|f| format!("{f:.3}")).unwrap_or_else(|| "–".into());
         t.row([format!("{}", i + 1), format!("{:.3}", m.frequency_hz), format!("{:.3}", m.damped_frequency_hz), format!("{:.3}", m.damping_ratio), und, top]);
     }

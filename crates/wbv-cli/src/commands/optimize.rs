@@ -21,7 +21,9 @@ use wbv_iso2631::Assessment;
 
 /// Optimise seat and suspension parameters of a model for the occupant's exposure.
 #[derive(Args)]
-#[command(after_help = "The spec (TOML) names the base model, scenarios (roads), design variables with bounds, objectives, constraints and the algorithm; see examples/optimize-paper-seat.toml.\n\nExamples:\n  wbv optimize examples/optimize-paper-seat.toml --out results/seat\n  wbv optimize examples/optimize-paper-pareto.toml --json --threads 2\n\nExit codes: 0 success; 1 bad input, or no design met the constraints (outputs still written); 130 interrupted (best so far written); 2 usage.")]
+#[command(
+    after_help = "The spec (TOML) names the base model, scenarios (roads), design variables with bounds, objectives, constraints and the algorithm; see examples/optimize-paper-seat.toml.\n\nExamples:\n  wbv optimize examples/optimize-paper-seat.toml --out results/seat\n  wbv optimize examples/optimize-paper-pareto.toml --json --threads 2\n\nExit codes: 0 success; 1 bad input, or no design met the constraints (outputs still written); 130 interrupted (best so far written); 2 usage."
+)]
 #[command(mut_arg("out", out_help("Write the optimised model, tables, convergence, Pareto front and report.html here")))]
 pub struct OptimizeArgs {
     /// The optimisation spec (TOML).
@@ -320,7 +322,6 @@ fn hours(h: Option<f64>) -> String {
     format_hours(h.unwrap_or(f64::INFINITY))
 }
 
-
 /// The tables for people.
 pub fn human(s: &Summary) -> String {
     let mut out = format!(
@@ -347,7 +348,12 @@ pub fn human(s: &Summary) -> String {
     }
     for c in &s.constraints {
         let ok = |b: Option<bool>| if b == Some(true) { "" } else { " (violated)" };
-        t.row([c.label.clone(), format!("{}{}", num(c.baseline), ok(c.baseline_ok)), format!("{}{}", num(c.optimum), ok(c.optimum_ok)), format!("{:+.1} %", c.change_percent)]);
+        t.row([
+            c.label.clone(),
+            format!("{}{}", num(c.baseline), ok(c.baseline_ok)),
+            format!("{}{}", num(c.optimum), ok(c.optimum_ok)),
+            format!("{:+.1} %", c.change_percent),
+        ]);
     }
     out += &t.render();
     out += &format!("\nISO 2631-1 at the seat by time simulation ({} h a day):\n", s.hours_per_day);
@@ -453,7 +459,11 @@ fn charts(spec: &Spec, s: &Summary, out: &Outcome) -> Result<Vec<(String, String
             y_label: &yl,
             x_scale: Scale::Linear,
             y_scale: Scale::Linear,
-            series: vec![Series { label: "Pareto front", x: &fx, y: &fy }, Series { label: "baseline", x: &bx, y: &by }, Series { label: "chosen optimum", x: &ox, y: &oy }],
+            series: vec![
+                Series { label: "Pareto front", x: &fx, y: &fy },
+                Series { label: "baseline", x: &bx, y: &by },
+                Series { label: "chosen optimum", x: &ox, y: &oy },
+            ],
             x_range: None,
             y_range: None,
         };
@@ -493,7 +503,8 @@ fn report(s: &Summary, figs: &[(String, String)]) -> String {
     rep.section("verdict", "Verdict", verdict);
     let vars: Vec<Vec<String>> = s.variables.iter().map(|v| vec![v.path.clone(), num(v.min), num(v.max), v.log.to_string(), num(v.baseline), num(v.optimum)]).collect();
     rep.section("variables", "Design variables (SI units)", table(&["variable", "min", "max", "log scale", "baseline", "optimum"], &vars));
-    let mut rows: Vec<Vec<String>> = s.objectives.iter().map(|o| vec![format!("objective: {}", o.label), num(o.baseline), num(o.optimum), format!("{:+.1} %", o.change_percent)]).collect();
+    let mut rows: Vec<Vec<String>> =
+        s.objectives.iter().map(|o| vec![format!("objective: {}", o.label), num(o.baseline), num(o.optimum), format!("{:+.1} %", o.change_percent)]).collect();
     rows.extend(s.constraints.iter().map(|c| vec![format!("constraint: {}", c.label), num(c.baseline), num(c.optimum), format!("{:+.1} %", c.change_percent)]));
     let mut body = table(&["figure", "baseline", "optimum", "change"], &rows);
     let iso_rows: Vec<Vec<String>> = s
@@ -573,7 +584,10 @@ pub fn run(args: &OptimizeArgs) -> Result<()> {
     } else {
         print!("{}", human(&summary));
         match &written {
-            Some(p) => print_written(p, &format!("optimised-model.toml, report.html, summary.json, convergence.csv/.svg{}", if summary.pareto.is_empty() { "" } else { ", pareto.csv/.svg" })),
+            Some(p) => print_written(
+                p,
+                &format!("optimised-model.toml, report.html, summary.json, convergence.csv/.svg{}", if summary.pareto.is_empty() { "" } else { ", pareto.csv/.svg" }),
+            ),
             None => println!("\nAdd --out DIR for the optimised model (TOML for `wbv simulate`), the report and the plots."),
         }
     }

@@ -5,7 +5,9 @@ use clap::{Args, Subcommand};
 
 /// List the built-in models, or print one as TOML to copy and edit.
 #[derive(Args)]
-#[command(after_help = "Kinds: model (complete: vehicle, seat and occupant), vehicle, seat, occupant (parts: combine them in a parts file, or swap them with wbv simulate --vehicle/--seat/--occupant).\n\nExamples:\n  wbv presets\n  wbv presets show saravanan-half-car > my-tractor.toml\n  wbv presets show full-car-boileau-rakheja   # a model from parts")]
+#[command(
+    after_help = "Kinds: model (complete: vehicle, seat and occupant), vehicle, seat, occupant (parts: combine them in a parts file, or swap them with wbv simulate --vehicle/--seat/--occupant).\n\nExamples:\n  wbv presets\n  wbv presets show saravanan-half-car > my-tractor.toml\n  wbv presets show full-car-boileau-rakheja   # a model from parts"
+)]
 pub struct PresetsArgs {
     #[command(subcommand)]
     action: Option<Action>,

@@ -8,7 +8,9 @@ use anyhow::{bail, Result};
 use clap::{Args, ValueEnum};
 use serde::Serialize;
 use wbv::assembly::OutputKind;
-use wbv::freq::random::{random_response_integral, random_response_lyapunov, DelayModel, FrequencyGrid, RandomResponse, RandomRoad, RoadGeometry, RoadSpectrum, TrackCorrelation};
+use wbv::freq::random::{
+    random_response_integral, random_response_lyapunov, DelayModel, FrequencyGrid, RandomResponse, RandomRoad, RoadGeometry, RoadSpectrum, TrackCorrelation,
+};
 use wbv::road::iso8608::{Iso8608, RoadClass};
 use wbv::LinearSystem;
 
@@ -35,7 +37,9 @@ pub enum Tracks {
 
 /// The r.m.s. response to an ISO 8608 random road, without a time run.
 #[derive(Args)]
-#[command(after_help = "Examples:\n  wbv random saravanan-half-car --class C --speed 2\n  wbv random saravanan-full-car --class D --speed 3 --tracks independent --method both\n  wbv random my-tractor.toml --gd 2e-4 --speed 4 --json")]
+#[command(
+    after_help = "Examples:\n  wbv random saravanan-half-car --class C --speed 2\n  wbv random saravanan-full-car --class D --speed 3 --tracks independent --method both\n  wbv random my-tractor.toml --gd 2e-4 --speed 4 --json"
+)]
 pub struct RandomArgs {
     #[command(flatten)]
     pub model: super::ModelArgs,
@@ -119,7 +123,9 @@ pub fn run(args: &RandomArgs) -> Result<()> {
         let grid = FrequencyGrid::default_for(&r, &sys);
         Ok(random_response_integral(&sys, &map, &rows, weighted.map(|w| rows[w]), r, geometry.clone(), DelayModel::Exact, grid)?)
     };
-    let lyap = || -> Result<RandomResponse> { Ok(random_response_lyapunov(&sys, &map, &rows, weighted.map(|w| rows[w]), road(RoadSpectrum::FirstOrder), &geometry, args.pade)?) };
+    let lyap = || -> Result<RandomResponse> {
+        Ok(random_response_lyapunov(&sys, &map, &rows, weighted.map(|w| rows[w]), road(RoadSpectrum::FirstOrder), &geometry, args.pade)?)
+    };
     let (main, second) = match args.method {
         Method::Integral => (integral(RoadSpectrum::IsoBand)?, None),
         Method::Lyapunov => (lyap()?, None),
@@ -130,7 +136,13 @@ pub fn run(args: &RandomArgs) -> Result<()> {
         method = format!("{method}; and {}", s.method);
     }
     let outputs: Vec<Row> = (0..rows.len())
-        .map(|i| Row { name: main.names[i].clone(), quantity: main.kinds[i].name(), unit: main.units[i], rms: main.rms[i], rms_lyapunov: second.as_ref().map(|s| s.rms[i]) })
+        .map(|i| Row {
+            name: main.names[i].clone(),
+            quantity: main.kinds[i].name(),
+            unit: main.units[i],
+            rms: main.rms[i],
+            rms_lyapunov: second.as_ref().map(|s| s.rms[i]),
+        })
         .collect();
     let aw = main.weighted_rms;
     let iso2631 = match (aw, model.seat_body()) {
@@ -138,13 +150,22 @@ pub fn run(args: &RandomArgs) -> Result<()> {
             use wbv_iso2631::assessment::{assess_levels, AxisLevels, AxisSpec, Setup, VdvBasis};
             let spec = AxisSpec::new(wbv_iso2631::Axis::Z, format!("{seat} (vertical)"));
             // A random road is stationary: its VDV over 8 h of it, for a Gaussian response.
-            Some(assess_levels(Setup::seat_health(args.hours), wbv_iso2631::exposure::EIGHT_HOURS_S, &[(spec, AxisLevels { aw: a, basis: VdvBasis::Gaussian })], Vec::new(), Vec::new())?)
+            Some(assess_levels(
+                Setup::seat_health(args.hours),
+                wbv_iso2631::exposure::EIGHT_HOURS_S,
+                &[(spec, AxisLevels { aw: a, basis: VdvBasis::Gaussian })],
+                Vec::new(),
+                Vec::new(),
+            )?)
         }
         _ => None,
     };
     let report = Report {
         model: model.model.name.clone(),
-        road: format!("ISO 8608, Gd(n0) = {:.4e} m³, w = {}, {}–{} cycles/m, tracks {:?}", profile.gd_n0_m3, profile.waviness, profile.n_min, profile.n_max, args.tracks).to_lowercase().replace("iso 8608", "ISO 8608").replace("gd(n0)", "Gd(n0)"),
+        road: format!("ISO 8608, Gd(n0) = {:.4e} m³, w = {}, {}–{} cycles/m, tracks {:?}", profile.gd_n0_m3, profile.waviness, profile.n_min, profile.n_max, args.tracks)
+            .to_lowercase()
+            .replace("iso 8608", "ISO 8608")
+            .replace("gd(n0)", "Gd(n0)"),
         speed_mps: args.speed,
         method,
         seat_aw: aw,

@@ -282,7 +282,8 @@ fn write_outputs(dir: &Path, g: &Generated, band: &Iso8608) -> Result<()> {
     // Sixth-octave averages for the eye (psd.csv keeps every bin): a sum of sinusoids shows
     // as lines at fine resolution, and the class lines are about band levels.
     let smooth = [octave_average(&psd[0].frequency, &psd[0].density, 6), octave_average(&psd[1].frequency, &psd[1].density, 6)];
-    let mut series = vec![Series { label: if same { "profile, 1/6-octave mean (both tracks)" } else { "left track, 1/6-octave mean" }, x: &smooth[0].0, y: &smooth[0].1 }];
+    let mut series =
+        vec![Series { label: if same { "profile, 1/6-octave mean (both tracks)" } else { "left track, 1/6-octave mean" }, x: &smooth[0].0, y: &smooth[0].1 }];
     if !same {
         series.push(Series { label: "right track, 1/6-octave mean", x: &smooth[1].0, y: &smooth[1].1 });
     }
@@ -311,7 +312,16 @@ fn write_outputs(dir: &Path, g: &Generated, band: &Iso8608) -> Result<()> {
     if !same {
         series.push(Series { label: "right track", x: &xs, y: &yr });
     }
-    let chart = Chart { title: "Road profile", x_label: "distance (m)", y_label: "height (m)", x_scale: Scale::Linear, y_scale: Scale::Linear, series, x_range: None, y_range: None };
+    let chart = Chart {
+        title: "Road profile",
+        x_label: "distance (m)",
+        y_label: "height (m)",
+        x_scale: Scale::Linear,
+        y_scale: Scale::Linear,
+        series,
+        x_range: None,
+        y_range: None,
+    };
     write_svg(&chart, &dir.join("profile.svg"), 900, 420)?;
     write_json(dir, "summary.json", summary)?;
     Ok(())

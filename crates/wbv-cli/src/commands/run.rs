@@ -9,16 +9,8 @@ use std::path::Path;
 
 /// The paper's Table 2: r.m.s. accelerations (m/s²) of each mass over 120 s, as printed.
 /// It cannot be reproduced by any single sinusoid (docs/errata.md, Table 2); shown for comparison only.
-const PAPER_TABLE_2: [(&str, f64); 8] = [
-    ("head", 0.24),
-    ("upper_torso", 0.30),
-    ("viscera", 0.31),
-    ("lower_torso", 0.53),
-    ("seat", 0.86),
-    ("body", 1.77),
-    ("front_wheel", 2.37),
-    ("rear_wheel", 1.58),
-];
+const PAPER_TABLE_2: [(&str, f64); 8] =
+    [("head", 0.24), ("upper_torso", 0.30), ("viscera", 0.31), ("lower_torso", 0.53), ("seat", 0.86), ("body", 1.77), ("front_wheel", 2.37), ("rear_wheel", 1.58)];
 
 const WHY_DIFFERENT: &str = "Why the columns differ: the paper gives no excitation (amplitude, frequency, phase) and its \
 Table 2 cannot be reproduced by any single sinusoid of its own model: for a sinusoid the ratios seat/body, \

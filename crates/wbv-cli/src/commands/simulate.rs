@@ -16,7 +16,6 @@ use wbv::{LinearSystem, Model};
 use wbv_iso2631::assessment::{assess_levels, assess_series, Assessment, AxisLevels, AxisSpec, Finding, FindingKind, Setup, VdvBasis};
 use wbv_iso2631::Axis;
 
-
 /// The road: wbv's default sinusoid (docs/models.md §6, wbv's choice), or any road by `--road`.
 #[derive(Args, Clone, Debug)]
 pub struct RoadArgs {
@@ -78,10 +77,7 @@ impl RoadArgs {
             let summary = RoadSummary {
                 kind: "sine",
                 description: road.describe(),
-                spec: format!(
-                    "sine:amplitude={},wavelength={},phase=0,right_phase={}",
-                    spec.amplitude_m, spec.wavelength_m, self.right_phase
-                ),
+                spec: format!("sine:amplitude={},wavelength={},phase=0,right_phase={}", spec.amplitude_m, spec.wavelength_m, self.right_phase),
                 amplitude_m: Some(spec.amplitude_m),
                 wavelength_m: Some(spec.wavelength_m),
                 speed_mps: spec.speed_mps,
@@ -142,12 +138,7 @@ pub struct PartArgs {
 impl PartArgs {
     /// The swaps these options ask for.
     pub fn swaps(&self) -> Result<Swaps> {
-        Ok(Swaps {
-            vehicle: self.vehicle.clone(),
-            seat: self.seat.clone(),
-            occupant: self.occupant.clone(),
-            mount: self.mount.as_deref().map(str::parse).transpose()?,
-        })
+        Ok(Swaps { vehicle: self.vehicle.clone(), seat: self.seat.clone(), occupant: self.occupant.clone(), mount: self.mount.as_deref().map(str::parse).transpose()? })
     }
 }
 
@@ -173,7 +164,9 @@ pub struct RunOptions {
 /// Simulate a model over a road; tabulate r.m.s. and peak absolute acceleration per DOF and the
 /// ISO 2631-1 assessment of the seat.
 #[derive(Args)]
-#[command(after_help = "Examples:\n  wbv simulate saravanan-half-car\n  wbv simulate my-tractor.toml --speed 3 --wavelength 2 --duration 60 --json\n  wbv simulate saravanan-half-car --set seat-body.k=3000 --out results/\n  wbv simulate saravanan-full-car --road iso8608:D --speed 3 --tracks independent --seed 7\n  wbv simulate saravanan-full-car --occupant boileau-rakheja-4dof --road bump:height=0.05,length=0.5,at=10 --duration 20\n  wbv simulate saravanan-full-car --road iso8608:D --tracks exponential:rho=2,width=1.8")]
+#[command(
+    after_help = "Examples:\n  wbv simulate saravanan-half-car\n  wbv simulate my-tractor.toml --speed 3 --wavelength 2 --duration 60 --json\n  wbv simulate saravanan-half-car --set seat-body.k=3000 --out results/\n  wbv simulate saravanan-full-car --road iso8608:D --speed 3 --tracks independent --seed 7\n  wbv simulate saravanan-full-car --occupant boileau-rakheja-4dof --road bump:height=0.05,length=0.5,at=10 --duration 20\n  wbv simulate saravanan-full-car --road iso8608:D --tracks exponential:rho=2,width=1.8"
+)]
 #[command(mut_arg("out", out_help("Write timeseries.csv, summary.json and plots to this folder")))]
 #[command(mut_arg("model", |a| a.help("A preset name or a model file (TOML; a parts file composes a vehicle, seat and occupant)")))]
 pub struct SimulateArgs {
@@ -331,10 +324,7 @@ pub fn seat_assessment(seat: &str, acc: &[f64], opts: &RunOptions) -> Result<Ass
     let skip = ((settle * opts.rate).round() as usize).min(acc.len());
     let mut findings = Vec::new();
     if settle > 0.0 {
-        findings.push(Finding::new(
-            FindingKind::Settle,
-            format!("the first {settle:.2} s of the run (its start-up from rest) are left out of the ISO 2631 metrics"),
-        ));
+        findings.push(Finding::new(FindingKind::Settle, format!("the first {settle:.2} s of the run (its start-up from rest) are left out of the ISO 2631 metrics")));
     }
     let spec = AxisSpec::new(Axis::Z, format!("{seat} (vertical)"));
     Ok(assess_series(Setup::seat_health(opts.hours), opts.rate, &[(spec, &acc[skip..])], findings, Vec::new(), skip as f64 / opts.rate)?)
@@ -407,7 +397,13 @@ pub fn dof_table(summary: &Summary, extra: Option<ExtraColumn>) -> String {
     }
     let mut t = Table::new(header);
     for d in &summary.dofs {
-        let mut row = vec![d.name.clone(), format!("{:.4}", d.rms_acceleration), format!("{:.4}", d.peak_acceleration), d.acceleration_unit.to_string(), format!("{:.3e}", d.rms_displacement)];
+        let mut row = vec![
+            d.name.clone(),
+            format!("{:.4}", d.rms_acceleration),
+            format!("{:.4}", d.peak_acceleration),
+            d.acceleration_unit.to_string(),
+            format!("{:.3e}", d.rms_displacement),
+        ];
         if let Some((_, f)) = extra {
             row.push(f(&d.name).unwrap_or_else(|| "–".into()));
         }
@@ -470,7 +466,13 @@ mod csv_number {
             return;
         }
         if !v.is_finite() {
-            out.extend_from_slice(if v.is_nan() { b"NaN" } else if v > 0.0 { b"inf" } else { b"-inf" });
+            out.extend_from_slice(if v.is_nan() {
+                b"NaN"
+            } else if v > 0.0 {
+                b"inf"
+            } else {
+                b"-inf"
+            });
             return;
         }
         if v < 0.0 {

@@ -46,9 +46,11 @@ fn state_word(s: ExposureState) -> &'static str {
 
 fn exposure_text(e: &DirectiveExposure) -> String {
     let mut s = String::from("Daily exposure (Directive 2002/44/EC: 1.4·a_w on x and y, a_w on z; the highest governs):\n");
-    let parts: Vec<String> = e.axes.iter().map(|a| if a.k == 1.0 { format!("a_w{} {:.3}", a.axis, a.level) } else { format!("1.4·a_w{} {:.3}", a.axis, a.level) }).collect();
+    let parts: Vec<String> =
+        e.axes.iter().map(|a| if a.k == 1.0 { format!("a_w{} {:.3}", a.axis, a.level) } else { format!("1.4·a_w{} {:.3}", a.axis, a.level) }).collect();
     s += &format!("  a_w basis: {} m/s² → {} governs\n", parts.join(", "), e.governing_axis);
-    let vparts: Vec<String> = e.axes.iter().map(|a| if a.k == 1.0 { format!("VDV{} {:.2}", a.axis, a.vdv_level) } else { format!("1.4·VDV{} {:.2}", a.axis, a.vdv_level) }).collect();
+    let vparts: Vec<String> =
+        e.axes.iter().map(|a| if a.k == 1.0 { format!("VDV{} {:.2}", a.axis, a.vdv_level) } else { format!("1.4·VDV{} {:.2}", a.axis, a.vdv_level) }).collect();
     s += &format!("  VDV basis: {} m/s^1.75 over the record → {} governs\n", vparts.join(", "), e.vdv_governing_axis);
     s += &format!(
         "  at this level: action value A(8) {} m/s² reached after {} a day, limit value {} m/s² after {}\n",

@@ -173,7 +173,10 @@ fn record_pictures(figures: &mut Figures, a: &Assessment, traces: &[AxisTrace]) 
             y_label: &y_label,
             x_scale: Scale::Linear,
             y_scale: Scale::Linear,
-            series: vec![Series { label: "highest in each interval", x: &times, y: &t.weighted_max }, Series { label: "lowest in each interval", x: &times, y: &t.weighted_min }],
+            series: vec![
+                Series { label: "highest in each interval", x: &times, y: &t.weighted_max },
+                Series { label: "lowest in each interval", x: &times, y: &t.weighted_min },
+            ],
             x_range: None,
             y_range: None,
         };
@@ -195,7 +198,11 @@ fn record_pictures(figures: &mut Figures, a: &Assessment, traces: &[AxisTrace]) 
                 y_label: &y_label,
                 x_scale: Scale::Linear,
                 y_scale: Scale::Linear,
-                series: vec![Series { label: "1 s running r.m.s.", x: &rt, y: &t.running_rms }, Series { label: &mlabel, x: &mx, y: &my }, Series { label: &alabel, x: &mx, y: &ay }],
+                series: vec![
+                    Series { label: "1 s running r.m.s.", x: &rt, y: &t.running_rms },
+                    Series { label: &mlabel, x: &mx, y: &my },
+                    Series { label: &alabel, x: &mx, y: &ay },
+                ],
                 x_range: None,
                 y_range: None,
             };

@@ -68,7 +68,13 @@ pub fn schematic_svg(model: &Model) -> String {
         }
         let mut s: f64 = 0.0;
         for l in &model.links {
-            let p: Option<Point> = if l.upper == body.name { Some(l.upper_at) } else if l.lower == body.name { Some(l.lower_at) } else { None };
+            let p: Option<Point> = if l.upper == body.name {
+                Some(l.upper_at)
+            } else if l.lower == body.name {
+                Some(l.lower_at)
+            } else {
+                None
+            };
             if let Some(p) = p {
                 s = s.max((p.x + OBLIQUE * p.y).abs());
             }

@@ -1,14 +1,14 @@
 //! The report of a simulation (`wbv run`, `wbv simulate --out`).
 
-use super::{esc, inline_svg, schematic::schematic_svg, table, Figures, Report};
 pub use super::Figure;
+use super::{esc, inline_svg, schematic::schematic_svg, table, Figures, Report};
 use crate::commands::simulate::Outcome;
 use crate::plot::{Chart, Scale, Series};
 use anyhow::Result;
-use wbv::freq::C64 as Complex;
 use std::fmt::Write;
 use wbv::assembly::OutputKind;
 use wbv::equations::equations;
+use wbv::freq::C64 as Complex;
 use wbv::LinearSystem;
 
 /// Optional comparison with the paper's Table 2: (DOF, r.m.s. acceleration m/s²) and the
@@ -93,7 +93,16 @@ pub fn simulation_report(outcome: &Outcome, paper: Option<PaperTable>, png_dir: 
         let Some(a) = r.get(&d.name, OutputKind::Acceleration) else { continue };
         let ylabel = format!("acceleration ({})", d.acceleration_unit);
         for (suffix, range, title) in [("", 0..r.samples, format!("{}: whole run", d.name)), ("_zoom", z0..r.samples, format!("{}: last {zoom_s} s", d.name))] {
-            let chart = Chart { title: &title, x_label: "time (s)", y_label: &ylabel, x_scale: Scale::Linear, y_scale: Scale::Linear, series: vec![Series { label: &d.name, x: &t[range.clone()], y: &a[range] }], x_range: None, y_range: None };
+            let chart = Chart {
+                title: &title,
+                x_label: "time (s)",
+                y_label: &ylabel,
+                x_scale: Scale::Linear,
+                y_scale: Scale::Linear,
+                series: vec![Series { label: &d.name, x: &t[range.clone()], y: &a[range] }],
+                x_range: None,
+                y_range: None,
+            };
             let s = figures.add(&chart, &format!("acceleration_{}{suffix}", d.name), 900, 300)?;
             let _ = write!(b, "<figure>{s}</figure>");
         }
@@ -109,7 +118,13 @@ pub fn simulation_report(outcome: &Outcome, paper: Option<PaperTable>, png_dir: 
         .dofs
         .iter()
         .map(|d| {
-            let mut row = vec![d.name.clone(), format!("{:.4}", d.rms_acceleration), format!("{:.4}", d.peak_acceleration), d.acceleration_unit.to_string(), format!("{:.3e}", d.rms_displacement)];
+            let mut row = vec![
+                d.name.clone(),
+                format!("{:.4}", d.rms_acceleration),
+                format!("{:.4}", d.peak_acceleration),
+                d.acceleration_unit.to_string(),
+                format!("{:.3e}", d.rms_displacement),
+            ];
             if let Some(p) = &paper {
                 row.push(p.rows.iter().find(|(n, _)| *n == d.name).map(|(_, a)| format!("{a:.2}")).unwrap_or_else(|| "–".into()));
             }
@@ -145,7 +160,16 @@ pub fn simulation_report(outcome: &Outcome, paper: Option<PaperTable>, png_dir: 
     }
     let heave: Vec<usize> = (0..sys.n()).filter(|&i| sys.dofs[i].unit() == "m").collect();
     let series: Vec<Series> = heave.iter().filter(|&&i| mags[i].len() == freqs.len()).map(|&i| Series { label: &sys.dofs[i].name, x: &freqs, y: &mags[i] }).collect();
-    let chart = Chart { title: "Transmissibility from the road (all contacts, with their delays)", x_label: "frequency (Hz)", y_label: "|displacement / road displacement| (–)", x_scale: Scale::Log10, y_scale: Scale::Log10, series, x_range: None, y_range: None };
+    let chart = Chart {
+        title: "Transmissibility from the road (all contacts, with their delays)",
+        x_label: "frequency (Hz)",
+        y_label: "|displacement / road displacement| (–)",
+        x_scale: Scale::Log10,
+        y_scale: Scale::Log10,
+        series,
+        x_range: None,
+        y_range: None,
+    };
     let road_svg = figures.add(&chart, "transmissibility_road", 900, 450)?;
     let mut b = format!("<p>Road moving every contact with its delay at {} m/s.</p><figure>{road_svg}</figure>", sum.road.speed_mps);
     if model.body_index("head").is_some() {
@@ -153,7 +177,16 @@ pub fn simulation_report(outcome: &Outcome, paper: Option<PaperTable>, png_dir: 
             Ok(o) => {
                 let m: Vec<f64> = o.seat_to_head.iter().map(|z| z.norm()).collect();
                 let (ipk, pk) = m.iter().cloned().enumerate().fold((0, 0.0), |a, (i, v)| if v > a.1 { (i, v) } else { a });
-                let chart = Chart { title: "Seat-to-head transmissibility (occupant on a rigid seat)", x_label: "frequency (Hz)", y_label: "|head / seat acceleration| (–)", x_scale: Scale::Log10, y_scale: Scale::Linear, series: vec![Series { label: "seat to head", x: &freqs, y: &m }], x_range: None, y_range: None };
+                let chart = Chart {
+                    title: "Seat-to-head transmissibility (occupant on a rigid seat)",
+                    x_label: "frequency (Hz)",
+                    y_label: "|head / seat acceleration| (–)",
+                    x_scale: Scale::Log10,
+                    y_scale: Scale::Linear,
+                    series: vec![Series { label: "seat to head", x: &freqs, y: &m }],
+                    x_range: None,
+                    y_range: None,
+                };
                 let s = figures.add(&chart, "seat_to_head", 900, 400)?;
                 let _ = write!(b, "<p>Seat-to-head transmissibility peaks at {pk:.2} near {:.2} Hz.</p><figure>{s}</figure>", freqs[ipk]);
             }

@@ -70,27 +70,57 @@ pub fn caution_zone_chart(figures: &mut Figures, zones: &Zones, hours_per_day: O
     let _ = write!(s, "<text x=\"{:.1}\" y=\"{:.1}\" fill=\"#555\">below the zone: effects not clearly documented</text>", x_of(0.3), y_of(0.14));
     let _ = write!(s, "<text x=\"{:.1}\" y=\"{:.1}\" fill=\"#8a5a00\">caution zone</text>", x_of(0.5), y_of(1.45));
     let _ = write!(s, "<text x=\"{:.1}\" y=\"{:.1}\" fill=\"#8a2000\">above the zone: health risks likely</text>", x_of(0.5), y_of(6.5));
-    let _ = write!(s, "<text x=\"{:.1}\" y=\"{:.1}\" fill=\"#777\" font-size=\"11\" text-anchor=\"middle\">4–8 h: the basis of Annex B</text>", (x_of(4.0) + x_of(8.0)) / 2.0, H - BOTTOM - 6.0);
+    let _ = write!(
+        s,
+        "<text x=\"{:.1}\" y=\"{:.1}\" fill=\"#777\" font-size=\"11\" text-anchor=\"middle\">4–8 h: the basis of Annex B</text>",
+        (x_of(4.0) + x_of(8.0)) / 2.0,
+        H - BOTTOM - 6.0
+    );
     // axes, ticks in hours from minutes to 24 h
     let _ = write!(s, "<rect x=\"{LEFT}\" y=\"{TOP}\" width=\"{}\" height=\"{}\" fill=\"none\" stroke=\"#333\"/>", W - LEFT - RIGHT, H - TOP - BOTTOM);
     for (h, label) in [(10.0 / 60.0, "10 min"), (0.5, "30 min"), (1.0, "1 h"), (2.0, "2 h"), (4.0, "4 h"), (8.0, "8 h"), (16.0, "16 h"), (24.0, "24 h")] {
         let x = x_of(h);
-        let _ = write!(s, "<line x1=\"{x:.1}\" y1=\"{}\" x2=\"{x:.1}\" y2=\"{}\" stroke=\"#333\"/><text x=\"{x:.1}\" y=\"{}\" text-anchor=\"middle\">{label}</text>", H - BOTTOM, H - BOTTOM + 6.0, H - BOTTOM + 22.0);
+        let _ = write!(
+            s,
+            "<line x1=\"{x:.1}\" y1=\"{}\" x2=\"{x:.1}\" y2=\"{}\" stroke=\"#333\"/><text x=\"{x:.1}\" y=\"{}\" text-anchor=\"middle\">{label}</text>",
+            H - BOTTOM,
+            H - BOTTOM + 6.0,
+            H - BOTTOM + 22.0
+        );
     }
     for v in [0.1, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0] {
         let y = y_of(v);
-        let _ = write!(s, "<line x1=\"{}\" y1=\"{y:.1}\" x2=\"{LEFT}\" y2=\"{y:.1}\" stroke=\"#333\"/><text x=\"{}\" y=\"{:.1}\" text-anchor=\"end\">{v}</text>", LEFT - 6.0, LEFT - 10.0, y + 4.0);
+        let _ = write!(
+            s,
+            "<line x1=\"{}\" y1=\"{y:.1}\" x2=\"{LEFT}\" y2=\"{y:.1}\" stroke=\"#333\"/><text x=\"{}\" y=\"{:.1}\" text-anchor=\"end\">{v}</text>",
+            LEFT - 6.0,
+            LEFT - 10.0,
+            y + 4.0
+        );
     }
     let _ = write!(s, "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">daily exposure duration</text>", (LEFT + W - RIGHT) / 2.0, H - 12.0);
-    let _ = write!(s, "<text transform=\"translate(22 {}) rotate(-90)\" text-anchor=\"middle\">weighted r.m.s. acceleration k·a_w (m/s²)</text>", (TOP + H - BOTTOM) / 2.0);
+    let _ =
+        write!(s, "<text transform=\"translate(22 {}) rotate(-90)\" text-anchor=\"middle\">weighted r.m.s. acceleration k·a_w (m/s²)</text>", (TOP + H - BOTTOM) / 2.0);
     // legend
-    let _ = write!(s, "<text x=\"{}\" y=\"{}\" font-size=\"11\" fill=\"#8a5a00\">shaded dashed: zone by eq. (B.1), a_w·T^½; shaded dotted: zone by eq. (B.2), a_w·T^¼</text>", LEFT + 8.0, TOP + 16.0);
+    let _ = write!(
+        s,
+        "<text x=\"{}\" y=\"{}\" font-size=\"11\" fill=\"#8a5a00\">shaded dashed: zone by eq. (B.1), a_w·T^½; shaded dotted: zone by eq. (B.2), a_w·T^¼</text>",
+        LEFT + 8.0,
+        TOP + 16.0
+    );
     // this exposure
     let label = format!("{} axis: k·a_w = {:.2} m/s²", zones.axis, zones.level);
     match hours_per_day {
         Some(h) => {
             let (x, y) = (x_of(h.clamp(T_RANGE.0, T_RANGE.1)), y_of(zones.level));
-            let _ = write!(s, "<circle cx=\"{x:.1}\" cy=\"{y:.1}\" r=\"6\" fill=\"#111\"/><text x=\"{:.1}\" y=\"{:.1}\" font-weight=\"bold\">{} for {}</text>", x + 10.0, y - 8.0, esc(&label), esc(&format_hours(h)));
+            let _ = write!(
+                s,
+                "<circle cx=\"{x:.1}\" cy=\"{y:.1}\" r=\"6\" fill=\"#111\"/><text x=\"{:.1}\" y=\"{:.1}\" font-weight=\"bold\">{} for {}</text>",
+                x + 10.0,
+                y - 8.0,
+                esc(&label),
+                esc(&format_hours(h))
+            );
         }
         None => {
             let y = y_of(zones.level);

@@ -104,13 +104,21 @@ pub fn judge(input: JudgeInput) -> Assessment {
         let a8_state = a8.map(|v| ExposureState::of(v, exposure::ACTION_A8, exposure::LIMIT_A8));
         let vdv_state = vdv_day.map(|v| ExposureState::of(v, exposure::ACTION_VDV, exposure::LIMIT_VDV));
         match (a8, a8_state) {
-            (Some(v), Some(ExposureState::AboveLimit)) => warnings.push(format!("A(8) = {v:.2} m/s² exceeds the Directive 2002/44/EC limit value {} m/s²", exposure::LIMIT_A8)),
-            (Some(v), Some(ExposureState::AboveAction)) => warnings.push(format!("A(8) = {v:.2} m/s² exceeds the Directive 2002/44/EC action value {} m/s²", exposure::ACTION_A8)),
+            (Some(v), Some(ExposureState::AboveLimit)) => {
+                warnings.push(format!("A(8) = {v:.2} m/s² exceeds the Directive 2002/44/EC limit value {} m/s²", exposure::LIMIT_A8))
+            }
+            (Some(v), Some(ExposureState::AboveAction)) => {
+                warnings.push(format!("A(8) = {v:.2} m/s² exceeds the Directive 2002/44/EC action value {} m/s²", exposure::ACTION_A8))
+            }
             _ => {}
         }
         match (vdv_day, vdv_state) {
-            (Some(v), Some(ExposureState::AboveLimit)) => warnings.push(format!("the daily VDV {v:.1} m/s^1.75 exceeds the Directive's limit value {} m/s^1.75", exposure::LIMIT_VDV)),
-            (Some(v), Some(ExposureState::AboveAction)) => warnings.push(format!("the daily VDV {v:.1} m/s^1.75 exceeds the Directive's action value {} m/s^1.75", exposure::ACTION_VDV)),
+            (Some(v), Some(ExposureState::AboveLimit)) => {
+                warnings.push(format!("the daily VDV {v:.1} m/s^1.75 exceeds the Directive's limit value {} m/s^1.75", exposure::LIMIT_VDV))
+            }
+            (Some(v), Some(ExposureState::AboveAction)) => {
+                warnings.push(format!("the daily VDV {v:.1} m/s^1.75 exceeds the Directive's action value {} m/s^1.75", exposure::ACTION_VDV))
+            }
             _ => {}
         }
         let vdv_hours = |thr: f64| if duration_s > 0.0 { finite(exposure::hours_to_reach_vdv(vgov.vdv_level, duration_s, thr)) } else { None };
@@ -166,24 +174,14 @@ pub fn judge(input: JudgeInput) -> Assessment {
                 above_after_h: finite(zones::hours_to_fourth_bound(level, VDV_ZONE.1)),
                 zone: hours.map(|h| zones::health_caution_zone_fourth(level, h)),
             };
-            Some(Zones {
-                axis: top.axis,
-                level,
-                meaning: sqrt.zone.map(|z| z.meaning()),
-                sqrt,
-                fourth,
-                vdv: e.vdv_day.map(zones::health_caution_zone_vdv),
-            })
+            Some(Zones { axis: top.axis, level, meaning: sqrt.zone.map(|z| z.meaning()), sqrt, fourth, vdv: e.vdv_day.map(zones::health_caution_zone_vdv) })
         }
         _ => None,
     };
 
     // Annex C: the total value with the comfort factors.
     let comfort = scaled.then(|| {
-        let parts: Vec<(f64, f64)> = axes
-            .iter()
-            .map(|a| (axis_weighting(setup.position, a.axis, Purpose::Comfort).map(|(_, k)| k).unwrap_or(a.k), a.aw))
-            .collect();
+        let parts: Vec<(f64, f64)> = axes.iter().map(|a| (axis_weighting(setup.position, a.axis, Purpose::Comfort).map(|(_, k)| k).unwrap_or(a.k), a.aw)).collect();
         let value = crate::axes::vibration_total_value(&parts);
         Comfort {
             value,
@@ -240,11 +238,7 @@ pub fn judge(input: JudgeInput) -> Assessment {
 
 fn verdict(setup: &Setup, e: Option<&DirectiveExposure>, z: Option<&Zones>, c: Option<&Comfort>, no_translation: bool) -> Verdict {
     let comfort_text = |c: &Comfort| {
-        format!(
-            "Comfort: a_v = {:.2} m/s² is {} (ISO 2631-1 Annex C).",
-            c.value,
-            if c.labels.is_empty() { "not classified".to_string() } else { c.labels.join(" to ") }
-        )
+        format!("Comfort: a_v = {:.2} m/s² is {} (ISO 2631-1 Annex C).", c.value, if c.labels.is_empty() { "not classified".to_string() } else { c.labels.join(" to ") })
     };
     if setup.units == DeclaredUnits::FullScale {
         return Verdict { state: VerdictState::NotJudged, text: "No exposure verdict: the record is in full-scale units (give --scale to assess it).".into() };

@@ -22,8 +22,8 @@ pub mod traces;
 pub use day::{combine_day, DayPart, PartAxis};
 pub use findings::{Finding, FindingKind};
 pub use judge::{judge, JudgeInput};
+pub use streaming::{assess_levels, assess_series, weighting_for, Assessor, AxisLevels, ShockPass};
 pub use traces::AxisTrace;
-pub use streaming::{assess_levels, assess_series, weighting_for, AxisLevels, Assessor, ShockPass};
 
 use crate::axes::{Axis, Position, Purpose};
 use crate::weighting::Weighting;
@@ -90,7 +90,14 @@ impl Default for Person {
 impl Setup {
     /// Health on the seat, m/s², ISO 2631-5 when called for.
     pub fn seat_health(hours_per_day: Option<f64>) -> Setup {
-        Setup { position: Position::Seat, purpose: Purpose::Health, hours_per_day, units: DeclaredUnits::MetresPerSecondSquared, shock: ShockRequest::Auto, person: Person::default() }
+        Setup {
+            position: Position::Seat,
+            purpose: Purpose::Health,
+            hours_per_day,
+            units: DeclaredUnits::MetresPerSecondSquared,
+            shock: ShockRequest::Auto,
+            person: Person::default(),
+        }
     }
 }
 

@@ -16,10 +16,7 @@ pub fn weighting_for(setup: &Setup, spec: &AxisSpec, notes: &mut Vec<String>) ->
     match (spec.weighting, table) {
         (Some(w), Ok((_, k))) => Ok((w, k)),
         (Some(w), Err(_)) => {
-            notes.push(format!(
-                "Axis {}: ISO 2631-1 gives no {} factor at the {}; k = 1 with the weighting {w} asked for.",
-                spec.axis, setup.purpose, setup.position
-            ));
+            notes.push(format!("Axis {}: ISO 2631-1 gives no {} factor at the {}; k = 1 with the weighting {w} asked for.", spec.axis, setup.purpose, setup.position));
             Ok((w, 1.0))
         }
         (None, t) => t,
@@ -75,7 +72,15 @@ impl Assessor {
         let mut channels: Vec<Channel> = Vec::new();
         for spec in axes {
             if channels.iter().any(|c| c.spec.axis == spec.axis) {
-                return Err(Iso2631Error::invalid("axes", format!("axis {} is given twice ({} and {})", spec.axis, channels.iter().find(|c| c.spec.axis == spec.axis).map(|c| c.spec.source.as_str()).unwrap_or(""), spec.source)));
+                return Err(Iso2631Error::invalid(
+                    "axes",
+                    format!(
+                        "axis {} is given twice ({} and {})",
+                        spec.axis,
+                        channels.iter().find(|c| c.spec.axis == spec.axis).map(|c| c.spec.source.as_str()).unwrap_or(""),
+                        spec.source
+                    ),
+                ));
             }
             let (weighting, k) = weighting_for(&setup, &spec, &mut notes)?;
             // Motion sickness (MSDV, Wf) concerns vertical motion only.
@@ -200,7 +205,14 @@ impl Assessor {
 }
 
 /// Assesses series held in memory (a simulation): both passes over the slices.
-pub fn assess_series(setup: Setup, rate_hz: f64, series: &[(AxisSpec, &[f64])], findings: Vec<Finding>, notes: Vec<String>, settle_s: f64) -> Result<Assessment, Iso2631Error> {
+pub fn assess_series(
+    setup: Setup,
+    rate_hz: f64,
+    series: &[(AxisSpec, &[f64])],
+    findings: Vec<Finding>,
+    notes: Vec<String>,
+    settle_s: f64,
+) -> Result<Assessment, Iso2631Error> {
     let mut a = Assessor::new(setup, rate_hz, series.iter().map(|(s, _)| s.clone()).collect())?;
     for (i, (_, x)) in series.iter().enumerate() {
         for chunk in x.chunks(4096) {
@@ -229,7 +241,13 @@ pub struct AxisLevels {
 /// Assesses levels from the frequency domain over a stated `duration_s` (s): for a sine,
 /// VDV = a_w·√2·(3T/8)^¼, peak √2·a_w, MTVV = a_w; for a Gaussian process VDV = a_w·(3T)^¼
 /// (E[a⁴] = 3σ⁴, an assumption stated in the notes), no peak or MTVV.
-pub fn assess_levels(setup: Setup, duration_s: f64, levels: &[(AxisSpec, AxisLevels)], findings: Vec<Finding>, mut notes: Vec<String>) -> Result<Assessment, Iso2631Error> {
+pub fn assess_levels(
+    setup: Setup,
+    duration_s: f64,
+    levels: &[(AxisSpec, AxisLevels)],
+    findings: Vec<Finding>,
+    mut notes: Vec<String>,
+) -> Result<Assessment, Iso2631Error> {
     let mut axes = Vec::new();
     let mut gaussian = false;
     for (spec, l) in levels {

@@ -194,14 +194,10 @@ impl MetricsAccumulator {
             ));
         }
         if mtvv_ratio > MTVV_RATIO_LIMIT {
-            warnings.push(format!(
-                "MTVV/a_w = {mtvv_ratio:.2} is above {MTVV_RATIO_LIMIT}: the basic method alone is not sufficient (ISO 2631-1 §6.3.3)"
-            ));
+            warnings.push(format!("MTVV/a_w = {mtvv_ratio:.2} is above {MTVV_RATIO_LIMIT}: the basic method alone is not sufficient (ISO 2631-1 §6.3.3)"));
         }
         if vdv_ratio > VDV_RATIO_LIMIT {
-            warnings.push(format!(
-                "VDV/(a_w T^1/4) = {vdv_ratio:.2} is above {VDV_RATIO_LIMIT}: the basic method alone is not sufficient (ISO 2631-1 §6.3.3)"
-            ));
+            warnings.push(format!("VDV/(a_w T^1/4) = {vdv_ratio:.2} is above {VDV_RATIO_LIMIT}: the basic method alone is not sufficient (ISO 2631-1 §6.3.3)"));
         }
         let msdv = self.motion_sickness.then(|| (sum2 * dt).sqrt());
         Ok(AxisMetrics {

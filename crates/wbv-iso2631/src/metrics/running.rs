@@ -28,18 +28,7 @@ impl LinearRunningRms {
     pub fn new(fs: f64, tau_s: f64, block: usize) -> Self {
         let block = block.max(1);
         let nblocks = ((fs * tau_s / block as f64).round() as usize).max(1);
-        LinearRunningRms {
-            fs,
-            block,
-            ring: vec![0.0; nblocks],
-            head: 0,
-            filled: 0,
-            fill: 0,
-            partial: 0.0,
-            window: 0.0,
-            total: 0.0,
-            max_window: None,
-        }
+        LinearRunningRms { fs, block, ring: vec![0.0; nblocks], head: 0, filled: 0, fill: 0, partial: 0.0, window: 0.0, total: 0.0, max_window: None }
     }
 
     /// Samples that still fit in the current block.

@@ -51,12 +51,7 @@ impl CsvRecord {
         let file = path.display().to_string();
         let f = File::open(path).map_err(|e| Iso2631Error::Io { file: file.clone(), source: e })?;
         let mut reader = ::csv::ReaderBuilder::new().has_headers(true).trim(::csv::Trim::All).comment(Some(b'#')).from_reader(BufReader::new(f));
-        let header: Vec<String> = reader
-            .headers()
-            .map_err(|e| Iso2631Error::Format { file: file.clone(), message: e.to_string() })?
-            .iter()
-            .map(str::to_string)
-            .collect();
+        let header: Vec<String> = reader.headers().map_err(|e| Iso2631Error::Format { file: file.clone(), message: e.to_string() })?.iter().map(str::to_string).collect();
         if header.is_empty() || header.iter().all(|h| h.is_empty()) {
             return Err(Iso2631Error::EmptyRecord { file });
         }
@@ -73,11 +68,7 @@ impl CsvRecord {
                     axes.push(axis);
                     cols.push(c);
                 } else if opts.only_axes.contains(&axis) {
-                    return Err(Iso2631Error::UnknownColumn {
-                        file,
-                        name: format!("{} (for axis {axis})", default_names(axis).join("/")),
-                        known: known(),
-                    });
+                    return Err(Iso2631Error::UnknownColumn { file, name: format!("{} (for axis {axis})", default_names(axis).join("/")), known: known() });
                 }
             }
             if axes.is_empty() {
@@ -101,11 +92,7 @@ impl CsvRecord {
             None if opts.rate_hz.is_none() => {
                 let c = ["t", "time", "time_s", "t_s", "time (s)"].iter().find_map(|n| find(n));
                 if c.is_none() {
-                    return Err(Iso2631Error::UnknownColumn {
-                        file,
-                        name: "t/time/time_s (no --rate given, so a time column is needed)".into(),
-                        known: known(),
-                    });
+                    return Err(Iso2631Error::UnknownColumn { file, name: "t/time/time_s (no --rate given, so a time column is needed)".into(), known: known() });
                 }
                 c
             }

@@ -67,16 +67,7 @@ impl WavRecord {
         }
         let float = spec.sample_format == hound::SampleFormat::Float;
         let full = if float { 1.0 } else { 2f64.powi(spec.bits_per_sample as i32 - 1) };
-        Ok(WavRecord {
-            file,
-            reader,
-            axes,
-            channels,
-            rate: spec.sample_rate as f64,
-            factor: opts.scale * opts.units.to_si() / full,
-            float,
-            frame: 0,
-        })
+        Ok(WavRecord { file, reader, axes, channels, rate: spec.sample_rate as f64, factor: opts.scale * opts.units.to_si() / full, float, frame: 0 })
     }
 }
 

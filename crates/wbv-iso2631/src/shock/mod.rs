@@ -37,8 +37,7 @@ mod risk;
 
 pub use dose::{daily_dose, dose_from_peaks, DailyCondition, ShockDose, SpinalDose};
 pub use risk::{
-    daily_stress, daily_stress_mpa, injury_probability, r_factor, r_for_probability, ultimate_strength_mpa, ExposureHistory, Sex, SexConstants,
-    ShockAssessment,
+    daily_stress, daily_stress_mpa, injury_probability, r_factor, r_for_probability, ultimate_strength_mpa, ExposureHistory, Sex, SexConstants, ShockAssessment,
 };
 
 use crate::complex::C64;

@@ -254,10 +254,7 @@ impl ShockAssessment {
             );
         }
         if history.start_age_years < 18.0 {
-            notes.push(format!(
-                "Exposure starts at age {}: the strength model is for adult spines (assumed from 18 years).",
-                history.start_age_years
-            ));
+            notes.push(format!("Exposure starts at age {}: the strength model is for adult spines (assumed from 18 years).", history.start_age_years));
         }
         if history.end_age_years() > 65.0 {
             notes.push(format!(

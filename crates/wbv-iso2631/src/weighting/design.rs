@@ -78,7 +78,15 @@ fn three_point(sec: &AnalogSection, fs: f64, a: [f64; 2], wm: f64) -> Biquad {
 /// The natural frequency of the section (rad/s): of the denominator, or of the numerator when
 /// the denominator is constant.
 fn corner_omega(sec: &AnalogSection) -> f64 {
-    let q = |p: [f64; 3]| if p[2] > 0.0 { (p[0] / p[2]).sqrt() } else if p[1] > 0.0 { p[0] / p[1] } else { 0.0 };
+    let q = |p: [f64; 3]| {
+        if p[2] > 0.0 {
+            (p[0] / p[2]).sqrt()
+        } else if p[1] > 0.0 {
+            p[0] / p[1]
+        } else {
+            0.0
+        }
+    };
     let w = q(sec.d);
     if w > 0.0 {
         w
@@ -123,12 +131,11 @@ fn spectral_factor(b0: f64, b1: f64, b2: f64) -> [f64; 3] {
     let w = b0.max(0.0).sqrt(); // b0 + b1 + b2
     let v = b1.max(0.0).sqrt(); // b0 − b1 + b2
     let s = 0.5 * (w + v); // b0 + b2
-    // b0·b2 = −B2/4; a negative discriminant means no real factor matches all three points
-    // exactly: keep DC and Nyquist exact and take the closest real factor.
+                           // b0·b2 = −B2/4; a negative discriminant means no real factor matches all three points
+                           // exactly: keep DC and Nyquist exact and take the closest real factor.
     let disc = (s * s + b2).max(0.0).sqrt();
     let c0 = 0.5 * (s + disc);
     let c2 = s - c0;
     let c1 = 0.5 * (w - v);
     [c0, c1, c2]
 }
-

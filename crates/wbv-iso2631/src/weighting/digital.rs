@@ -132,7 +132,11 @@ impl DigitalWeighting {
         let [[mut x1, mut x2], [mut u1, mut u2], [mut v1, mut v2], [mut w1, mut w2], [mut z1, mut z2]] = self.hist;
         #[inline(always)]
         fn madd<const FMA: bool>(a: f64, b: f64, c: f64) -> f64 {
-            if FMA { a.mul_add(b, c) } else { a * b + c }
+            if FMA {
+                a.mul_add(b, c)
+            } else {
+                a * b + c
+            }
         }
         #[inline(always)]
         fn step<const FMA: bool>(c: &Biquad, x0: f64, x1: f64, x2: f64, y1: f64, y2: f64) -> f64 {

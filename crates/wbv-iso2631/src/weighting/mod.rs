@@ -100,17 +100,8 @@ impl AnalogSection {
 
 impl Weighting {
     /// All nine weightings, in alphabetical order.
-    pub const ALL: [Weighting; 9] = [
-        Weighting::Wb,
-        Weighting::Wc,
-        Weighting::Wd,
-        Weighting::We,
-        Weighting::Wf,
-        Weighting::Wh,
-        Weighting::Wj,
-        Weighting::Wk,
-        Weighting::Wm,
-    ];
+    pub const ALL: [Weighting; 9] =
+        [Weighting::Wb, Weighting::Wc, Weighting::Wd, Weighting::We, Weighting::Wf, Weighting::Wh, Weighting::Wj, Weighting::Wk, Weighting::Wm];
 
     /// The name as printed in the standards ("Wk").
     pub fn name(self) -> &'static str {
@@ -129,20 +120,7 @@ impl Weighting {
 
     /// The analog parameters, as in `iso8041/filter_parameters.csv` (ISO 8041-1 Table 3).
     pub fn params(self) -> WeightingParams {
-        let p = |f1, f2, f3, f4, q4, f5, q5, f6, q6, k| WeightingParams {
-            f1,
-            q1: Q_BW,
-            f2,
-            q2: Q_BW,
-            f3,
-            f4,
-            q4,
-            f5,
-            q5,
-            f6,
-            q6,
-            k,
-        };
+        let p = |f1, f2, f3, f4, q4, f5, q5, f6, q6, k| WeightingParams { f1, q1: Q_BW, f2, q2: Q_BW, f3, f4, q4, f5, q5, f6, q6, k };
         match self {
             Weighting::Wk => p(0.4, 100.0, 12.5, 12.5, 0.63, 2.37, 0.91, 3.35, 0.91, 1.0),
             Weighting::Wd => p(0.4, 100.0, 2.0, 2.0, 0.63, INF, 0.0, INF, 0.0, 1.0),
@@ -234,9 +212,6 @@ impl FromStr for Weighting {
             .iter()
             .copied()
             .find(|w| w.name().eq_ignore_ascii_case(t))
-            .ok_or_else(|| Iso2631Error::UnknownWeighting {
-                name: s.to_string(),
-                known: Weighting::ALL.iter().map(|w| w.name()).collect::<Vec<_>>().join(", "),
-            })
+            .ok_or_else(|| Iso2631Error::UnknownWeighting { name: s.to_string(), known: Weighting::ALL.iter().map(|w| w.name()).collect::<Vec<_>>().join(", ") })
     }
 }

@@ -98,11 +98,7 @@ pub(crate) fn explain_failure(w: Weighting, fs_hz: f64) -> String {
     let rep = check(w, fs_hz);
     match rep.reason {
         Some(r) => r,
-        None => format!(
-            "below the lowest rate verified against ISO 8041-1 tolerance; worst deviation {:.1} % at {:.3} Hz",
-            rep.worst_deviation * 100.0,
-            rep.worst_at_hz
-        ),
+        None => format!("below the lowest rate verified against ISO 8041-1 tolerance; worst deviation {:.1} % at {:.3} Hz", rep.worst_deviation * 100.0, rep.worst_at_hz),
     }
 }
 

@@ -216,12 +216,7 @@ impl LinearSystem {
     fn check_grounded(&self) -> Result<()> {
         let scale = self.k.amax().max(f64::MIN_POSITIVE);
         let eig = nalgebra::SymmetricEigen::new(self.k.clone() / scale);
-        let (imin, &lmin) = eig
-            .eigenvalues
-            .iter()
-            .enumerate()
-            .min_by(|a, b| a.1.total_cmp(b.1))
-            .expect("at least one DOF");
+        let (imin, &lmin) = eig.eigenvalues.iter().enumerate().min_by(|a, b| a.1.total_cmp(b.1)).expect("at least one DOF");
         if lmin > 1e-12 {
             return Ok(());
         }

@@ -119,11 +119,7 @@ impl LinearSystem {
         c.view_mut((2 * n, n), (n, n)).copy_from(&(-&mc * &minv));
         d.view_mut((2 * n, 0), (n, nc)).copy_from(&(&minv * (&self.bk - &self.c * &minv * &self.bc)));
         e.view_mut((2 * n, 0), (n, nc)).copy_from(&(&minv * &self.bc));
-        for (kind, u_lin, u_rot) in [
-            (OutputKind::Displacement, "m", "rad"),
-            (OutputKind::Velocity, "m/s", "rad/s"),
-            (OutputKind::Acceleration, "m/s²", "rad/s²"),
-        ] {
+        for (kind, u_lin, u_rot) in [(OutputKind::Displacement, "m", "rad"), (OutputKind::Velocity, "m/s", "rad/s"), (OutputKind::Acceleration, "m/s²", "rad/s²")] {
             for i in 0..n {
                 names.push(self.dofs[i].name.clone());
                 kinds.push(kind);

@@ -348,10 +348,7 @@ impl FrfEvaluator {
 
 /// The error of an exactly singular iωI − A (or dynamic stiffness) at `omega` (rad/s).
 fn singular(omega: f64) -> WbvError {
-    WbvError::Option(format!(
-        "the dynamic stiffness is singular at {:.6} Hz (an undamped resonance hit exactly)",
-        omega / (2.0 * std::f64::consts::PI)
-    ))
+    WbvError::Option(format!("the dynamic stiffness is singular at {:.6} Hz (an undamped resonance hit exactly)", omega / (2.0 * std::f64::consts::PI)))
 }
 
 impl DirectFrf {

@@ -25,8 +25,7 @@ pub fn lyapunov(a: &DMatrix<f64>, q: &DMatrix<f64>) -> Result<DMatrix<f64>> {
     let mut ab = a.clone();
     let d = balance(&mut ab);
     let qb = DMatrix::from_fn(n, n, |i, j| q[(i, j)] / (d[i] * d[j]));
-    let schur = nalgebra::Schur::try_new(ab, f64::EPSILON, 0)
-        .ok_or_else(|| WbvError::Option("the Schur decomposition of the state matrix did not converge".into()))?;
+    let schur = nalgebra::Schur::try_new(ab, f64::EPSILON, 0).ok_or_else(|| WbvError::Option("the Schur decomposition of the state matrix did not converge".into()))?;
     let (u, t) = schur.unpack();
     let f = u.transpose() * qb * &u;
     let y = solve_quasi_triangular(&t, &f)?;

@@ -74,13 +74,7 @@ pub fn modal_analysis(sys: &LinearSystem) -> Result<ModalAnalysis> {
             overdamped.push(RealRoot { lambda: lam.re, time_constant_s: -1.0 / lam.re, shape });
         } else if lam.im > 0.0 {
             let wn = lam.norm();
-            modes.push(DampedMode {
-                lambda: lam,
-                frequency_hz: wn / (2.0 * PI),
-                damped_frequency_hz: lam.im / (2.0 * PI),
-                damping_ratio: -lam.re / wn,
-                shape,
-            });
+            modes.push(DampedMode { lambda: lam, frequency_hz: wn / (2.0 * PI), damped_frequency_hz: lam.im / (2.0 * PI), damping_ratio: -lam.re / wn, shape });
         }
     }
     modes.sort_by(|a, b| a.frequency_hz.total_cmp(&b.frequency_hz));

@@ -29,7 +29,15 @@ pub fn pade_delay(order: usize, tau_s: f64) -> Siso {
     let c = pade_coefficients(order);
     // Roots of Σ c_k σ^k from its monic companion matrix (small and fixed: well within reach).
     let lead = c[order];
-    let comp = nalgebra::DMatrix::from_fn(order, order, |i, j| if i + 1 == j { 1.0 } else if i == order - 1 { -c[j] / lead } else { 0.0 });
+    let comp = nalgebra::DMatrix::from_fn(order, order, |i, j| {
+        if i + 1 == j {
+            1.0
+        } else if i == order - 1 {
+            -c[j] / lead
+        } else {
+            0.0
+        }
+    });
     let mut roots: Vec<_> = comp.complex_eigenvalues().iter().copied().collect();
     roots.sort_by(|a, b| a.im.total_cmp(&b.im));
     let mut g = Siso::gain(if order.is_multiple_of(2) { 1.0 } else { -1.0 });

@@ -210,7 +210,18 @@ impl SpectralPlan {
         let freqs = grid.points()?;
         let nf = freqs.len();
         let hl = (freqs[nf - 1] / freqs[0]).ln() / (nf - 1) as f64;
-        let weights = (0..nf).map(|k| freqs[k] * hl / 3.0 * if k == 0 || k == nf - 1 { 1.0 } else if k % 2 == 1 { 4.0 } else { 2.0 }).collect();
+        let weights = (0..nf)
+            .map(|k| {
+                freqs[k] * hl / 3.0
+                    * if k == 0 || k == nf - 1 {
+                        1.0
+                    } else if k % 2 == 1 {
+                        4.0
+                    } else {
+                        2.0
+                    }
+            })
+            .collect();
         let pade = match delay {
             DelayModel::Exact => Vec::new(),
             DelayModel::Pade(n) => pade_coefficients(n),
@@ -493,9 +504,7 @@ pub fn augment(
                 1
             }
         }
-        TrackCorrelation::Coherence(_) => {
-            return Err(WbvError::Option("a coherence function between tracks is not rational: use the frequency integral".into()))
-        }
+        TrackCorrelation::Coherence(_) => return Err(WbvError::Option("a coherence function between tracks is not rational: use the frequency integral".into())),
     };
     let track_of = |j: usize| if tracks == 2 && geometry.right[j] { 1 } else { 0 };
     let alpha = 2.0 * PI * road.profile.n_min * road.speed_mps;

@@ -71,8 +71,5 @@ pub fn steady_acceleration_series(sys: &LinearSystem, dof: &str, road: &SineRoad
 }
 
 pub(crate) fn unknown_dof(sys: &LinearSystem, name: &str) -> WbvError {
-    WbvError::Option(format!(
-        "unknown DOF '{name}'; the model's DOFs are: {}",
-        sys.dofs.iter().map(|d| d.name.as_str()).collect::<Vec<_>>().join(", ")
-    ))
+    WbvError::Option(format!("unknown DOF '{name}'; the model's DOFs are: {}", sys.dofs.iter().map(|d| d.name.as_str()).collect::<Vec<_>>().join(", ")))
 }

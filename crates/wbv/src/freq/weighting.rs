@@ -20,10 +20,7 @@ fn quadratic(f_hz: f64, q: f64) -> [f64; 3] {
 pub fn weighting_filter(w: Weighting) -> Siso {
     let p = w.params();
     let w1 = 2.0 * PI * p.f1;
-    let mut sections = vec![
-        Siso::from_rational(&[0.0, 0.0, 1.0 / (w1 * w1)], &quadratic(p.f1, p.q1)),
-        Siso::from_rational(&[1.0], &quadratic(p.f2, p.q2)),
-    ];
+    let mut sections = vec![Siso::from_rational(&[0.0, 0.0, 1.0 / (w1 * w1)], &quadratic(p.f1, p.q1)), Siso::from_rational(&[1.0], &quadratic(p.f2, p.q2))];
     if p.f3.is_finite() || p.f4.is_finite() {
         let n: Vec<f64> = if p.f3.is_finite() { vec![1.0, 1.0 / (2.0 * PI * p.f3)] } else { vec![1.0] };
         sections.push(Siso::from_rational(&n, &quadratic(p.f4, p.q4)));

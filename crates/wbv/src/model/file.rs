@@ -16,10 +16,7 @@ pub struct ModelSource {
 
 /// Reads a model file, applies `--set` overrides and validates it.
 pub fn load_model(path: &Path, sets: &[String]) -> Result<Model> {
-    let text = std::fs::read_to_string(path).map_err(|e| WbvError::Unreadable {
-        path: path.display().to_string(),
-        reason: e.to_string(),
-    })?;
+    let text = std::fs::read_to_string(path).map_err(|e| WbvError::Unreadable { path: path.display().to_string(), reason: e.to_string() })?;
     parse_model(&ModelSource { name: path.display().to_string(), text }, sets)
 }
 
@@ -44,10 +41,9 @@ pub fn parse_model_with(source: &ModelSource, sets: &[String], swaps: &Swaps) ->
         other => other,
     };
     if let Some(value) = table.remove("parts") {
-        let mut p: Parts = value.try_into().map_err(|e: toml::de::Error| WbvError::Parse {
-            source_name: source.name.clone(),
-            message: format!("[parts]: {}", decorate(e.message())),
-        })?;
+        let mut p: Parts = value
+            .try_into()
+            .map_err(|e: toml::de::Error| WbvError::Parse { source_name: source.name.clone(), message: format!("[parts]: {}", decorate(e.message())) })?;
         if let Some(v) = &swaps.vehicle {
             p.vehicle = v.clone();
         }
@@ -60,10 +56,8 @@ pub fn parse_model_with(source: &ModelSource, sets: &[String], swaps: &Swaps) ->
         if let Some(m) = &swaps.mount {
             p.mount = Some(m.clone());
         }
-        let own: Model = toml::Value::Table(table).try_into().map_err(|e: toml::de::Error| WbvError::Parse {
-            source_name: source.name.clone(),
-            message: decorate(e.message()),
-        })?;
+        let own: Model =
+            toml::Value::Table(table).try_into().map_err(|e: toml::de::Error| WbvError::Parse { source_name: source.name.clone(), message: decorate(e.message()) })?;
         let composed = parts::compose_parts(&p, own, source_dir(source).as_deref()).map_err(invalid)?;
         return finish(source, composed, sets);
     }
@@ -78,9 +72,8 @@ pub fn parse_model_with(source: &ModelSource, sets: &[String], swaps: &Swaps) ->
     // Re-serialising loses spans, so schema errors are first checked on the original text
     // (where lines are meaningful) and only then on the overridden table.
     let _: Model = toml::from_str(&source.text).map_err(|e| parse_error(source, &e))?;
-    let model: Model = toml::Value::Table(table).try_into().map_err(|e: toml::de::Error| {
-        WbvError::Parse { source_name: source.name.clone(), message: decorate(e.message()) }
-    })?;
+    let model: Model =
+        toml::Value::Table(table).try_into().map_err(|e: toml::de::Error| WbvError::Parse { source_name: source.name.clone(), message: decorate(e.message()) })?;
     validate::validate(&model).map_err(|message| {
         let line = locate(&source.text, &message);
         WbvError::Invalid {
@@ -100,10 +93,8 @@ fn finish(source: &ModelSource, composed: Model, sets: &[String]) -> Result<Mode
     for set in sets {
         overrides::apply(&mut table, set)?;
     }
-    let model: Model = toml::Value::Table(table).try_into().map_err(|e: toml::de::Error| WbvError::Parse {
-        source_name: source.name.clone(),
-        message: decorate(e.message()),
-    })?;
+    let model: Model =
+        toml::Value::Table(table).try_into().map_err(|e: toml::de::Error| WbvError::Parse { source_name: source.name.clone(), message: decorate(e.message()) })?;
     validate::validate(&model).map_err(|message| WbvError::Invalid { source_name: format!("{} (composed from parts)", source.name), message })?;
     Ok(model)
 }
@@ -133,12 +124,7 @@ fn decorate(message: &str) -> String {
     };
     let Some((given, expected)) = rest.split_once('`') else { return message };
     let candidates: Vec<&str> = expected.split('`').skip(1).step_by(2).collect();
-    match candidates
-        .iter()
-        .map(|c| (strsim::levenshtein(given, c), *c))
-        .min()
-        .filter(|(d, c)| *d <= (c.len().max(given.len()) / 2).max(2))
-    {
+    match candidates.iter().map(|c| (strsim::levenshtein(given, c), *c)).min().filter(|(d, c)| *d <= (c.len().max(given.len()) / 2).max(2)) {
         Some((_, best)) => format!("{message} (did you mean `{best}`?)"),
         None => message,
     }
@@ -149,9 +135,7 @@ fn locate(text: &str, message: &str) -> Option<usize> {
     let name = message.split('\'').nth(1)?;
     // The item's own `name = "…"` line first; a link named by its ends, at its `upper`.
     let (upper, _) = name.split_once('-').unwrap_or((name, ""));
-    let offset = [format!("name = \"{name}\""), format!("upper = \"{upper}\""), format!("\"{name}\"")]
-        .iter()
-        .find_map(|needle| text.find(needle.as_str()))?;
+    let offset = [format!("name = \"{name}\""), format!("upper = \"{upper}\""), format!("\"{name}\"")].iter().find_map(|needle| text.find(needle.as_str()))?;
     Some(line_col(text, offset).0)
 }
 

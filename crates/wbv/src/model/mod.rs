@@ -208,9 +208,7 @@ impl Model {
 
     /// What the lower end of `link` is attached to (valid models always resolve).
     pub fn lower_end(&self, link: &Link) -> Option<LowerEnd> {
-        self.body_index(&link.lower)
-            .map(LowerEnd::Body)
-            .or_else(|| self.contact_index(&link.lower).map(LowerEnd::Contact))
+        self.body_index(&link.lower).map(LowerEnd::Body).or_else(|| self.contact_index(&link.lower).map(LowerEnd::Contact))
     }
 
     /// The body judged by ISO 2631 as the seat surface: `model.seat`, else a body named `seat`.

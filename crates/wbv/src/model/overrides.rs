@@ -55,13 +55,7 @@ pub fn apply(table: &mut toml::Table, set: &str) -> Result<()> {
         }
     }
     let nearest = names.iter().min_by_key(|n| strsim::levenshtein(n, item));
-    Err(err(
-        path,
-        format!(
-            "no body, link or contact is named '{item}'{}",
-            nearest.map(|n| format!(" (did you mean '{n}'?)")).unwrap_or_default()
-        ),
-    ))
+    Err(err(path, format!("no body, link or contact is named '{item}'{}", nearest.map(|n| format!(" (did you mean '{n}'?)")).unwrap_or_default())))
 }
 
 fn item_name(array: &str, t: &toml::Table) -> String {

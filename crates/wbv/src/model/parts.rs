@@ -131,11 +131,7 @@ fn names(m: &Model) -> Vec<String> {
 pub fn check_mount(vehicle: &Model, vehicle_name: &str, mount: &Mount) -> Result<()> {
     if vehicle.body_index(&mount.body).is_none() {
         let bodies: Vec<&str> = vehicle.bodies.iter().map(|b| b.name.as_str()).collect();
-        return Err(invalid(format!(
-            "mount body '{}' is not a body of vehicle '{vehicle_name}'; its bodies are: {}",
-            mount.body,
-            bodies.join(", ")
-        )));
+        return Err(invalid(format!("mount body '{}' is not a body of vehicle '{vehicle_name}'; its bodies are: {}", mount.body, bodies.join(", "))));
     }
     if !(mount.x.is_finite() && mount.y.is_finite()) {
         return Err(invalid(format!("mount point ({}, {}) m must be finite", mount.x, mount.y)));
@@ -172,10 +168,7 @@ pub fn check_mount(vehicle: &Model, vehicle_name: &str, mount: &Mount) -> Result
 pub fn mount_part(base: &mut Model, part: Model, on: &str, at: Point, role: &str, part_name: &str) -> Result<()> {
     let what = format!("{role} part '{part_name}'");
     let [contact] = part.contacts.as_slice() else {
-        return Err(invalid(format!(
-            "{what} must have exactly one road contact (its base, which becomes '{on}' when mounted), it has {}",
-            part.contacts.len()
-        )));
+        return Err(invalid(format!("{what} must have exactly one road contact (its base, which becomes '{on}' when mounted), it has {}", part.contacts.len())));
     };
     let contact = contact.name.clone();
     let target = base.body_index(on).ok_or_else(|| invalid(format!("{what}: '{on}' is not a body to mount it on")))?;
@@ -231,13 +224,12 @@ pub fn mount_part(base: &mut Model, part: Model, on: &str, at: Point, role: &str
 pub fn compose(info: ModelInfo, parts: [(&str, Model); 3], mount: Option<Mount>) -> Result<Model> {
     let [(vname, vehicle), (sname, seat), (oname, occupant)] = parts;
     let mount = mount.or_else(|| vehicle.model.mount.clone()).ok_or_else(|| {
-        invalid(format!("vehicle part '{vname}' has no default mount ([model] mount): give the seat's mounting point, e.g. mount = {{ body = \"body\", x = -0.3, y = 0.0 }}"))
+        invalid(format!(
+            "vehicle part '{vname}' has no default mount ([model] mount): give the seat's mounting point, e.g. mount = {{ body = \"body\", x = -0.3, y = 0.0 }}"
+        ))
     })?;
     check_mount(&vehicle, vname, &mount)?;
-    let seat_body = seat
-        .seat_body()
-        .ok_or_else(|| invalid(format!("seat part '{sname}' names no seat body ([model] seat) for the occupant to sit on")))?
-        .to_string();
+    let seat_body = seat.seat_body().ok_or_else(|| invalid(format!("seat part '{sname}' names no seat body ([model] seat) for the occupant to sit on")))?.to_string();
     let mut m = vehicle;
     let mut notes = info.notes.clone();
     notes.push(format!("Part (vehicle) '{vname}': {}", m.model.description.clone().unwrap_or_else(|| m.model.name.clone())));
@@ -291,7 +283,12 @@ pub fn split(model: &Model) -> Result<(Model, Model, Model, Mount)> {
     for l in &model.links {
         if is_occ(&l.upper) {
             if !(is_occ(&l.lower) || l.lower == seat) {
-                return Err(invalid(format!("model '{name}': occupant body '{}' also rests on '{}' (link '{}'), so its occupant cannot be swapped alone; use a parts file", l.upper, l.lower, l.name())));
+                return Err(invalid(format!(
+                    "model '{name}': occupant body '{}' also rests on '{}' (link '{}'), so its occupant cannot be swapped alone; use a parts file",
+                    l.upper,
+                    l.lower,
+                    l.name()
+                )));
             }
             olinks.push(Link { name: Some(l.name()), ..l.clone() });
         } else if l.upper == seat {
@@ -315,12 +312,8 @@ pub fn split(model: &Model) -> Result<(Model, Model, Model, Mount)> {
     let base = |n: &str| Contact { name: n.to_string(), x: None, delay: None, track: Track::Left, symbol: None };
     let info = |what: &str| ModelInfo { name: format!("{name} {what}"), description: Some(format!("the {what} of '{name}'")), ..Default::default() };
     let seat_part = Model { model: ModelInfo { seat: Some(seat.clone()), ..info("seat") }, bodies: body(&seat), contacts: vec![base(&mount.body)], links: slinks };
-    let occupant = Model {
-        model: info("occupant"),
-        bodies: model.bodies.iter().filter(|b| is_occ(&b.name)).cloned().collect(),
-        contacts: vec![base(&seat)],
-        links: olinks,
-    };
+    let occupant =
+        Model { model: info("occupant"), bodies: model.bodies.iter().filter(|b| is_occ(&b.name)).cloned().collect(), contacts: vec![base(&seat)], links: olinks };
     let vehicle = Model {
         model: ModelInfo { mount: Some(mount.clone()), ..info("vehicle") },
         bodies: model.bodies.iter().filter(|b| b.name != seat && !is_occ(&b.name)).cloned().collect(),
@@ -345,10 +338,8 @@ pub fn swap(model: &Model, swaps: &Swaps, dir: Option<&Path>) -> Result<Model> {
     let (on, o) = pick("occupant", &swaps.occupant, occupant)?;
     // A new vehicle brings its own default mount; the old one stays with the old vehicle.
     let mount = swaps.mount.clone().or(if swaps.vehicle.is_some() { None } else { Some(mount) });
-    let swapped: Vec<String> = [("vehicle", &swaps.vehicle), ("seat", &swaps.seat), ("occupant", &swaps.occupant)]
-        .iter()
-        .filter_map(|(r, n)| n.as_ref().map(|n| format!("{r} {n}")))
-        .collect();
+    let swapped: Vec<String> =
+        [("vehicle", &swaps.vehicle), ("seat", &swaps.seat), ("occupant", &swaps.occupant)].iter().filter_map(|(r, n)| n.as_ref().map(|n| format!("{r} {n}"))).collect();
     let mut info = ModelInfo { notes: Vec::new(), ..model.model.clone() };
     if !swapped.is_empty() {
         info.name = format!("{own} with {}", swapped.join(", "));

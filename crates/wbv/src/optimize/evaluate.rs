@@ -243,15 +243,22 @@ impl Evaluator {
         self.scenarios.iter().zip(&self.plans).map(|(s, plan)| self.scenario_metrics(model, &sys, &map, &rows, s, plan.as_ref())).collect()
     }
 
-    fn scenario_metrics(&self, model: &Model, sys: &LinearSystem, map: &OutputMap, rows: &Rows, s: &Scenario, plan: Option<&Arc<SpectralPlan>>) -> Result<ScenarioMetrics> {
+    fn scenario_metrics(
+        &self,
+        model: &Model,
+        sys: &LinearSystem,
+        map: &OutputMap,
+        rows: &Rows,
+        s: &Scenario,
+        plan: Option<&Arc<SpectralPlan>>,
+    ) -> Result<ScenarioMetrics> {
         let mut m = [f64::NAN; 6];
         // The position of a row in `rows.all`.
         let at = |r: usize| rows.all.iter().position(|&x| x == r);
         let has_travel = at(rows.travel).is_some();
         let has_tyres = !rows.tyres.is_empty();
-        let tyre_ratio = |rms_of: &dyn Fn(usize) -> f64| {
-            rows.tyres.iter().map(|&(r, load)| if load > 0.0 { rms_of(r) / load } else { f64::INFINITY }).fold(0.0, f64::max)
-        };
+        let tyre_ratio =
+            |rms_of: &dyn Fn(usize) -> f64| rows.tyres.iter().map(|&(r, load)| if load > 0.0 { rms_of(r) / load } else { f64::INFINITY }).fold(0.0, f64::max);
         match &s.method {
             Method::Steady(spec) => {
                 let road = SineRoad::new(model, *spec)?;
@@ -294,7 +301,8 @@ impl Evaluator {
                 let mut road = time_road(model, s)?;
                 let r = sim.run(road.as_mut(), samples, &rows.all)?;
                 let series = |row: usize| r.series(at(row).expect("selected"));
-                let w = wbv_iso2631::weighted_metrics(series(rows.seat_acc), s.rate_hz, Weighting::Wk).map_err(|e| WbvError::Option(format!("scenario '{}': {e}", s.name)))?;
+                let w = wbv_iso2631::weighted_metrics(series(rows.seat_acc), s.rate_hz, Weighting::Wk)
+                    .map_err(|e| WbvError::Option(format!("scenario '{}': {e}", s.name)))?;
                 m[Metric::SeatAw.index()] = w.aw;
                 m[Metric::SeatVdv.index()] = w.vdv;
                 m[Metric::HeadRms.index()] = rows.head_acc.map_or(f64::NAN, |h| rms(series(h)));
@@ -333,7 +341,12 @@ pub fn time_road(model: &Model, s: &Scenario) -> Result<Box<dyn RoadInput>> {
     Ok(match s.road.terms.as_slice() {
         [Term::Sine(p)] => Box::new(SineRoad::new(
             model,
-            crate::road::SineSpec { amplitude_m: p.amplitude_m, wavelength_m: p.wavelength_m, speed_mps: s.speed_mps, right_phase_rad: p.right_phase_rad - p.left_phase_rad },
+            crate::road::SineSpec {
+                amplitude_m: p.amplitude_m,
+                wavelength_m: p.wavelength_m,
+                speed_mps: s.speed_mps,
+                right_phase_rad: p.right_phase_rad - p.left_phase_rad,
+            },
         )?),
         _ => Box::new(s.road.road(model, s.speed_mps, s.duration_s)?),
     })
@@ -350,5 +363,6 @@ pub fn seat_assessment(model: &Model, seat: &str, s: &Scenario, hours: Option<f6
     let r = sim.run(road.as_mut(), (s.duration_s * s.rate_hz).round() as usize, &[row])?;
     use wbv_iso2631::assessment::{assess_series, AxisSpec, Setup};
     let spec = AxisSpec::new(wbv_iso2631::Axis::Z, format!("{seat} (vertical)"));
-    assess_series(Setup::seat_health(hours), s.rate_hz, &[(spec, r.series(0))], Vec::new(), Vec::new(), 0.0).map_err(|e| WbvError::Option(format!("scenario '{}': {e}", s.name)))
+    assess_series(Setup::seat_health(hours), s.rate_hz, &[(spec, r.series(0))], Vec::new(), Vec::new(), 0.0)
+        .map_err(|e| WbvError::Option(format!("scenario '{}': {e}", s.name)))
 }

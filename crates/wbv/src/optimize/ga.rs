@@ -38,7 +38,11 @@ impl Strategy for Ga {
     fn chooser<'p>(&self, pop: &'p [Individual]) -> Box<dyn FnMut(&mut ChaCha8Rng) -> usize + 'p> {
         Box::new(move |rng| {
             let (a, b) = (rng.random_range(0..pop.len()), rng.random_range(0..pop.len()));
-            if compare_single(&pop[b].fitness, &pop[a].fitness).is_lt() { b } else { a }
+            if compare_single(&pop[b].fitness, &pop[a].fitness).is_lt() {
+                b
+            } else {
+                a
+            }
         })
     }
 

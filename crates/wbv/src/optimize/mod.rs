@@ -116,11 +116,7 @@ fn scalar(spec: &Spec, objectives: &[f64], baseline: &[f64]) -> f64 {
     if objectives.len() == 1 {
         return objectives[0];
     }
-    spec.objectives
-        .iter()
-        .zip(objectives.iter().zip(baseline))
-        .map(|(o, (&f, &b))| o.weight.unwrap_or(1.0) * f / if b.is_finite() && b > 0.0 { b } else { 1.0 })
-        .sum()
+    spec.objectives.iter().zip(objectives.iter().zip(baseline)).map(|(o, (&f, &b))| o.weight.unwrap_or(1.0) * f / if b.is_finite() && b > 0.0 { b } else { 1.0 }).sum()
 }
 
 /// Runs the optimisation of `spec`. `on_generation` sees each generation (for progress);

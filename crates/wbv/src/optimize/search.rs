@@ -126,10 +126,7 @@ pub struct Runner<'a> {
 impl<'a> Runner<'a> {
     /// A runner with its own pool of `threads` workers (0: one per core).
     pub fn new(threads: usize, eval: &'a (dyn Fn(&[f64]) -> Fitness + Sync), stop: &'a AtomicBool) -> Result<Runner<'a>> {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .map_err(|e| WbvError::Option(format!("cannot start {threads} worker threads: {e}")))?;
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().map_err(|e| WbvError::Option(format!("cannot start {threads} worker threads: {e}")))?;
         Ok(Runner { pool, eval, stop, evaluations: 0 })
     }
 

@@ -303,7 +303,10 @@ pub fn parse_spec(source: &str, text: &str, dir: Option<&Path>) -> Result<Spec> 
         }
     };
     let base = parse_model(&base_text, &file.set).map_err(|e| err("set", format!("base model: {e}")))?;
-    let seat = base.seat_body().map(str::to_string).ok_or_else(|| err("model", "the base model names no seat (model.seat): there is no occupant exposure to optimise".into()))?;
+    let seat = base
+        .seat_body()
+        .map(str::to_string)
+        .ok_or_else(|| err("model", "the base model names no seat (model.seat): there is no occupant exposure to optimise".into()))?;
     let seat_link = match &file.seat_link {
         Some(l) => {
             if !base.links.iter().any(|x| x.name() == *l) {
@@ -346,7 +349,11 @@ pub fn parse_spec(source: &str, text: &str, dir: Option<&Path>) -> Result<Spec> 
     let scenario_ref = |r: &Option<String>, what: &str| -> Result<Option<usize>> {
         match r {
             None => Ok(None),
-            Some(n) => names.iter().position(|x| x == n).map(Some).ok_or_else(|| err(&format!("\"{n}\""), format!("{what}: scenario = \"{n}\" is not a scenario; scenarios: {}", names.join(", ")))),
+            Some(n) => names
+                .iter()
+                .position(|x| x == n)
+                .map(Some)
+                .ok_or_else(|| err(&format!("\"{n}\""), format!("{what}: scenario = \"{n}\" is not a scenario; scenarios: {}", names.join(", ")))),
         }
     };
     let mut objectives = Vec::new();
@@ -370,13 +377,20 @@ pub fn parse_spec(source: &str, text: &str, dir: Option<&Path>) -> Result<Spec> 
         constraints.push(Constraint { metric, scenario: scenario_ref(&c.scenario, &what)?, max: c.max });
     }
     let needs_series = |s: usize| {
-        objectives.iter().map(|o| (o.metric, o.scenario)).chain(constraints.iter().map(|c| (c.metric, c.scenario))).any(|(m, at)| m.needs_series() && at.is_none_or(|x| x == s))
+        objectives
+            .iter()
+            .map(|o| (o.metric, o.scenario))
+            .chain(constraints.iter().map(|c| (c.metric, c.scenario)))
+            .any(|(m, at)| m.needs_series() && at.is_none_or(|x| x == s))
     };
     for m in objectives.iter().map(|o| o.metric).chain(constraints.iter().map(|c| c.metric)) {
         if m == Metric::HeadRms && head.is_none() {
             return Err(err(
                 "head_rms",
-                format!("head_rms: the model has no body named 'head'; name the head with head = \"…\" (bodies: {})", base.bodies.iter().map(|b| b.name.as_str()).collect::<Vec<_>>().join(", ")),
+                format!(
+                    "head_rms: the model has no body named 'head'; name the head with head = \"…\" (bodies: {})",
+                    base.bodies.iter().map(|b| b.name.as_str()).collect::<Vec<_>>().join(", ")
+                ),
             ));
         }
     }
@@ -414,12 +428,9 @@ pub fn parse_spec(source: &str, text: &str, dir: Option<&Path>) -> Result<Spec> 
         };
         let method = match road.terms.as_slice() {
             _ if forced_time => Method::Time,
-            [Term::Sine(p)] => Method::Steady(SineSpec {
-                amplitude_m: p.amplitude_m,
-                wavelength_m: p.wavelength_m,
-                speed_mps,
-                right_phase_rad: p.right_phase_rad - p.left_phase_rad,
-            }),
+            [Term::Sine(p)] => {
+                Method::Steady(SineSpec { amplitude_m: p.amplitude_m, wavelength_m: p.wavelength_m, speed_mps, right_phase_rad: p.right_phase_rad - p.left_phase_rad })
+            }
             [Term::Iso8608 { psd, tracks, .. }] if !needs_series(i) => match tracks {
                 crate::road::TrackRelation::Identical => Method::Random { psd: *psd, independent: false, points_per_decade: ppd },
                 crate::road::TrackRelation::Independent => Method::Random { psd: *psd, independent: true, points_per_decade: ppd },
@@ -461,7 +472,10 @@ pub fn parse_spec(source: &str, text: &str, dir: Option<&Path>) -> Result<Spec> 
         let probe: Vec<String> = file.set.iter().cloned().chain([format!("{}={}", v.path, v.min)]).collect();
         parse_model(&base_text, &probe).map_err(|e| err(&here, format!("{what}: {e}")))?;
         if super::evaluate::Target::resolve(&base, &v.path).is_none() {
-            return Err(err(&here, format!("{what}: not a number of the model that can be optimised (a body's mass or inertia, a link's k, c or attachment, a contact's x or delay)")));
+            return Err(err(
+                &here,
+                format!("{what}: not a number of the model that can be optimised (a body's mass or inertia, a link's k, c or attachment, a contact's x or delay)"),
+            ));
         }
         variables.push(Variable { path: v.path.clone(), min: v.min, max: v.max, log: v.log });
     }

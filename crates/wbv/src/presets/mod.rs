@@ -49,30 +49,15 @@ pub const PRESETS: &[Preset] = &[
         summary: "the paper's full-car tractor alone: body (heave, pitch, roll) and four wheels",
         toml: include_str!("saravanan-full-car-vehicle.toml"),
     },
-    Preset {
-        name: "quarter-car",
-        kind: "vehicle",
-        summary: "a quarter car: one rear corner of the paper's full-car tractor",
-        toml: include_str!("quarter-car.toml"),
-    },
-    Preset {
-        name: "saravanan-seat",
-        kind: "seat",
-        summary: "the paper's seat: 4.537 kg, 2943 N/m, 184.8 N·s/m",
-        toml: include_str!("saravanan-seat.toml"),
-    },
+    Preset { name: "quarter-car", kind: "vehicle", summary: "a quarter car: one rear corner of the paper's full-car tractor", toml: include_str!("quarter-car.toml") },
+    Preset { name: "saravanan-seat", kind: "seat", summary: "the paper's seat: 4.537 kg, 2943 N/m, 184.8 N·s/m", toml: include_str!("saravanan-seat.toml") },
     Preset {
         name: "wan-schimmels-4dof",
         kind: "occupant",
         summary: "Wan & Schimmels 4-DOF occupant (viscera 5.5 kg), 60.67 kg",
         toml: include_str!("wan-schimmels-4dof.toml"),
     },
-    Preset {
-        name: "boileau-rakheja-4dof",
-        kind: "occupant",
-        summary: "Boileau & Rakheja 4-DOF occupant, 55.2 kg",
-        toml: include_str!("boileau-rakheja-4dof.toml"),
-    },
+    Preset { name: "boileau-rakheja-4dof", kind: "occupant", summary: "Boileau & Rakheja 4-DOF occupant, 55.2 kg", toml: include_str!("boileau-rakheja-4dof.toml") },
     Preset {
         name: "rigid-occupant",
         kind: "occupant",
@@ -83,10 +68,10 @@ pub const PRESETS: &[Preset] = &[
 
 /// The preset with this name, or an error listing the known ones.
 pub fn find(name: &str) -> Result<&'static Preset> {
-    PRESETS.iter().find(|p| p.name == name).ok_or_else(|| WbvError::UnknownPreset {
-        name: name.to_string(),
-        known: PRESETS.iter().map(|p| p.name).collect::<Vec<_>>().join(", "),
-    })
+    PRESETS
+        .iter()
+        .find(|p| p.name == name)
+        .ok_or_else(|| WbvError::UnknownPreset { name: name.to_string(), known: PRESETS.iter().map(|p| p.name).collect::<Vec<_>>().join(", ") })
 }
 
 /// Parses a preset with `--set` overrides applied.

@@ -61,9 +61,6 @@ impl Profile for ChirpProfile {
     }
 
     fn describe(&self) -> String {
-        format!(
-            "chirp: amplitude {} m, wavelength {} m → {} m over {} m",
-            self.amplitude_m, self.from_wavelength_m, self.to_wavelength_m, self.length_m
-        )
+        format!("chirp: amplitude {} m, wavelength {} m → {} m over {} m", self.amplitude_m, self.from_wavelength_m, self.to_wavelength_m, self.length_m)
     }
 }

@@ -103,11 +103,7 @@ impl Iso8608 {
     pub fn rms_height_m(&self) -> f64 {
         let w = self.waviness;
         let g = self.gd_n0_m3 * N0.powf(w);
-        let var = if (w - 1.0).abs() < 1e-12 {
-            g * (self.n_max / self.n_min).ln()
-        } else {
-            g * (self.n_min.powf(1.0 - w) - self.n_max.powf(1.0 - w)) / (w - 1.0)
-        };
+        let var = if (w - 1.0).abs() < 1e-12 { g * (self.n_max / self.n_min).ln() } else { g * (self.n_min.powf(1.0 - w) - self.n_max.powf(1.0 - w)) / (w - 1.0) };
         var.sqrt()
     }
 
@@ -117,10 +113,7 @@ impl Iso8608 {
             return Err(WbvError::Option(format!("ISO 8608 Gd(n0) must be positive and finite, got {} m³", self.gd_n0_m3)));
         }
         if !(self.n_min.is_finite() && self.n_min > 0.0 && self.n_max.is_finite() && self.n_max > self.n_min) {
-            return Err(WbvError::Option(format!(
-                "ISO 8608 band must satisfy 0 < n_min < n_max, got n_min = {} and n_max = {} cycles/m",
-                self.n_min, self.n_max
-            )));
+            return Err(WbvError::Option(format!("ISO 8608 band must satisfy 0 < n_min < n_max, got n_min = {} and n_max = {} cycles/m", self.n_min, self.n_max)));
         }
         if !self.waviness.is_finite() {
             return Err(WbvError::Option(format!("ISO 8608 waviness must be finite, got {}", self.waviness)));

@@ -59,7 +59,11 @@ impl Obstacle {
         };
         if !ok_height {
             let what = if self.shape == Shape::Pothole { "depth" } else { "height" };
-            return Err(WbvError::Option(format!("{name}: {what} must be {} finite, got {} m", if self.shape == Shape::Step { "" } else { "non-negative and" }, self.height_m)));
+            return Err(WbvError::Option(format!(
+                "{name}: {what} must be {} finite, got {} m",
+                if self.shape == Shape::Step { "" } else { "non-negative and" },
+                self.height_m
+            )));
         }
         if !(self.length_m.is_finite() && self.length_m > 0.0) {
             return Err(WbvError::Option(format!("{name}: length must be positive and finite, got {} m", self.length_m)));
@@ -98,7 +102,15 @@ impl Profile for Obstacle {
 
     fn describe(&self) -> String {
         let what = if self.shape == Shape::Pothole { "depth" } else { "height" };
-        format!("{}: {what} {} m, length {} m, at {} m, on {} track{}", self.shape.name(), self.height_m, self.length_m, self.at_m, self.tracks, if self.tracks == Tracks::Both { "s" } else { "" })
+        format!(
+            "{}: {what} {} m, length {} m, at {} m, on {} track{}",
+            self.shape.name(),
+            self.height_m,
+            self.length_m,
+            self.at_m,
+            self.tracks,
+            if self.tracks == Tracks::Both { "s" } else { "" }
+        )
     }
 
     fn check_span(&self, _s_min: f64, _s_max: f64, front_travel: f64) -> Result<()> {

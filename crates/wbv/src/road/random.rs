@@ -182,7 +182,16 @@ fn band_variance(psd: &Iso8608, lo: f64, hi: f64) -> f64 {
 impl Profile for RandomProfile {
     fn fill(&mut self, track: Track, s0: f64, ds: f64, h: &mut [f64], slope: &mut [f64]) {
         if self.rotation.0 != ds {
-            self.rotation = (ds, self.n.iter().map(|&n| { let (s, c) = (2.0 * PI * n * ds).sin_cos(); (c, s) }).collect());
+            self.rotation = (
+                ds,
+                self.n
+                    .iter()
+                    .map(|&n| {
+                        let (s, c) = (2.0 * PI * n * ds).sin_cos();
+                        (c, s)
+                    })
+                    .collect(),
+            );
         }
         h.fill(0.0);
         slope.fill(0.0);

@@ -55,12 +55,7 @@ impl SineRoad {
         }
         let omega = 2.0 * PI * spec.frequency_hz();
         let delays = contact_delays(model, spec.speed_mps)?;
-        let phase = model
-            .contacts
-            .iter()
-            .zip(&delays)
-            .map(|(c, tau)| -omega * tau + if c.track == Track::Right { spec.right_phase_rad } else { 0.0 })
-            .collect();
+        let phase = model.contacts.iter().zip(&delays).map(|(c, tau)| -omega * tau + if c.track == Track::Right { spec.right_phase_rad } else { 0.0 }).collect();
         Ok(SineRoad { spec, omega, phase, table: SinCosTable::default() })
     }
 

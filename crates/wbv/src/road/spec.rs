@@ -95,7 +95,11 @@ impl Term {
             ),
             Term::Chirp(c) => format!(
                 "chirp:amplitude={},from={},to={},length={},right_phase={}",
-                c.amplitude_m, c.from_wavelength_m, c.to_wavelength_m, c.length_m, c.right_phase_rad.to_degrees()
+                c.amplitude_m,
+                c.from_wavelength_m,
+                c.to_wavelength_m,
+                c.length_m,
+                c.right_phase_rad.to_degrees()
             ),
             Term::Iso8608 { psd, class, seed, tracks, components, fade_m } => {
                 let level = match class {

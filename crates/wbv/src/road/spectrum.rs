@@ -81,11 +81,7 @@ pub fn welch(x: &[f64], step: f64, segment: usize) -> Result<Psd> {
         start += half;
     }
     let scale = step / (wss * count as f64);
-    Ok(Psd {
-        frequency: (0..=half).map(|k| k as f64 / (segment as f64 * step)).collect(),
-        density: acc.iter().map(|p| p * scale).collect(),
-        segments: count,
-    })
+    Ok(Psd { frequency: (0..=half).map(|k| k as f64 / (segment as f64 * step)).collect(), density: acc.iter().map(|p| p * scale).collect(), segments: count })
 }
 
 #[cfg(test)]

@@ -33,11 +33,6 @@ impl Discrete {
             m[(ns + j, ns + nc + j)] = 1.0;
         }
         let e = m.exp();
-        Discrete {
-            dt,
-            phi: e.view((0, 0), (ns, ns)).into_owned(),
-            gamma0: e.view((0, ns), (ns, nc)).into_owned(),
-            gamma1: e.view((0, ns + nc), (ns, nc)).into_owned(),
-        }
+        Discrete { dt, phi: e.view((0, 0), (ns, ns)).into_owned(), gamma0: e.view((0, ns), (ns, nc)).into_owned(), gamma1: e.view((0, ns + nc), (ns, nc)).into_owned() }
     }
 }

@@ -100,7 +100,9 @@ impl FusedPlan {
         #[cfg(target_arch = "x86_64")]
         // SAFETY: the plan exists only on AVX-512F CPUs and for a shape in SHAPES; z, u (len + 1
         // samples per contact), the road series and dst were bounds checked above.
-        return unsafe { dispatch((self.groups, nc, series.len()), m, z, road.u, road.stride, tiles, &self.w, &series, self.outputs, dst.as_mut_ptr().cast(), ld, stream) };
+        return unsafe {
+            dispatch((self.groups, nc, series.len()), m, z, road.u, road.stride, tiles, &self.w, &series, self.outputs, dst.as_mut_ptr().cast(), ld, stream)
+        };
         #[cfg(not(target_arch = "x86_64"))]
         unreachable!("FusedPlan::new makes plans only on x86-64");
     }

@@ -9,12 +9,12 @@ mod response;
 mod stepping;
 
 pub use discrete::Discrete;
-pub use modal::{ModalStepper, Modes};
 use fused::{FusedPlan, RoadSeries};
+pub use modal::{ModalStepper, Modes};
 use outputs::{History, OutputWeights};
-use stepping::{step_dense, step_modal};
-pub use response::{peak, rms, RmsPeak, TimeResponse};
 use response::Columns;
+pub use response::{peak, rms, RmsPeak, TimeResponse};
+use stepping::{step_dense, step_modal};
 
 use crate::assembly::{LinearSystem, OutputMap};
 use crate::error::{Result, WbvError};
@@ -45,8 +45,7 @@ pub const SAMPLES_PER_HIGHEST_MODE: f64 = 10.0;
 /// Highest natural frequency of the model's oscillatory modes, |λ|/2π, Hz.
 pub fn highest_mode_hz(sys: &LinearSystem) -> f64 {
     let ss = sys.state_space();
-    ss.a.complex_eigenvalues().iter().filter(|l| l.im.abs() > 0.0).map(|l| l.norm()).fold(0.0, f64::max)
-        / (2.0 * std::f64::consts::PI)
+    ss.a.complex_eigenvalues().iter().filter(|l| l.im.abs() > 0.0).map(|l| l.norm()).fold(0.0, f64::max) / (2.0 * std::f64::consts::PI)
 }
 
 /// Checks duration and rate against each other and the model.
@@ -63,7 +62,10 @@ pub fn check_options(sys: &LinearSystem, opts: &SimOptions) -> Result<()> {
         return Err(WbvError::Option(format!(
             "rate {} Hz is too low for this model: its highest mode is at {:.1} Hz and wbv needs {} samples per period, \
              i.e. at least {:.0} Hz",
-            opts.rate_hz, fmax, SAMPLES_PER_HIGHEST_MODE, need.ceil()
+            opts.rate_hz,
+            fmax,
+            SAMPLES_PER_HIGHEST_MODE,
+            need.ceil()
         )));
     }
     let samples = opts.duration_s * opts.rate_hz;

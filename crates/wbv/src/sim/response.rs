@@ -135,7 +135,11 @@ impl RmsPeak {
 
     /// Root mean square so far (0 before any sample), unit of the series.
     pub fn rms(&self) -> f64 {
-        if self.n == 0 { 0.0 } else { (self.sum_sq / self.n as f64).sqrt() }
+        if self.n == 0 {
+            0.0
+        } else {
+            (self.sum_sq / self.n as f64).sqrt()
+        }
     }
 
     /// Largest absolute value so far, unit of the series.

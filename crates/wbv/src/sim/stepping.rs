@@ -42,7 +42,11 @@ unsafe fn step_modal_avx2(m: &ModalStepper, z: &mut [f64], u: &[f64], stride: us
 
 #[inline(always)]
 fn fma<const FMA: bool>(a: f64, b: f64, c: f64) -> f64 {
-    if FMA { a.mul_add(b, c) } else { a * b + c }
+    if FMA {
+        a.mul_add(b, c)
+    } else {
+        a * b + c
+    }
 }
 
 /// Picks a kernel compiled for this model's number of lane groups and contacts, so the
