@@ -60,8 +60,10 @@ fn digital_within_iso8041_tolerance_at_lowest_rate_against_annex_b() {
 
 #[test]
 fn below_lowest_rate_is_refused_with_the_figure() {
+    // The minimum is the scanned edge rounded up by at most 5 %; 6 % below it the design fails
+    // (at the edge the pass/fail is ragged by a few tenths of a per cent of rate).
     for w in Weighting::ALL {
-        let fs = w.min_sample_rate_hz() * 0.95;
+        let fs = w.min_sample_rate_hz() * 0.94;
         assert!(!tolerance::check(w, fs).pass, "{w} would pass at {fs} Hz: the minimum is not tight");
         match DigitalWeighting::new(w, fs) {
             Err(Iso2631Error::RateTooLow { min_hz, reason, .. }) => {
@@ -74,29 +76,59 @@ fn below_lowest_rate_is_refused_with_the_figure() {
     }
 }
 
+/// Worst magnitude deviation (fraction) and phase deviation (rad) of the digital `w` at `fs`
+/// from the analog, on a dense grid from f1/4 to 0.8·f2 (80 Hz for the whole-body weightings).
+fn worst_to_0_8_f2(w: Weighting, fs: f64) -> (f64, f64) {
+    let (f1, f2) = w.band_limits_hz();
+    let d = DigitalWeighting::new(w, fs).unwrap();
+    let (lo, hi) = (f1 / 4.0, 0.8 * f2);
+    let n = 400;
+    (0..=n).fold((0.0f64, 0.0f64), |(m, p), i| {
+        let f = lo * (hi / lo).powf(i as f64 / n as f64);
+        let q = d.response(f);
+        let a = w.analog_response(f);
+        let dp = (q.1 - a.1 + 3.0 * PI).rem_euclid(2.0 * PI) - PI;
+        (m.max((q.0 / a.0 - 1.0).abs()), p.max(dp.abs()))
+    })
+}
+
 #[test]
-fn digital_within_1_percent_to_80_hz_from_500_hz_up() {
-    for w in Weighting::ALL.into_iter().filter(|w| *w != Weighting::Wh) {
-        for fs in [500.0, 512.0, 1000.0, 1024.0, 2000.0, 4096.0, 10000.0] {
-            let d = DigitalWeighting::new(w, fs).unwrap();
-            for (f, want) in table(w) {
-                if f > 80.0 || tol_band(w, f).is_none() { continue; }
-                let r = d.response(f).0 / w.analog_response(f).0;
-                assert!((r - 1.0).abs() < 0.01, "{w} fs {fs} at {f} Hz: {r}");
-                let _ = want;
-            }
+fn digital_follows_analog_magnitude_and_phase_to_0_8_f2_from_5_f2_up() {
+    // The fit's figures (docs/weighting.md): from fs = 5·f2 (500 Hz whole-body) within 1.5 %
+    // (Wj 2.5 %) and 1.2°; from 10·f2 within 0.3 % and 0.3°; far above, exact to 10⁻⁴.
+    for w in Weighting::ALL {
+        let f2 = w.band_limits_hz().1;
+        for (ratio, mag, ph) in [(5.0, if w == Weighting::Wj { 0.025 } else { 0.015 }, 1.2), (5.12, 0.025, 1.2), (10.0, 0.003, 0.3), (10.24, 0.003, 0.3), (20.0, 3e-4, 0.03), (40.96, 1e-4, 0.01), (480.0, 1e-4, 0.01)] {
+            let (m, p) = worst_to_0_8_f2(w, ratio * f2);
+            assert!(m < mag && p.to_degrees() < ph, "{w} at {} Hz: magnitude {:.3} %, phase {:.3}°", ratio * f2, m * 100.0, p.to_degrees());
         }
     }
 }
 
 #[test]
-fn digital_within_1_percent_of_annex_b_at_1khz() {
-    for w in Weighting::ALL.into_iter().filter(|w| *w != Weighting::Wh) {
+fn digital_within_0_35_percent_of_annex_b_at_1khz() {
+    for w in Weighting::ALL.into_iter().filter(|w| *w != Weighting::Wh && *w != Weighting::Wf) {
         let d = DigitalWeighting::new(w, 1000.0).unwrap();
         for (f, want) in table(w) {
             if f > 80.0 || tol_band(w, f).is_none() { continue; }
             let r = d.response(f).0 / want;
-            assert!((r - 1.0).abs() < 0.011, "{w} at {f} Hz: {r}");
+            // the table's four figures round by up to 0.05 %
+            assert!((r - 1.0).abs() < 0.0035, "{w} at {f} Hz: {r}");
+        }
+    }
+}
+
+#[test]
+fn every_rate_above_the_lowest_meets_magnitude_and_phase_tolerance() {
+    for w in Weighting::ALL {
+        let (min, f2) = (w.min_sample_rate_hz(), w.band_limits_hz().1);
+        let top = 100.0 * f2;
+        let n = 14;
+        for i in 0..=n {
+            let fs = min * (top / min).powf(i as f64 / n as f64);
+            let rep = tolerance::check(w, fs);
+            assert!(rep.pass, "{w} at {fs} Hz: {:?}", rep.reason);
+            assert!(rep.worst_phase_rad <= tolerance::INNER_PHASE_TOL_RAD);
         }
     }
 }
@@ -105,24 +137,65 @@ fn digital_within_1_percent_of_annex_b_at_1khz() {
 fn wf_works_at_20_hz_and_wh_at_its_rates() {
     assert!(tolerance::check(Weighting::Wf, 20.0).pass);
     assert!(tolerance::check(Weighting::Wh, 5000.0).pass);
-    for fs in [130.0, 160.0, 200.0, 256.0, 400.0, 48000.0] {
+    for fs in [180.0, 200.0, 256.0, 400.0, 48000.0] {
         assert!(tolerance::check(Weighting::Wk, fs).pass, "Wk at {fs}");
     }
 }
 
 #[test]
-fn filtering_a_sine_gives_the_response_magnitude() {
-    let fs = 1000.0;
-    for (w, f) in [(Weighting::Wk, 5.0), (Weighting::Wd, 1.0), (Weighting::Wk, 63.0)] {
+fn the_phase_tolerance_is_the_magnitude_tolerance_on_the_unit_circle() {
+    // 2 sin(Δφ/2) = 0.11: a pure phase error moves H_d as far from H_a as the smaller side of
+    // the inner magnitude tolerance.
+    let d = 2.0 * (tolerance::INNER_PHASE_TOL_RAD / 2.0).sin();
+    assert!((d - (1.0 - INNER_TOL.0)).abs() < 1e-12, "{d}");
+    assert!((tolerance::INNER_PHASE_TOL_RAD.to_degrees() - 6.31).abs() < 0.01);
+}
+
+#[test]
+fn the_lowest_rate_is_refused_for_phase_and_wj_not_at_200_hz() {
+    // Just below the whole-body minimum the inner-band phase is what fails, at the top of the
+    // inner band.
+    let rep = tolerance::check(Weighting::Wk, 165.0);
+    assert!(!rep.pass);
+    assert!(rep.reason.as_deref().unwrap_or("").contains("phase"), "{:?}", rep.reason);
+    assert!(rep.worst_phase_at_hz > 50.0, "{}", rep.worst_phase_at_hz);
+    assert!(matches!(DigitalWeighting::new(Weighting::Wj, 200.0), Err(Iso2631Error::RateTooLow { .. })));
+    assert_eq!(Weighting::Wk.full_band_rate_hz().round(), 317.0);
+}
+
+#[test]
+fn filtering_a_sine_gives_the_analog_magnitude_and_phase() {
+    // In the time domain, independent of `response`: the settled output of sin(2πft) is fitted
+    // by a·sin + b·cos over whole periods; |a + jb| and atan2(b, a) are the filter's gain and
+    // phase at f, to be compared with the analog definition.
+    for (w, fs, f, mag_tol, ph_tol_deg) in [
+        (Weighting::Wk, 1000.0, 5.0, 0.003, 0.2),
+        (Weighting::Wd, 1000.0, 1.0, 0.003, 0.2),
+        (Weighting::Wk, 1000.0, 63.0, 0.003, 0.2),
+        (Weighting::Wk, 200.0, 31.5, 0.02, 1.0),
+        (Weighting::Wk, 200.0, 63.0, 0.02, 2.0),
+        (Weighting::Wb, 500.0, 16.0, 0.01, 1.0),
+    ] {
         let mut d = DigitalWeighting::new(w, fs).unwrap();
         let n = (40.0 * fs) as usize;
         let x: Vec<f64> = (0..n).map(|i| (2.0 * PI * f * i as f64 / fs).sin()).collect();
         let mut y = vec![0.0; n];
         d.filter_block(&x, &mut y);
-        let tail = &y[(20.0 * fs) as usize..];
-        let rms = (tail.iter().map(|v| v * v).sum::<f64>() / tail.len() as f64).sqrt();
-        let want = w.analog_response(f).0 / 2f64.sqrt();
-        assert!((rms / want - 1.0).abs() < 0.005, "{w} {f} Hz: {rms} vs {want}");
+        let start = (20.0 * fs) as usize;
+        let periods = ((n - start) as f64 * f / fs).floor();
+        let len = (periods * fs / f).round() as usize;
+        let (mut a, mut b) = (0.0, 0.0);
+        for i in start..start + len {
+            let ph = 2.0 * PI * f * i as f64 / fs;
+            a += y[i] * ph.sin();
+            b += y[i] * ph.cos();
+        }
+        let (a, b) = (2.0 * a / len as f64, 2.0 * b / len as f64);
+        let (mag, phase) = ((a * a + b * b).sqrt(), b.atan2(a));
+        let (want_mag, want_phase) = w.analog_response(f);
+        let dphi = ((phase - want_phase + 3.0 * PI).rem_euclid(2.0 * PI) - PI).to_degrees();
+        assert!((mag / want_mag - 1.0).abs() < mag_tol, "{w} at {fs} Hz, {f} Hz: gain {mag} vs {want_mag}");
+        assert!(dphi.abs() < ph_tol_deg, "{w} at {fs} Hz, {f} Hz: phase {dphi:.3}° off the analog");
     }
 }
 

@@ -1,4 +1,8 @@
-//! Analog second-order section → digital biquad, by magnitude matching.
+//! Analog second-order section → digital biquad, by magnitude matching, one section at a time.
+//!
+//! The weightings no longer use this design (see `fit.rs`: it matches the magnitude only, and
+//! its phase leads the analog by about one sample); it remains for the ISO 2631-5 spinal
+//! transfer function, and its matched poles are the starting point of the fit.
 //!
 //! Why not the bilinear transform: its frequency warping is fatal near Nyquist. At 500 Hz
 //! sampling, a bilinear Wk pre-warped per section is still 3 % low at 80 Hz (the 100 Hz
@@ -45,22 +49,6 @@ pub(crate) fn design_section(sec: &AnalogSection, fs: f64) -> Biquad {
     three_point(sec, fs, a, wm)
 }
 
-/// The default middle match frequency of `sec` (rad/sample): its corner, or 0.8·π when the
-/// corner is too close to Nyquist for φ2 to be usable. `None` for the high-pass (fixed zeros).
-pub(crate) fn default_match(sec: &AnalogSection, fs: f64) -> Option<f64> {
-    if sec.n[0] == 0.0 && sec.n[1] == 0.0 {
-        return None;
-    }
-    let w = corner_omega(sec) / fs;
-    Some(if w < 0.9 * PI { w } else { 0.8 * PI })
-}
-
-/// The section matched at DC, `wm` (rad/sample) and Nyquist.
-pub(crate) fn design_section_at(sec: &AnalogSection, fs: f64, wm: f64) -> Biquad {
-    let a = match_poles(sec.d, 1.0 / fs);
-    three_point(sec, fs, a, wm)
-}
-
 fn three_point(sec: &AnalogSection, fs: f64, a: [f64; 2], wm: f64) -> Biquad {
     let target2 = |w: f64| -> f64 {
         let ha = sec.eval(C64::new(0.0, w * fs)).norm_sqr();
@@ -88,7 +76,7 @@ fn corner_omega(sec: &AnalogSection) -> f64 {
 }
 
 /// Denominator 1 + a1 z⁻¹ + a2 z⁻² with the roots e^{pT} of the analog poles p.
-fn match_poles(d: [f64; 3], t: f64) -> [f64; 2] {
+pub(crate) fn match_poles(d: [f64; 3], t: f64) -> [f64; 2] {
     let [d0, d1, d2] = d;
     if d2 == 0.0 {
         if d1 == 0.0 {

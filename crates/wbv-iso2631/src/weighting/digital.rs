@@ -1,11 +1,13 @@
-//! Streaming realisation of a weighting: a cascade of biquads in direct form I.
+//! Streaming realisation of a weighting: a cascade of biquads in direct form I, fitted to the
+//! analog definition in magnitude and phase (`fit.rs`), started in the steady state of its
+//! first input sample.
 //!
 //! Direct form I is chosen for speed: in a cascade the input history of one section is the
 //! output history of the previous, so the state is one pair per section plus the input pair,
 //! and the only loop-carried dependency per section is one multiply-add on its last output.
 //! f64 throughout: the high-pass poles at 0.4 Hz sit within 3·10⁻³ of z = 1 at 1 kHz.
 
-use super::design::{default_match, design_section, design_section_at};
+use super::fit::{fit_cascade, FitBand};
 use super::tolerance;
 use super::Weighting;
 use crate::complex::{unit, C64};
@@ -33,20 +35,37 @@ impl Biquad {
         let den = C64::new(1.0, 0.0) + z1 * self.a[0] + z2 * self.a[1];
         num / den
     }
+
+    /// The gain at DC, B(1)/A(1) (dimensionless).
+    pub fn dc_gain(&self) -> f64 {
+        (self.b[0] + self.b[1] + self.b[2]) / (1.0 + self.a[0] + self.a[1])
+    }
 }
 
 /// Most sections of any weighting (Hh, Hl, Ht, Hs).
 const MAX_SECTIONS: usize = 4;
 
 /// A streaming digital weighting filter for one signal.
+///
+/// **Start-up.** The filter starts as if its input had held its first sample value for ever:
+/// on the first sample every section is put in its steady state for that constant input
+/// (input history x0·K, each section's output history its DC gain times its input). So a
+/// constant offset (a DC-coupled logger's 1 g) and a record that does not start at zero produce
+/// no start-up transient; for the high-passed weightings the offset contributes exactly
+/// nothing, since their first section has its zeros exactly at z = 1. [`Self::reset`] returns
+/// to the not-yet-started state.
 #[derive(Clone, Debug)]
 pub struct DigitalWeighting {
     weighting: Weighting,
     fs_hz: f64,
     sections: [Biquad; MAX_SECTIONS],
+    /// B(1)/A(1) of each section, from the fit's own parameters (exact 0 for the high-pass).
+    dc_gains: [f64; MAX_SECTIONS],
     gain: f64,
     /// Output history (y[n−1], y[n−2]) of each section, after the input history at index 0.
     hist: [[f64; 2]; MAX_SECTIONS + 1],
+    /// False until the first sample has set the steady state.
+    started: bool,
 }
 
 impl DigitalWeighting {
@@ -67,14 +86,16 @@ impl DigitalWeighting {
     /// The design without the rate check, for the tolerance scan.
     pub(crate) fn design_unchecked(w: Weighting, fs_hz: f64) -> Self {
         let (secs, gain) = w.analog_sections();
+        let fitted = fit_cascade(&secs, gain, fs_hz, fit_band(w, fs_hz));
         // Unused slots stay identity sections so the per-sample loop has a fixed shape
         // (no branch on the section count); their cost is a few multiply-adds.
         let mut sections = [Biquad::IDENTITY; MAX_SECTIONS];
-        for (slot, sec) in sections.iter_mut().zip(secs.iter()) {
-            *slot = design_section(sec, fs_hz);
+        let mut dc_gains = [1.0; MAX_SECTIONS];
+        for (i, (s, g)) in fitted.sections.iter().zip(&fitted.dc_gains).enumerate() {
+            sections[i] = *s;
+            dc_gains[i] = *g;
         }
-        optimise_matches(w, fs_hz, &secs, &mut sections);
-        DigitalWeighting { weighting: w, fs_hz, sections, gain, hist: [[0.0; 2]; MAX_SECTIONS + 1] }
+        DigitalWeighting { weighting: w, fs_hz, sections, dc_gains, gain, hist: [[0.0; 2]; MAX_SECTIONS + 1], started: false }
     }
 
     /// The weighting realised.
@@ -108,6 +129,12 @@ impl DigitalWeighting {
     /// Filters a block: `y[i]` is the weighted `x[i]`. Processes `min(x.len(), y.len())`
     /// samples; state carries over to the next call.
     pub fn filter_block(&mut self, x: &[f64], y: &mut [f64]) {
+        if x.is_empty() || y.is_empty() {
+            return;
+        }
+        if !self.started {
+            self.start_at(x[0]);
+        }
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("fma") {
             // SAFETY: the CPU has FMA, the only feature this copy is compiled for.
@@ -162,9 +189,21 @@ impl DigitalWeighting {
         self.hist = [[x1, x2], [u1, u2], [v1, v2], [w1, w2], [z1, z2]];
     }
 
-    /// Clears the filter state (as if the input had been zero forever).
+    /// Puts every section in its steady state for the input held at `x0` for ever.
+    fn start_at(&mut self, x0: f64) {
+        let mut u = x0 * self.gain;
+        self.hist[0] = [u, u];
+        for (h, g) in self.hist[1..].iter_mut().zip(self.dc_gains) {
+            u *= g;
+            *h = [u, u];
+        }
+        self.started = true;
+    }
+
+    /// Returns to the not-yet-started state: the next sample filtered sets the steady state.
     pub fn reset(&mut self) {
         self.hist = [[0.0; 2]; MAX_SECTIONS + 1];
+        self.started = false;
     }
 
     /// Response of the digital filter at `f_hz` (Hz), evaluated from the transfer function at
@@ -180,53 +219,22 @@ impl DigitalWeighting {
     }
 }
 
-/// Joint choice of the middle match frequency of each section (coordinate descent, two
-/// passes, 40 log-spaced candidates between 0.3× the corner and 0.95·π), minimising the worst
-/// relative error |H_d/H_a − 1| of the whole cascade on a one-sixth-octave grid from the lower
-/// end of the tolerance band to 0.8·f2 (80 Hz for the whole-body weightings, the top of
-/// ISO 2631-1's range), clipped at 0.45·fs. Above that the response only has to meet the wide
-/// outer tolerance, which the tolerance check verifies separately.
+/// The frequency ranges the fit of `w` at `fs` Hz works on: from a quarter of the lower end of
+/// the outer tolerance band; magnitude and phase up to 0.7·Nyquist (or twice the upper end of
+/// the outer band, whichever is lower), then magnitude only, weight ½, up to 0.98·Nyquist (or
+/// that same upper limit). Above twice the outer band the weighting is below 1/100 of its peak.
 ///
-/// Why jointly: the section errors have opposite signs (the low-pass reads low near Nyquist,
-/// the a–v transition high) and partly cancel; optimising each section alone destroys that and
-/// doubles the error. Matched at its corner only, Wk at 500 Hz is 2.6 % off at 80 Hz; after
-/// this search it is within 1 % (see the test suite). A candidate is kept only if it lowers
-/// the worst error, so the result is never worse than corner matching.
-fn optimise_matches(w: Weighting, fs: f64, secs: &[super::AnalogSection], sections: &mut [Biquad; MAX_SECTIONS]) {
-    let (_, (lo, _)) = tolerance::tolerance_bands_hz(w);
-    let hi = (0.8 * w.params().f2).min(0.45 * fs);
-    if !(hi > lo) {
-        return;
-    }
-    let n = ((hi / lo).log2() * 6.0).ceil().max(2.0) as usize;
-    let grid: Vec<f64> = (0..=n).map(|i| lo * (hi / lo).powf(i as f64 / n as f64)).collect();
-    let analog: Vec<f64> = grid.iter().map(|&f| w.analog_response(f).0).collect();
-    let worst = |s: &[Biquad; MAX_SECTIONS]| -> f64 {
-        grid.iter()
-            .zip(&analog)
-            .map(|(&f, &ha)| {
-                let om = 2.0 * PI * f / fs;
-                let hd = s.iter().fold(1.0, |acc, q| acc * q.response_at(om).norm());
-                // the overall gain K multiplies both H_d and H_a; it cancels in the ratio
-                (hd * w.params().k / ha - 1.0).abs()
-            })
-            .fold(0.0, f64::max)
-    };
-    let mut best = worst(sections);
-    for _pass in 0..2 {
-        for (i, sec) in secs.iter().enumerate() {
-            let Some(w0) = default_match(sec, fs) else { continue };
-            let (clo, chi) = ((0.3 * w0).max(1e-9), 0.95 * PI);
-            for k in 0..40 {
-                let wm = clo * (chi / clo).powf(k as f64 / 39.0);
-                let mut trial = *sections;
-                trial[i] = design_section_at(sec, fs, wm);
-                let e = worst(&trial);
-                if e < best {
-                    best = e;
-                    *sections = trial;
-                }
-            }
-        }
-    }
+/// Wj is the exception: with no a–v transition its response stays flat up to its 100 Hz band
+/// limit, so near Nyquist it carries a large share of a broadband signal's power, and the
+/// phase-magnitude trade-off of a causal filter there is settled towards the magnitude:
+/// magnitude and phase up to 0.5·Nyquist, then magnitude alone at full weight. That costs phase
+/// at the top of the inner band, which is why its lowest rate is higher.
+fn fit_band(w: Weighting, fs: f64) -> FitBand {
+    let (_, (olo, ohi)) = tolerance::tolerance_bands_hz(w);
+    let nyq = fs / 2.0;
+    let (complex_frac, mag_weight) = if w == Weighting::Wj { (0.5, 1.0) } else { (0.7, 0.5) };
+    let f_lo = olo / 4.0;
+    let f_top = (2.0 * ohi).min(0.98 * nyq).max(2.0 * f_lo);
+    let f_complex = (2.0 * ohi).min(complex_frac * nyq).clamp(f_lo * 1.5, f_top);
+    FitBand { f_lo, f_complex, f_top, mag_weight }
 }

@@ -1,22 +1,25 @@
 //! ISO 8041-1 / ISO 2631-1 Annex A frequency weightings.
 //!
-//! The analog definition H(s) = Hh·Hl·Ht·Hs (high-pass and low-pass band limits, the
-//! acceleration–velocity transition and the upward step) is the reference; [`DigitalWeighting`]
-//! is its streaming biquad realisation and [`bands`] the one-third-octave band method.
+//! The analog definition H(s) = K·Hh·Hl·Ht·Hs (high-pass and low-pass band limits, the
+//! acceleration–velocity transition and the upward step) is the reference, given once here as
+//! [`Weighting::analog_sections`]; [`DigitalWeighting`] is its streaming biquad realisation,
+//! fitted to that definition in magnitude and phase, and [`bands`] the one-third-octave band
+//! method. The design and its limits are described in `docs/weighting.md`.
 
 pub mod bands;
 mod design;
 mod digital;
+mod fit;
 pub mod tolerance;
 
 pub use digital::{Biquad, DigitalWeighting};
 
-/// A second-order analog factor (n0 + n1 s + n2 s²)/(d0 + d1 s + d2 s²), s in rad/s, for other
-/// modules of the crate that need the same digital design (ISO 2631-5).
+/// The same analog factor under the name the ISO 2631-5 module uses.
 pub(crate) type AnalogSectionPub = AnalogSection;
 
 impl AnalogSection {
-    /// The matched-pole biquad of this section at `fs` Hz (corner matching).
+    /// The biquad of this section alone at `fs` Hz (matched poles, numerator matched in
+    /// magnitude at DC, the corner and Nyquist): the ISO 2631-5 spinal filter's design.
     pub(crate) fn design(&self, fs: f64) -> Biquad {
         design::design_section(self, fs)
     }
@@ -84,15 +87,21 @@ pub struct WeightingParams {
 const INF: f64 = f64::INFINITY;
 const Q_BW: f64 = 1.0 / SQRT_2;
 
-/// One second-order factor of H(s): (n0 + n1 s + n2 s²)/(d0 + d1 s + d2 s²), s in rad/s.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) struct AnalogSection {
+/// One second-order factor of an analog weighting, (n0 + n1 s + n2 s²)/(d0 + d1 s + d2 s²) with
+/// s in rad/s (coefficients in ascending powers of s; dimensionless overall, so n_k and d_k are
+/// in s^k). The single definition of the ISO 8041-1 sections that every other part of the
+/// project (the digital filters, the `wbv` state-space weighting) builds on.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct AnalogSection {
+    /// Numerator n0, n1, n2 (ascending powers of s).
     pub n: [f64; 3],
+    /// Denominator d0, d1, d2 (ascending powers of s).
     pub d: [f64; 3],
 }
 
 impl AnalogSection {
-    pub(crate) fn eval(&self, s: C64) -> C64 {
+    /// The factor's value at the complex frequency `s` (rad/s), dimensionless.
+    pub fn eval(&self, s: num_complex::Complex64) -> num_complex::Complex64 {
         let num = C64::new(self.n[0], 0.0) + s * (self.n[1] + s * self.n[2]);
         let den = C64::new(self.d[0], 0.0) + s * (self.d[1] + s * self.d[2]);
         num / den
@@ -167,9 +176,13 @@ impl Weighting {
         }
     }
 
-    /// The factors of H(s) and the overall gain. Removed stages are left out, so the digital
-    /// cascade has no identity sections to spend time on.
-    pub(crate) fn analog_sections(self) -> (Vec<AnalogSection>, f64) {
+    /// The factors of H(s) = K·Hh·Hl·Ht·Hs (ISO 8041-1 eq. for the band limits, the a–v
+    /// transition and the upward step, in that order) and the gain K. Stages that the
+    /// weighting removes ('inf' in Table 3) are left out, so the digital cascade has no
+    /// identity sections to spend time on:
+    /// Hh = (s²/ω1²)/(1 + s/(Q1ω1) + s²/ω1²), Hl = 1/(1 + s/(Q2ω2) + s²/ω2²),
+    /// Ht = (1 + s/ω3)/(1 + s/(Q4ω4) + s²/ω4²), Hs = (ω5/ω6)²(1 + s/(Q5ω5) + s²/ω5²)/(1 + s/(Q6ω6) + s²/ω6²).
+    pub fn analog_sections(self) -> (Vec<AnalogSection>, f64) {
         let p = self.params();
         let mut secs = Vec::with_capacity(4);
         // Hh = s²/ω1² / (1 + s/(Q1ω1) + s²/ω1²)
@@ -201,10 +214,15 @@ impl Weighting {
         secs.iter().fold(C64::new(k, 0.0), |acc, sec| acc * sec.eval(s))
     }
 
-    /// The lowest sampling rate (Hz) at which [`DigitalWeighting`] meets the ISO 8041-1
-    /// tolerance on the one-third-octave grid (see [`tolerance`]); below it
-    /// [`DigitalWeighting::new`] refuses. Determined by `tolerance::scan_min_rate` and
-    /// rounded up; the test suite checks the figure passes and that the next lower 5 % step fails.
+    /// The lowest sampling rate (Hz) that [`DigitalWeighting`] supports: the lowest rate, rounded
+    /// up, from which every higher rate meets the ISO 8041-1 magnitude tolerance over the whole
+    /// part of the tolerance band below Nyquist (inner and outer, checked densely, not only at
+    /// the one-third-octave centres) and the phase tolerance of [`tolerance`] over the inner
+    /// band, which must lie below Nyquist entirely. Found by `tolerance::scan_min_rate` (see the
+    /// `scan_rates` example); the test suite checks that this rate passes, that 5 % below it
+    /// fails, and that rates above it pass. Below it [`DigitalWeighting::new`] refuses.
+    /// The whole tolerance band (up to f2·10^0.2) lies below Nyquist only from
+    /// [`Self::full_band_rate_hz`] on.
     pub fn min_sample_rate_hz(self) -> f64 {
         match self {
             Weighting::Wb => MIN_RATES[0],
@@ -219,6 +237,14 @@ impl Weighting {
         }
     }
 
+    /// The sampling rate (Hz) from which the whole ISO 8041-1 tolerance band, up to its upper
+    /// end f2·10^0.2, lies below Nyquist: 2·f2·10^0.2 (317 Hz for the whole-body weightings).
+    /// Between [`Self::min_sample_rate_hz`] and this rate the top of the outer band is cut off
+    /// by Nyquist.
+    pub fn full_band_rate_hz(self) -> f64 {
+        2.0 * tolerance::tolerance_bands_hz(self).1 .1
+    }
+
     /// The nominal band of the weighting (Hz): f1 and f2 of the band-limiting filters.
     pub fn band_limits_hz(self) -> (f64, f64) {
         let p = self.params();
@@ -227,7 +253,7 @@ impl Weighting {
 }
 
 /// Lowest supported rates, Hz, in the order of [`Weighting::ALL`].
-const MIN_RATES: [f64; 9] = [130.0, 130.0, 130.0, 130.0, 1.2, 1600.0, 130.0, 130.0, 130.0];
+const MIN_RATES: [f64; 9] = [180.0, 180.0, 180.0, 180.0, 0.97, 2250.0, 225.0, 180.0, 180.0];
 
 impl fmt::Display for Weighting {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
