@@ -1,4 +1,9 @@
 //! Running r.m.s. with τ = 1 s, linear and exponential (ISO 2631-1 §6.3.2, eq. 2 and note).
+//!
+//! Neither adds a start-up artefact: the linear window reports only full windows, and the
+//! exponential mean square starts from zero and rises, so neither can read more than the
+//! signal holds (the weighting itself starts in steady state, see `DigitalWeighting`). Both
+//! are checked against the exact ISO 8041-1 burst responses in `tests/burst.rs`.
 
 /// Linear (rectangular-window) running r.m.s., evaluated at block ends.
 ///
