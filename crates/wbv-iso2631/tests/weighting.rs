@@ -185,10 +185,10 @@ fn filtering_a_sine_gives_the_analog_magnitude_and_phase() {
         let periods = ((n - start) as f64 * f / fs).floor();
         let len = (periods * fs / f).round() as usize;
         let (mut a, mut b) = (0.0, 0.0);
-        for i in start..start + len {
+        for (i, v) in y.iter().enumerate().skip(start).take(len) {
             let ph = 2.0 * PI * f * i as f64 / fs;
-            a += y[i] * ph.sin();
-            b += y[i] * ph.cos();
+            a += v * ph.sin();
+            b += v * ph.cos();
         }
         let (a, b) = (2.0 * a / len as f64, 2.0 * b / len as f64);
         let (mag, phase) = ((a * a + b * b).sqrt(), b.atan2(a));

@@ -82,7 +82,8 @@ fn check_grid(lo: f64, hi: f64) -> Vec<f64> {
 pub fn check(w: Weighting, fs_hz: f64) -> ToleranceReport {
     let ((ilo, ihi), (olo, ohi)) = tolerance_bands_hz(w);
     let nyq = fs_hz / 2.0;
-    if !(nyq > ihi * 1.0001) {
+    // written so that a NaN rate fails too
+    if nyq.partial_cmp(&(ihi * 1.0001)) != Some(std::cmp::Ordering::Greater) {
         return ToleranceReport {
             pass: false,
             worst_deviation: f64::INFINITY,
@@ -134,7 +135,7 @@ pub fn check(w: Weighting, fs_hz: f64) -> ToleranceReport {
                 rep.worst_phase_rad = ph;
                 rep.worst_phase_at_hz = f;
             }
-            if !(ph <= INNER_PHASE_TOL_RAD) && first_fail.is_none() {
+            if (ph > INNER_PHASE_TOL_RAD || ph.is_nan()) && first_fail.is_none() {
                 first_fail = Some(format!(
                     "at {fs_hz} Hz sampling the digital {w}'s phase is {:.1}° off the analog at {f:.3} Hz, outside the \
                      phase tolerance ±{:.1}° of the inner band",

@@ -24,10 +24,10 @@ pub fn exact_circular(x: &[f64], fs: f64, w: Weighting) -> Vec<f64> {
         let f = k as f64 * fs / n as f64;
         let (m, p) = w.analog_response(f);
         let h = Complex64::from_polar(m, p);
-        *c *= if k == 0 || (n % 2 == 0 && k == n / 2) { Complex64::new(h.re, 0.0) } else { h };
+        *c *= if k == 0 || (n.is_multiple_of(2) && k == n / 2) { Complex64::new(h.re, 0.0) } else { h };
     }
     spec[0].im = 0.0;
-    if n % 2 == 0 {
+    if n.is_multiple_of(2) {
         spec[n / 2].im = 0.0;
     }
     let mut out = inv.make_output_vec();
@@ -60,7 +60,7 @@ pub fn band_noise(fs: f64, secs: f64, f_lo: f64, f_hi: f64, rms: f64, seed: u64)
     let mut spec = inv.make_input_vec();
     for (k, c) in spec.iter_mut().enumerate() {
         let f = k as f64 * fs / n as f64;
-        if k > 0 && f >= f_lo && f <= f_hi && !(n % 2 == 0 && k == n / 2) {
+        if k > 0 && f >= f_lo && f <= f_hi && !(n.is_multiple_of(2) && k == n / 2) {
             // Box–Muller for the two Gaussian parts.
             let (u1, u2): (f64, f64) = (rng.random::<f64>().max(1e-300), rng.random());
             let r = (-2.0 * u1.ln()).sqrt();
