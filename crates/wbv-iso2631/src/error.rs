@@ -46,7 +46,8 @@ pub enum Iso2631Error {
         /// Time on the previous data line, s.
         previous: f64,
     },
-    /// The time column is increasing but its steps are not uniform.
+    /// The time column is increasing but its steps are not uniform (beyond what its printed
+    /// precision explains; steps longer than 1.5 typical steps are gaps, reported apart).
     #[error(
         "{file}: the time column is not uniform: worst jitter {jitter_percent:.2} % of the {step_s} s step at line {line} \
          (tolerance {tolerance_percent} %); resample the record or give --rate"
@@ -56,9 +57,9 @@ pub enum Iso2631Error {
         file: String,
         /// 1-based line number of the worst step.
         line: u64,
-        /// Nominal step (first interval), s.
+        /// Typical step (median of the first rows' steps), s.
         step_s: f64,
-        /// Worst deviation of a step from the nominal step, % of the step.
+        /// Worst deviation of a step from the typical step, % of the step.
         jitter_percent: f64,
         /// Allowed deviation, % of the step.
         tolerance_percent: f64,
@@ -166,6 +167,139 @@ pub enum Iso2631Error {
         /// What is wrong, with the line where known.
         message: String,
     },
+    /// A CSV cell that should hold a number is empty.
+    #[error("{file}:{line}: column '{column}' is empty")]
+    EmptyCell {
+        /// File name.
+        file: String,
+        /// 1-based line number.
+        line: u64,
+        /// Column name.
+        column: String,
+    },
+    /// A CSV row with more or fewer fields than the header.
+    #[error("{file}:{line}: {found} fields where the header has {expected} ({})", field_count_hint(*delimiter, *found, *expected))]
+    FieldCount {
+        /// File name.
+        file: String,
+        /// 1-based line number.
+        line: u64,
+        /// Fields on the line (trailing blank fields not counted).
+        found: usize,
+        /// Named fields in the header.
+        expected: usize,
+        /// The delimiter the file was read with (found from the header line).
+        delimiter: char,
+    },
+    /// The first line of a CSV file holds numbers: there is no header row.
+    #[error("{file}:{line}: the first line holds numbers, not column names: a CSV record needs a header row (e.g. t,x,y,z)")]
+    NoHeader {
+        /// File name.
+        file: String,
+        /// 1-based line of that first line.
+        line: u64,
+    },
+    /// The header is separated by something other than ',', ';' or tab.
+    #[error("{file}:{line}: the header looks separated by '{delimiter}'; records are read with fields separated by ',', ';' or tab")]
+    UnsupportedDelimiter {
+        /// File name.
+        file: String,
+        /// 1-based line of the header.
+        line: u64,
+        /// The separator seen.
+        delimiter: char,
+    },
+    /// Two columns (or channels) of the file are taken for the same axis.
+    #[error("{file}: axis {axis} is named twice ({sources}); say which one is meant with a mapping such as --columns {axis}=NAME")]
+    AxisNamedTwice {
+        /// File name.
+        file: String,
+        /// The axis.
+        axis: String,
+        /// The two columns or channels.
+        sources: String,
+    },
+    /// A mapping names one axis twice.
+    #[error("the column mapping names axis {axis} twice ('{first}' and '{second}')")]
+    MappingAxisTwice {
+        /// The axis.
+        axis: String,
+        /// The first column given for it.
+        first: String,
+        /// The second.
+        second: String,
+    },
+    /// One column is mapped to two axes (or to an axis and the time).
+    #[error("{file}: column '{column}' is used for both {axes}")]
+    ColumnMappedTwice {
+        /// File name.
+        file: String,
+        /// Column name.
+        column: String,
+        /// The two uses.
+        axes: String,
+    },
+    /// A column asked for by name appears more than once in the header.
+    #[error("{file}: the header has more than one column named '{name}'")]
+    DuplicateColumn {
+        /// File name.
+        file: String,
+        /// Column name.
+        name: String,
+    },
+    /// A column of the record holds no number at all.
+    #[error("{file}: column '{column}' holds no number (every cell is empty or NaN)")]
+    AllMissing {
+        /// File name.
+        file: String,
+        /// Column name.
+        column: String,
+    },
+    /// One data row and no rate: the time column cannot give the rate.
+    #[error("{file}: only one data row: at least two are needed to find the sampling rate from the time column (or give the rate)")]
+    OneRow {
+        /// File name.
+        file: String,
+    },
+    /// The time column read in seconds would mean a rate no vibration record has; in ms it
+    /// makes sense.
+    #[error(
+        "{file}: the time column '{column}' looks like ms: its step {step} would be {rate_if_s_hz:.3} Hz in seconds and \
+         {rate_if_ms_hz:.1} Hz in ms; give --time-unit ms (or --time-unit s if it really is in seconds)"
+    )]
+    TimeLooksLikeMs {
+        /// File name.
+        file: String,
+        /// Time column name.
+        column: String,
+        /// Typical step in the column's own numbers.
+        step: f64,
+        /// The rate if those were seconds, Hz.
+        rate_if_s_hz: f64,
+        /// The rate if they were milliseconds, Hz.
+        rate_if_ms_hz: f64,
+    },
+    /// A line too long to be a record's row (a binary file, or one without line breaks).
+    #[error("{file}:{line}: the line is longer than {limit_bytes} bytes: not a CSV record")]
+    LineTooLong {
+        /// File name.
+        file: String,
+        /// 1-based line number.
+        line: u64,
+        /// The limit, bytes.
+        limit_bytes: usize,
+    },
+}
+
+/// Names the delimiter in a field-count message, with the decimal-comma hint where a comma
+/// delimiter meets more fields than the header has.
+fn field_count_hint(delimiter: char, found: usize, expected: usize) -> String {
+    let d = if delimiter == '\t' { "tab".to_string() } else { format!("'{delimiter}'") };
+    if delimiter == ',' && found > expected {
+        format!("fields separated by {d}; a decimal comma is read only in ';'- or tab-delimited files")
+    } else {
+        format!("fields separated by {d}")
+    }
 }
 
 impl Iso2631Error {

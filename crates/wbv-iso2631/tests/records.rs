@@ -76,7 +76,7 @@ fn csv_bad_inputs() {
         e => panic!("{e:?}"),
     }
     assert!(matches!(open_err("z\n1\n", CsvOptions::default()), Iso2631Error::UnknownColumn { .. }));
-    assert!(matches!(open_err("z,x\n1\n", rate()), Iso2631Error::Format { .. }));
+    assert!(matches!(open_err("z,x\n1\n", rate()), Iso2631Error::FieldCount { line: 2, found: 1, expected: 2, .. }));
 }
 
 #[test]
