@@ -5,9 +5,10 @@
 //! ```
 //!
 //! Default: 30 minutes at 1 kHz, columns t,x,y,z (about 72 MB), t printed to the millisecond
-//! and accelerations to the micro-m/s², as loggers write them. The signal is deterministic
-//! (a seeded xorshift noise through a one-pole low-pass, plus a few sines) so every run writes
-//! the same bytes; it is a load for the reader, not a model of a tractor.
+//! and accelerations to the micro-m/s², as loggers write them; z carries −1 g, as a DC-coupled
+//! logger with its z axis up records it. The signal is deterministic (a seeded xorshift noise
+//! through a one-pole low-pass, plus a few sines) so every run writes the same bytes; it is a
+//! load for the reader, not a model of a tractor.
 
 use std::io::{BufWriter, Write};
 use std::path::Path;
@@ -31,9 +32,9 @@ pub fn write_record(path: &Path, minutes: f64, rate_hz: f64) -> std::io::Result<
         let t = i as f64 / rate_hz;
         let mut v = [0.0f64; 3];
         for (k, (l, v)) in lp.iter_mut().zip(v.iter_mut()).enumerate() {
-            *l += 0.05 * (noise() * 20.0 - *l);
+            *l += 0.05 * (noise() * 40.0 - *l);
             let f = [1.3, 2.7, 4.1][k];
-            *v = *l + [0.3, 0.2, 0.8][k] * (std::f64::consts::TAU * f * t).sin();
+            *v = *l + [0.8, 0.6, 1.2][k] * (std::f64::consts::TAU * f * t).sin() - if k == 2 { 9.80665 } else { 0.0 };
         }
         line.clear();
         use std::fmt::Write as _;

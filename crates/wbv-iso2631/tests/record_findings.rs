@@ -223,6 +223,10 @@ fn a_time_column_in_milliseconds_is_recognised() {
     assert!((r.rate_hz() - 1000.0).abs() < 1e-6, "{}", r.rate_hz());
     read_all(&mut r, 512).unwrap();
     assert!(r.findings().is_empty(), "{:?}", r.findings());
+    // A slow record in seconds (10 Hz, as for motion sickness) is not taken for ms.
+    let slow = csv("t,z", 600, 10.0, 1, |t| format!("{:.4}", (TAU * 0.2 * t).sin()));
+    let r = CsvRecord::open(&write(&d, "slow.csv", &slow), &CsvOptions::default()).unwrap();
+    assert!((r.rate_hz() - 10.0).abs() < 1e-9);
     // Said to be seconds: read as such (1 Hz), no refusal.
     let r = CsvRecord::open_with_time_unit(&p, &CsvOptions::default(), Some(TimeUnit::Seconds)).unwrap();
     assert_eq!(r.rate_hz(), 1.0);

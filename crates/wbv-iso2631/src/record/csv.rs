@@ -3,7 +3,7 @@
 //! decimal commas are read too. Streamed in big chunks; memory does not grow with the record.
 
 use super::findings::{AxisWatch, FindingKind, RecordFinding};
-use super::text::{detect_delimiter, is_skipped, parse_cell, split_fields, Cell, LineReader};
+use super::text::{detect_delimiter, is_skipped, parse_cell, scan_decimal, split_fields, Cell, LineReader};
 use super::time::{median_step, printed_quantum, TimeWatch};
 use super::{default_names, RecordSource, TimeUnit, Units};
 use crate::axes::Axis;
@@ -24,10 +24,14 @@ pub const TIME_COLUMN_NAMES: [&str; 12] =
 /// for gaps and jitter, and a column with no number in them is looked at to the end.
 pub const WINDOW_ROWS: usize = 10_000;
 
-/// Read as seconds, a time column with a typical step longer than this (s) would sample
-/// slower than any use of ISO 2631 allows (20 Hz); if it reads as 20 Hz to 100 kHz in ms,
-/// it is taken to be in ms and the user is asked to say so.
+/// A time column whose unit is not stated looks like ms when, read as seconds, its typical
+/// step is longer than this (a rate below 20 Hz, too slow for every weighting but Wf), and its
+/// values are whole numbers (as millisecond counters write them) or the rate would be below
+/// what any weighting supports ([`MS_SUSPECT_BELOW_HZ`]), and read as ms the rate is in
+/// [`MS_PLAUSIBLE_HZ`]. The reader then stops and asks for the unit.
 const MS_SUSPECT_STEP: f64 = 1.0 / 20.0;
+/// The lowest rate any weighting supports (Wf), Hz.
+const MS_SUSPECT_BELOW_HZ: f64 = 1.2;
 const MS_PLAUSIBLE_HZ: (f64, f64) = (20.0, 100_000.0);
 
 /// How to read a CSV record.
@@ -84,6 +88,43 @@ impl RowPlan {
             slots[c] = Slot::Time;
         }
         RowPlan { delim, decimal_comma: delim != b',', slots, header_len, header_named }
+    }
+
+    /// The fast path of [`Self::parse`]: a row of plain decimals with exactly the header's
+    /// fields, read in one pass. False when the row needs the general path.
+    #[inline]
+    fn parse_plain(&self, line: &[u8], vals: &mut [f64], t: &mut f64, saw_comma: &mut bool) -> bool {
+        let mut pos = 0usize;
+        for (field, slot) in self.slots.iter().enumerate() {
+            if field > 0 {
+                // At a delimiter: step over it; at the end of the line: too few fields.
+                if pos >= line.len() {
+                    return false;
+                }
+                pos += 1;
+            }
+            match *slot {
+                Slot::Skip => match memchr::memchr(self.delim, &line[pos..]) {
+                    Some(k) => pos += k,
+                    None => pos = line.len(),
+                },
+                Slot::Axis(k) => match scan_decimal(line, pos, self.delim, self.decimal_comma, saw_comma) {
+                    Some((v, end)) => {
+                        vals[k] = v;
+                        pos = end;
+                    }
+                    None => return false,
+                },
+                Slot::Time => match scan_decimal(line, pos, self.delim, self.decimal_comma, saw_comma) {
+                    Some((v, end)) => {
+                        *t = v;
+                        pos = end;
+                    }
+                    None => return false,
+                },
+            }
+        }
+        pos == line.len()
     }
 
     /// Reads a row into `vals` (one per axis, as written; an empty cell is NaN) and `t`.
@@ -547,7 +588,8 @@ impl CsvRecord {
             }
             if times.len() >= 2 {
                 let median = median_step(&times).unwrap_or(1.0);
-                if !unit_stated && median > MS_SUSPECT_STEP {
+                let whole = quantum >= 1.0;
+                if !unit_stated && median > MS_SUSPECT_STEP && (whole || 1.0 / median < MS_SUSPECT_BELOW_HZ) {
                     let as_ms = 1000.0 / median;
                     if (MS_PLAUSIBLE_HZ.0..=MS_PLAUSIBLE_HZ.1).contains(&as_ms) {
                         return Err(Iso2631Error::TimeLooksLikeMs { file: self.file.clone(), column: self.header[tc].clone(), step: median, rate_if_s_hz: 1.0 / median, rate_if_ms_hz: as_ms });
@@ -641,7 +683,11 @@ impl CsvRecord {
         let line_no = self.lines.line;
         let text = &self.lines.buf[range];
         let mut t = 0.0;
-        if let Err(e) = self.plan.parse(text, &mut self.row, &mut t, &mut self.saw_comma, quantum, &mut self.ranges) {
+        // The read-ahead takes the general path, which also reads the time's printed precision.
+        let plain = quantum.is_none() && self.plan.parse_plain(text, &mut self.row, &mut t, &mut self.saw_comma);
+        if plain {
+            // Read.
+        } else if let Err(e) = self.plan.parse(text, &mut self.row, &mut t, &mut self.saw_comma, quantum, &mut self.ranges) {
             return Err(match e {
                 RowError::Cell(field) => {
                     let cell = self.plan.cell_text(text, field);
@@ -784,5 +830,60 @@ impl RecordSource for CsvRecord {
             self.finish()?;
         }
         Ok(n)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// A cell as loggers and people write them, now and then malformed.
+    fn cell() -> impl Strategy<Value = String> {
+        prop_oneof![
+            6 => (any::<bool>(), 0u64..10_000_000, 0usize..8, 0usize..3).prop_map(|(neg, m, dec, pad)| {
+                let s = format!("{m}");
+                let s = if dec > 0 && s.len() > dec { format!("{}.{}", &s[..s.len() - dec], &s[s.len() - dec..]) } else { s };
+                format!("{}{}{s}{}", " ".repeat(pad), if neg { "-" } else { "" }, " ".repeat(pad % 2))
+            }),
+            1 => any::<f64>().prop_map(|v| format!("{v}")),
+            1 => any::<f64>().prop_map(|v| format!("{v:e}")),
+            1 => prop::sample::select(vec!["", "NaN", "1e5", "+2", ".5", "5.", "1,5", "x", "\"3\"", "12345678901234567890", "9007199254740993"]).prop_map(str::to_string),
+        ]
+    }
+
+    /// The one-pass path reads exactly what the general path reads, or declines; and it does
+    /// take most rows of plain decimals (the test is not vacuous).
+    #[test]
+    fn plain_rows_read_as_the_general_path_reads() {
+        let cases = 3000;
+        let mut runner = proptest::test_runner::TestRunner::new(ProptestConfig { cases, failure_persistence: None, ..ProptestConfig::default() });
+        let taken = std::cell::Cell::new(0u32);
+        runner
+            .run(&(prop::collection::vec(cell(), 4), any::<bool>()), |(cells, semicolon)| {
+                let delim = if semicolon { b';' } else { b',' };
+                let plan = RowPlan::new(delim, 4, 4, &[1, 3, 2], Some(0));
+                let mut text = cells.join(if semicolon { ";" } else { "," });
+                if semicolon {
+                    text = text.replace('.', ",");
+                }
+                let line = text.as_bytes();
+                let (mut a, mut b) = (vec![0.0; 3], vec![0.0; 3]);
+                let (mut ta, mut tb) = (0.0, 0.0);
+                let (mut ca, mut cb) = (false, false);
+                if plan.parse_plain(line, &mut a, &mut ta, &mut ca) {
+                    taken.set(taken.get() + 1);
+                    let general = plan.parse(line, &mut b, &mut tb, &mut cb, None, &mut Vec::new());
+                    prop_assert!(general.is_ok(), "{text}");
+                    prop_assert_eq!(ta.to_bits(), tb.to_bits(), "{}", text);
+                    for (x, y) in a.iter().zip(&b) {
+                        prop_assert_eq!(x.to_bits(), y.to_bits(), "{}", text);
+                    }
+                    prop_assert_eq!(ca, cb);
+                }
+                Ok(())
+            })
+            .unwrap();
+        assert!(taken.get() > cases / 10, "the plain path took {} of {cases} rows", taken.get());
     }
 }

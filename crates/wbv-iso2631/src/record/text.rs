@@ -229,6 +229,63 @@ pub(crate) fn parse_cell(cell: &[u8], decimal_comma: bool, saw_comma: &mut bool)
     Cell::Bad
 }
 
+/// Powers of ten exactly representable as f64 (10^0 to 10^22).
+const POW10: [f64; 23] = [1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22];
+
+/// The fast path for the plain decimals loggers write ("-0.123456", "9,81" with a decimal
+/// comma): reads a number starting at `line[pos]` up to the next `delim` or the end of the
+/// line and returns it with the position of that delimiter (or the end); sets `*saw_comma`
+/// when the decimal separator was a comma. `None` for anything
+/// else (an exponent, more than 19 digits, text, an empty field), which the caller then reads
+/// with the general path.
+///
+/// Exact: with at most 19 digits the significand m is an integer below 10^19; when m ≤ 2^53
+/// both m and 10^k (k ≤ 19) are exact doubles and one IEEE division rounds m/10^k correctly
+/// (Clinger's fast path, as `fast-float2` uses too). Larger significands take the general path.
+#[inline]
+pub(crate) fn scan_decimal(line: &[u8], mut pos: usize, delim: u8, decimal_comma: bool, saw_comma: &mut bool) -> Option<(f64, usize)> {
+    let n = line.len();
+    while pos < n && line[pos] == b' ' {
+        pos += 1;
+    }
+    let neg = pos < n && line[pos] == b'-';
+    if pos < n && (line[pos] == b'-' || line[pos] == b'+') {
+        pos += 1;
+    }
+    let mut m: u64 = 0;
+    let start = pos;
+    while pos < n && line[pos].is_ascii_digit() {
+        m = m.wrapping_mul(10).wrapping_add((line[pos] - b'0') as u64);
+        pos += 1;
+    }
+    let mut digits = pos - start;
+    let mut frac = 0usize;
+    if pos < n && (line[pos] == b'.' || (decimal_comma && line[pos] == b',' && delim != b',')) {
+        if line[pos] == b',' {
+            *saw_comma = true;
+        }
+        pos += 1;
+        let f0 = pos;
+        while pos < n && line[pos].is_ascii_digit() {
+            m = m.wrapping_mul(10).wrapping_add((line[pos] - b'0') as u64);
+            pos += 1;
+        }
+        frac = pos - f0;
+        digits += frac;
+    }
+    if digits == 0 || digits > 19 || m > (1u64 << 53) {
+        return None;
+    }
+    while pos < n && line[pos] == b' ' {
+        pos += 1;
+    }
+    if pos < n && line[pos] != delim {
+        return None;
+    }
+    let v = m as f64 / POW10[frac];
+    Some((if neg { -v } else { v }, pos))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -289,6 +346,31 @@ mod tests {
         split_fields(line, b';', &mut v);
         let got: Vec<&[u8]> = v.iter().map(|r| &line[r.clone()]).collect();
         assert_eq!(got, vec![&b"a;b"[..], b"c", b"", b"d\"\"e"]);
+    }
+
+    #[test]
+    fn the_decimal_fast_path_agrees_with_the_standard_library_or_declines() {
+        for text in ["0.719588", "-9.845474", "1234.567", "0", "-0", "+3.5", "17.", ".25", "0.30000000000000004", "9007199254740993", "1e3", "abc", "", "-", "1.2.3", "12 ", " 7"] {
+            let line = format!("{text};5");
+            match scan_decimal(line.as_bytes(), 0, b';', true, &mut false) {
+                Some((v, end)) => {
+                    let want: f64 = text.trim().parse().unwrap();
+                    assert_eq!(v.to_bits(), want.to_bits(), "{text}");
+                    assert_eq!(&line[end..], ";5");
+                }
+                // Declined: a significand above 2^53, an exponent, or not a number.
+                None => {
+                    let sig: u128 = text.chars().filter(char::is_ascii_digit).collect::<String>().parse().unwrap_or(u128::MAX);
+                    assert!(sig > 1 << 53 || text.contains('e') || text.trim().parse::<f64>().is_err(), "{text}");
+                }
+            }
+        }
+        let mut comma = false;
+        assert_eq!(scan_decimal(b"0,5;1", 0, b';', true, &mut comma), Some((0.5, 3)));
+        assert!(comma);
+        // With ',' as the delimiter a comma ends the field.
+        assert_eq!(scan_decimal(b"0,5,1", 0, b',', true, &mut comma), Some((0.0, 1)));
+        assert_eq!(scan_decimal(b"0,5;1", 0, b';', false, &mut comma), None);
     }
 
     #[test]
