@@ -10,7 +10,7 @@ use serde::Serialize;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use wbv_iso2631::assessment::{Assessment, Assessor, AxisSpec, AxisTrace, DeclaredUnits, Setup, ShockRequest};
-use wbv_iso2631::record::{parse_mapping, CsvOptions, CsvRecord, RecordSource, Units, WavOptions, WavRecord};
+use wbv_iso2631::record::{parse_mapping, CsvOptions, CsvRecord, RecordSource, TimeUnit, Units, WavOptions, WavRecord};
 use wbv_iso2631::{Axis, Position, Purpose, Weighting};
 
 /// Samples per axis read and processed at a time.
@@ -38,6 +38,10 @@ pub struct AssessArgs {
     /// Name of the CSV time column, s (default: t, time, time_s or t_s).
     #[arg(long, value_name = "NAME")]
     pub time_column: Option<String>,
+    /// Unit of the CSV time column: s or ms (default: from the column's name, e.g. t_ms, else
+    /// s; a column whose steps only make sense in ms is refused until this is given).
+    #[arg(long, value_name = "UNIT")]
+    pub time_unit: Option<String>,
     /// Map axes to CSV columns, e.g. `x=ax,y=ay,z=az` (for WAV: channel numbers, `z=1`).
     #[arg(long, value_name = "AXIS=COLUMN,…")]
     pub columns: Option<String>,
@@ -153,8 +157,8 @@ fn open_record(args: &AssessArgs, units: Units, notes: &mut Vec<String>) -> Resu
         if args.rate.is_some() {
             bail!("--rate: a WAV file carries its own sampling rate ({file})");
         }
-        if args.time_column.is_some() {
-            bail!("--time-column applies to CSV records, not to the WAV file {file}");
+        if args.time_column.is_some() || args.time_unit.is_some() {
+            bail!("--time-column and --time-unit apply to CSV records, not to the WAV file {file}");
         }
         let scale = match args.scale {
             Some(s) => s,
@@ -203,11 +207,6 @@ fn open_record(args: &AssessArgs, units: Units, notes: &mut Vec<String>) -> Resu
         bail!("--scale applies to WAV records; for {file} give --units g if the values are in g");
     }
     let header = peek_header(&args.file);
-    if let Some(h) = &header {
-        if !h.is_empty() && h.iter().all(|c| !c.is_empty() && c.parse::<f64>().is_ok()) {
-            bail!("{file}:1: the first line holds numbers, not column names: a CSV record needs a header row (e.g. t,x,y,z)");
-        }
-    }
     let mut opts = CsvOptions { rate_hz: args.rate, time_column: args.time_column.clone(), mapping: Vec::new(), only_axes: Vec::new(), units: Some(units) };
     if let Some(m) = &args.columns {
         opts.mapping = parse_mapping(m).context("--columns")?;
@@ -229,7 +228,8 @@ fn open_record(args: &AssessArgs, units: Units, notes: &mut Vec<String>) -> Resu
             opts.only_axes = vec![a];
         }
     }
-    let rec = CsvRecord::open(&args.file, &opts)?;
+    let time_unit: Option<TimeUnit> = args.time_unit.as_deref().map(str::parse).transpose().context("--time-unit")?;
+    let rec = CsvRecord::open_with_time_unit(&args.file, &opts, time_unit)?;
     let names: Vec<String> = match &header {
         Some(h) => h.clone(),
         None => rec.header().to_vec(),
@@ -359,6 +359,8 @@ pub fn assess(args: &AssessArgs) -> Result<Summary> {
         }
         samples += n as u64;
     }
+    let (findings, record_notes) = wbv_iso2631::assessment::findings::from_record(src.findings());
+    notes.extend(record_notes);
     drop(src);
     if samples == 0 {
         bail!("{file}: the record has no data rows");
@@ -378,7 +380,7 @@ pub fn assess(args: &AssessArgs) -> Result<Summary> {
         }
     }
     let traces = assessor.traces();
-    let assessment = assessor.finish(shock, Vec::new(), notes, 0.0).with_context(|| file.clone())?;
+    let assessment = assessor.finish(shock, findings, notes, 0.0).with_context(|| file.clone())?;
     Ok(Summary { file, format, samples, assessment, traces })
 }
 

@@ -2,7 +2,7 @@
 
 use super::DeclaredUnits;
 use crate::axes::Axis;
-use crate::record::G;
+use crate::record::{self, RecordFinding, G};
 
 /// A mean within this fraction of 1 g is taken for gravity.
 pub const GRAVITY_TOLERANCE: f64 = 0.05;
@@ -28,7 +28,13 @@ pub enum FindingKind {
     Unscaled,
     /// The start of a run was left out of the assessment.
     Settle,
-    /// Something the record reader found (clipping, gaps, time unit, delimiter …).
+    /// Runs of equal samples at an axis's extreme: the sensor or logger range was exceeded.
+    Clipping,
+    /// An axis that holds one value throughout: a dead or disconnected channel.
+    Flat,
+    /// Gaps in the time column, or a rate that differs from it.
+    Timing,
+    /// Something else the record reader found.
     Record,
     /// A model outside the range where its linear answer holds.
     Model,
@@ -94,4 +100,29 @@ pub fn mean_findings(axis: Axis, mean_si: f64, aw: f64, units: DeclaredUnits) ->
         _ => {}
     }
     out
+}
+
+/// The reader's findings in the assessment's terms: those that question the data become
+/// findings (said before the verdict); those that only say how the file was read (delimiter,
+/// a time unit taken from a column name) become notes. The reader's own unit suspicion is left
+/// out: the assessment judges every axis's mean itself, with gravity and offsets in view
+/// ([`mean_findings`]), so it is said once.
+pub fn from_record(found: &[RecordFinding]) -> (Vec<Finding>, Vec<String>) {
+    let (mut findings, mut notes) = (Vec::new(), Vec::new());
+    for f in found {
+        let kind = match f.kind {
+            record::FindingKind::MeanLooksLikeG { .. } | record::FindingKind::MeanLooksLikeMetresPerSecondSquared { .. } => continue,
+            record::FindingKind::Clipping { .. } | record::FindingKind::FullScale { .. } => FindingKind::Clipping,
+            record::FindingKind::Flat { .. } => FindingKind::Flat,
+            record::FindingKind::TimeGaps { .. } | record::FindingKind::RateRevised { .. } | record::FindingKind::RateDiffersFromTimeColumn { .. } => FindingKind::Timing,
+            _ => FindingKind::Record,
+        };
+        let message = f.message();
+        if f.is_warning() {
+            findings.push(Finding { kind, axis: f.axis, message });
+        } else {
+            notes.push(format!("{}{}.", message[..1].to_uppercase(), &message[1..]));
+        }
+    }
+    (findings, notes)
 }

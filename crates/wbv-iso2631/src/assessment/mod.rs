@@ -14,7 +14,7 @@
 //! Field names, units and the JSON shape are documented in `docs/assessment.md`.
 
 mod day;
-mod findings;
+pub mod findings;
 mod judge;
 mod streaming;
 pub mod traces;
