@@ -13,6 +13,7 @@ pub mod model;
 pub mod optimize;
 pub mod presets;
 pub mod road;
+pub mod seat_test;
 pub mod sim;
 
 pub use assembly::LinearSystem;

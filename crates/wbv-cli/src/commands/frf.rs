@@ -13,7 +13,7 @@ use std::io::Write;
 use std::path::Path;
 use wbv::assembly::OutputKind;
 use wbv::freq::frf::{log_grid, FrfEvaluator};
-use wbv::freq::occupant::occupant_response;
+use wbv::freq::occupant::{compare_with_iso5982, iso5982_seat_to_head, occupant_head, occupant_response};
 use wbv::freq::C64;
 use wbv::road::contact_delays;
 use wbv::LinearSystem;
@@ -41,8 +41,8 @@ pub struct FrfArgs {
     /// DOFs (transmissibility) and links (deflection and force), comma-separated.
     #[arg(long, value_delimiter = ',', value_name = "DOF|LINK")]
     pub to: Vec<String>,
-    /// The occupant alone on a rigid seat: seat-to-head transmissibility, apparent mass and
-    /// driving-point impedance.
+    /// The occupant alone on a rigid seat: seat-to-head transmissibility (beside ISO 5982's
+    /// fitted mean), apparent mass and driving-point impedance.
     #[arg(long)]
     pub seat_to_head: bool,
     /// Lowest frequency, Hz.
@@ -211,8 +211,16 @@ pub fn compute(args: &FrfArgs) -> Result<FrfSummary> {
         }
     }
     if args.seat_to_head {
-        let occ = occupant_response(&model, "head", &f)?;
-        outputs.push(Curve::new("seat-to-head".into(), "head acceleration over seat acceleration".into(), "1".into(), occ.seat_to_head, &f));
+        let head = occupant_head(&model)?;
+        let occ = occupant_response(&model, &head, &f)?;
+        outputs.push(Curve::new("seat-to-head".into(), format!("'{head}' acceleration over seat acceleration"), "1".into(), occ.seat_to_head, &f));
+        let iso = f.iter().map(|&fk| iso5982_seat_to_head(fk)).collect();
+        outputs.push(Curve::new("ISO 5982 mean".into(), "ISO 5982:2001 Annex C fitted mean seat-to-head transmissibility (adults 49–93 kg, no backrest; defined 0.5–20 Hz)".into(), "1".into(), iso, &f));
+        let cmp = compare_with_iso5982(&model, Some(&head), 200)?;
+        notes.push(format!(
+            "ISO 5982:2001 Annex C fitted mean seat-to-head transmissibility (peak {:.2} at {:.2} Hz; drawn over the whole grid, defined over 0.5–20 Hz). This occupant against it over 0.5–20 Hz: r.m.s. difference {:.3}, largest {:+.3} at {:.2} Hz; its peak {:.2} at {:.2} Hz. ISO 5982 gives a range, not a tolerance: no pass or fail.",
+            cmp.iso_peak.1, cmp.iso_peak.0, cmp.rms_difference, cmp.max_difference.0, cmp.max_difference.1, cmp.model_peak.1, cmp.model_peak.0
+        ));
         outputs.push(Curve::new("apparent mass".into(), "force from the seat into the occupant over seat acceleration".into(), "kg".into(), occ.apparent_mass, &f));
         outputs.push(Curve::new("impedance".into(), "driving-point impedance: apparent mass × iω".into(), "N·s/m".into(), occ.impedance, &f));
         notes.push(format!(
