@@ -88,16 +88,24 @@ fn every_occupant_preset_beside_iso5982() {
 }
 
 #[test]
-fn a_rigid_occupant_differs_from_iso5982_by_the_curve_itself() {
-    // On a rigid seat a rigid mass moves with the seat: |H| = 1 up to its holding link's 40 Hz
-    // mode, so the difference is |H_ISO| − 1, known without the model.
+fn a_rigid_occupant_differs_from_iso5982_as_its_closed_form_does() {
+    // The rigid preset alone is one mass m on its holding link (k, c): on a driven seat its
+    // transmissibility is (k + iωc)/(k − ω²m + iωc), known without assembling the model.
     let m = presets::load("rigid-occupant", &[]).unwrap();
-    let c = compare_with_iso5982(&m, None, 400).unwrap();
+    let (mass, k, c) = (m.bodies[0].mass, m.links[0].k, m.links[0].c);
+    let cmp = compare_with_iso5982(&m, None, 400).unwrap();
     let n = 4000;
     let (f1, f2) = ISO5982_RANGE_HZ;
-    let ss: f64 = (0..n).map(|i| f1 * (f2 / f1).powf((i as f64 + 0.5) / n as f64)).map(|f| (iso5982_seat_to_head(f).norm() - 1.0).powi(2)).sum();
+    let ss: f64 = (0..n)
+        .map(|i| f1 * (f2 / f1).powf((i as f64 + 0.5) / n as f64))
+        .map(|f| {
+            let w = 2.0 * std::f64::consts::PI * f;
+            let h = num_complex::Complex::new(k, w * c) / num_complex::Complex::new(k - w * w * mass, w * c);
+            (h.norm() - iso5982_seat_to_head(f).norm()).powi(2)
+        })
+        .sum();
     let want = (ss / n as f64).sqrt();
-    assert!((c.rms_difference - want).abs() < 0.02 * want, "{} vs {want}", c.rms_difference);
+    assert!((cmp.rms_difference - want).abs() < 0.01 * want, "{} vs {want}", cmp.rms_difference);
 }
 
 #[test]
