@@ -28,6 +28,14 @@ pub enum WbvError {
     /// A simulation or analysis option that is out of range.
     #[error("{0}")]
     Option(String),
+
+    /// A model without a usable static equilibrium (nonlinear links need its preloads).
+    #[error(transparent)]
+    Statics(#[from] crate::model::statics::StaticsError),
+
+    /// A piecewise-linear (`--nonlinear`) simulation that cannot run or continue.
+    #[error(transparent)]
+    Piecewise(#[from] crate::sim::piecewise::PiecewiseError),
 }
 
 /// Result alias of the core.

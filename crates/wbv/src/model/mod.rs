@@ -14,7 +14,7 @@ mod validate;
 
 pub use file::{load_model, parse_model, parse_model_with, ModelSource};
 pub use parts::{Mount, Parts, Swaps};
-pub use statics::{static_deflection, static_link_deflections};
+pub use statics::{static_deflection, static_link_deflections, Statics, StaticsError, STANDARD_GRAVITY};
 
 use serde::{Deserialize, Serialize};
 
@@ -128,6 +128,98 @@ pub struct Link {
     /// Free text: where the numbers come from, which are assumptions.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub note: Option<String>,
+    /// How the link bears load: `bilateral` (the default: it pushes and pulls) or
+    /// `unilateral` (a tyre on the road: its total force, static preload plus dynamic, can
+    /// only push; when it would pull it carries nothing and the wheel flies). Only for a link
+    /// whose lower end is a road contact. Linear analyses ignore it (they linearise about the
+    /// static equilibrium, where every tyre pushes); `--nonlinear` runs honour it.
+    #[serde(default, skip_serializing_if = "LinkContact::is_bilateral")]
+    pub contact: LinkContact,
+    /// End-stops: free travel in each direction, then a stiff bumper (a seat suspension's
+    /// stroke). Linear analyses ignore them except to say when their answer leaves the stroke.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stops: Option<Stops>,
+}
+
+/// How a link bears load.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum LinkContact {
+    /// Pushes and pulls (a linear spring and damper).
+    #[default]
+    Bilateral,
+    /// Can only push: its total force (static preload + k·δ + c·δ̇) is never tensile.
+    Unilateral,
+}
+
+impl LinkContact {
+    /// Whether this is the default, [`LinkContact::Bilateral`].
+    pub fn is_bilateral(&self) -> bool {
+        *self == LinkContact::Bilateral
+    }
+}
+
+/// Where a link's end-stop travels are measured from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum StopsFrom {
+    /// From the static equilibrium under gravity (the default): the equilibrium is mid-stroke
+    /// by construction.
+    #[default]
+    Equilibrium,
+    /// From the link's unloaded length (deflection zero): the static equilibrium must then lie
+    /// strictly inside the stroke, which wbv checks.
+    Unloaded,
+}
+
+impl StopsFrom {
+    fn is_default(&self) -> bool {
+        *self == StopsFrom::Equilibrium
+    }
+}
+
+/// End-stops of a link: `stops = { extension = 0.05, compression = 0.05, k = 2.0e5, c = 500.0 }`.
+/// Beyond the free travel the bumper, a spring `k` and damper `c` in parallel with the link,
+/// pushes back (it never pulls: it leaves the link when its force would turn round).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Stops {
+    /// Free travel in extension (upper end moving away from the lower), m, positive; none: no
+    /// extension stop.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub extension: Option<f64>,
+    /// Free travel in compression, m, positive; none: no compression stop.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub compression: Option<f64>,
+    /// Bumper stiffness, N/m (positive).
+    pub k: f64,
+    /// Bumper damping, N·s/m (default 0).
+    #[serde(default)]
+    pub c: f64,
+    /// Where the travels are measured from: `equilibrium` (default) or `unloaded`.
+    #[serde(default, skip_serializing_if = "StopsFrom::is_default")]
+    pub from: StopsFrom,
+}
+
+impl Stops {
+    /// The whole stroke (extension + compression travel), m; infinite when a side has no stop.
+    pub fn stroke(&self) -> f64 {
+        match (self.extension, self.compression) {
+            (Some(e), Some(c)) => e + c,
+            _ => f64::INFINITY,
+        }
+    }
+
+    /// The stops as dynamic deflections from the static equilibrium, m: (extension stop at
+    /// +e, compression stop at −c), given the link's static deflection `static_deflection` (m,
+    /// negative when compressed). Travels measured from the unloaded length move by it.
+    pub fn from_equilibrium(&self, static_deflection: f64) -> (Option<f64>, Option<f64>) {
+        let shift = match self.from {
+            StopsFrom::Equilibrium => 0.0,
+            StopsFrom::Unloaded => static_deflection,
+        };
+        (self.extension.map(|e| e - shift), self.compression.map(|c| c + shift))
+    }
 }
 
 fn is_origin(p: &Point) -> bool {
@@ -219,6 +311,13 @@ impl Model {
             Some(s) => Some(s.as_str()),
             None => self.bodies.iter().find(|b| b.name == "seat").map(|b| b.name.as_str()),
         }
+    }
+
+    /// Whether any link is unilateral or has end-stops: the model has a nonlinear behaviour
+    /// that `--nonlinear` simulates (linear analyses use its linearisation about the static
+    /// equilibrium).
+    pub fn is_nonlinear(&self) -> bool {
+        self.links.iter().any(|l| l.contact == LinkContact::Unilateral || l.stops.is_some())
     }
 
     /// The model as TOML, ready to edit and load again.

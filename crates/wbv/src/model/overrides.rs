@@ -7,7 +7,9 @@
 use crate::error::{Result, WbvError};
 
 const BODY_FIELDS: &[&str] = &["mass", "pitch_inertia", "roll_inertia", "symbol", "coordinate", "note"];
-const LINK_FIELDS: &[&str] = &["k", "c", "upper", "lower", "k_symbol", "c_symbol", "note", "upper_at.x", "upper_at.y", "lower_at.x", "lower_at.y"];
+const LINK_FIELDS: &[&str] = &[
+    "k", "c", "upper", "lower", "k_symbol", "c_symbol", "note", "upper_at.x", "upper_at.y", "lower_at.x", "lower_at.y", "contact", "stops.extension", "stops.compression", "stops.k", "stops.c", "stops.from",
+];
 const CONTACT_FIELDS: &[&str] = &["x", "delay", "track", "symbol"];
 
 /// Applies one `PATH=VALUE` to the model's TOML table.

@@ -1,6 +1,6 @@
 //! Checks that a parsed model is physical and consistent, with messages in the user's terms.
 
-use super::{LowerEnd, Model};
+use super::{LinkContact, LowerEnd, Model};
 use std::collections::HashSet;
 
 /// Returns the first problem found, worded for the user.
@@ -68,6 +68,29 @@ pub(super) fn validate(m: &Model) -> Result<(), String> {
                 return Err(format!("{what}: {field} must be finite, got ({}, {}) m", p.x, p.y));
             }
         }
+        if l.contact == LinkContact::Unilateral {
+            if let Some(LowerEnd::Body(_)) = m.lower_end(l) {
+                return Err(format!(
+                    "{what}: contact = \"unilateral\" is for a link standing on a road contact (a tyre: it can only push on the road), \
+                     but its lower end '{}' is a body; wbv does not model two bodies that separate: remove the flag, or give '{}' its own [[contact]]",
+                    l.lower, l.upper
+                ));
+            }
+        }
+        if let Some(s) = &l.stops {
+            for (field, v) in [("extension", s.extension), ("compression", s.compression)] {
+                if let Some(v) = v {
+                    if !(v.is_finite() && v > 0.0) {
+                        return Err(format!("{what}: stops.{field} must be a positive free travel, got {v} m (a travel of zero or less would put the link on its stop)"));
+                    }
+                }
+            }
+            if s.extension.is_none() && s.compression.is_none() {
+                return Err(format!("{what}: stops gives neither extension nor compression travel (m); give at least one, e.g. stops = {{ extension = 0.05, compression = 0.05, k = 2.0e5, c = 500.0 }}"));
+            }
+            positive(&what, "stops.k", s.k, "N/m")?;
+            non_negative(&what, "stops.c", s.c, "N·s/m")?;
+        }
     }
     ground_path(m)?;
     if let Some(seat) = &m.model.seat {
@@ -124,7 +147,7 @@ fn ground_path(m: &Model) -> Result<(), String> {
         Ok(())
     } else {
         Err(format!(
-            "body '{}' has no path through springs to a road contact (the stiffness matrix is singular){}",
+            "body '{}' has no path through springs to a road contact, so under gravity it has no static equilibrium (the stiffness matrix is singular; end-stops do not count, they are not engaged at rest){}",
             floating[0],
             if floating.len() > 1 { format!("; so do: {}", floating[1..].join(", ")) } else { String::new() }
         ))

@@ -5,11 +5,14 @@ mod discrete;
 mod fused;
 mod modal;
 mod outputs;
+pub mod piecewise;
 mod response;
 mod stepping;
+pub mod validity;
 
 pub use discrete::Discrete;
 pub use modal::{ModalStepper, Modes};
+pub use piecewise::{simulate_nonlinear, NonlinearOutcome, NonlinearRun, PiecewiseSimulator};
 use fused::{FusedPlan, RoadSeries};
 use outputs::{History, OutputWeights};
 use stepping::{step_dense, step_modal};

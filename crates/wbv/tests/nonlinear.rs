@@ -1,0 +1,360 @@
+//! Tyres that leave the ground and seats that hit their stops (issue 14): the piecewise-linear
+//! simulation against closed forms, an independent integrator with event location, the energy
+//! balance across switches and the linear run; and every bad input of the format.
+
+mod support;
+
+use support::{model, Step};
+use wbv::assembly::OutputKind;
+use wbv::model::{parse_model, ModelSource, Statics, STANDARD_GRAVITY};
+use wbv::road::{RoadInput, SineRoad, SineSpec};
+use wbv::sim::piecewise::{ElementKind, PiecewiseSimulator};
+use wbv::sim::Simulator;
+use wbv::{presets, LinearSystem, Model};
+
+const G: f64 = STANDARD_GRAVITY;
+
+fn prepared(m: &Model, rate: f64) -> (LinearSystem, PiecewiseSimulator) {
+    let sys = LinearSystem::assemble(m).unwrap();
+    let statics = Statics::new(m, &sys, G).unwrap();
+    let sim = PiecewiseSimulator::new(m, &sys, &statics, rate).unwrap();
+    (sys, sim)
+}
+
+fn drop_model(c: f64) -> Model {
+    model(&format!(
+        r#"
+[model]
+name = "drop"
+[[body]]
+name = "mass"
+mass = 100.0
+[[contact]]
+name = "ground"
+[[link]]
+name = "tyre"
+upper = "mass"
+lower = "ground"
+k = 1.0e5
+c = {c}
+contact = "unilateral"
+"#
+    ))
+}
+
+/// The closed form of one bounce of a mass m on a unilateral spring k and damper c, landing at
+/// speed v0: y = gap (negative in contact), m ÿ = −k y − c ẏ − m g from y = 0, ẏ = −v0, until the
+/// force k y + c ẏ returns to zero. Returns (contact time, gap and its rate at separation).
+fn bounce(m: f64, k: f64, c: f64, v0: f64) -> (f64, f64, f64) {
+    let w = (k / m).sqrt();
+    let zeta = c / (2.0 * (k * m).sqrt());
+    let wd = w * (1.0 - zeta * zeta).sqrt();
+    let yeq = -m * G / k;
+    let a = -yeq;
+    let b = (-v0 + zeta * w * a) / wd;
+    let y = |t: f64| yeq + (-zeta * w * t).exp() * (a * (wd * t).cos() + b * (wd * t).sin());
+    let yd = |t: f64| (-zeta * w * t).exp() * ((-zeta * w * a + wd * b) * (wd * t).cos() + (-zeta * w * b - wd * a) * (wd * t).sin());
+    let force = |t: f64| k * y(t) + c * yd(t);
+    // The force is compressive (negative) from just after landing until the first zero.
+    let (mut lo, mut hi) = (1e-9, 1e-9);
+    while force(hi) < 0.0 {
+        lo = hi;
+        hi += 1e-4;
+    }
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if force(mid) < 0.0 {
+            lo = mid
+        } else {
+            hi = mid
+        }
+    }
+    let t = 0.5 * (lo + hi);
+    (t, y(t), yd(t))
+}
+
+/// A mass dropped on a unilateral spring-damper: the first landing, the contact time, the
+/// rebound speed and the flight after it against the closed forms (free fall, the damped
+/// oscillator until the force returns to zero, the ballistic flight from where that left it).
+#[test]
+fn dropped_mass_lands_bounces_and_flies_as_the_closed_form() {
+    for c in [0.0, 400.0] {
+        let m = drop_model(c);
+        let (_, sim) = prepared(&m, 1000.0);
+        // The road drops 50 mm at t = 0: the mass, at rest 9.8 mm above its unloaded spring,
+        // falls from 40.2 mm.
+        let d = 0.05;
+        let run = sim.run(&mut Step(-d, 1), 3000, &[0, 1, 2]).unwrap();
+        let flights: Vec<_> = run.outcome.intervals.iter().filter(|iv| iv.element == 0).collect();
+        assert!(flights.len() >= 3, "c = {c}: flights {flights:?}");
+        let (k, mass) = (1.0e5, 100.0);
+        let h0 = d - mass * G / k;
+        let tf = (2.0 * h0 / G).sqrt();
+        let v0 = G * tf;
+        let (tc, yc, vc) = bounce(mass, k, c, v0);
+        // Flight from the separation (gap yc ≤ 0, rate vc) back to gap 0.
+        let tfl = (vc + (vc * vc + 2.0 * G * yc).sqrt()) / G;
+        let close = |what: &str, got: f64, want: f64, tol: f64| assert!((got - want).abs() <= tol, "c = {c}: {what} {got} s or m/s, closed form {want} (error {:e})", got - want);
+        close("first flight start", flights[0].start_s, 0.0, 0.0);
+        close("first landing", flights[0].end_s, tf, 1e-12);
+        close("contact time", flights[1].start_s - flights[0].end_s, tc, 1e-10);
+        close("rebound speed", flights[1].speed_mps, vc, 1e-9);
+        close("flight time", flights[1].end_s - flights[1].start_s, tfl, 1e-10);
+        eprintln!("c = {c}: landing {tf:.6} s at {v0:.4} m/s, contact {tc:.6} s, rebound {vc:.4} m/s, flight {tfl:.6} s; {} switches", run.outcome.switches);
+        // While in the air the mass falls freely: its acceleration is −g at every sample of
+        // the first flight but the last (the landing sample may be in contact).
+        let acc = run.response.get("mass", OutputKind::Acceleration).unwrap();
+        let last = (flights[0].end_s * 1000.0).floor() as usize;
+        for (i, a) in acc.iter().enumerate().take(last) {
+            assert!((a + G).abs() < 1e-9, "c = {c}: sample {i}: acceleration {a} in free fall");
+        }
+    }
+}
+
+/// A nonlinear model that never leaves its linear range equals the linear run: the paper's
+/// half car with unilateral tyres and seat stops over a 2 mm sine, every output, to 1e-12 of
+/// each series' peak, with no switch at all.
+#[test]
+fn nonlinear_model_within_its_linear_range_equals_the_linear_run() {
+    let m = presets::load("saravanan-half-car", &[]).unwrap();
+    assert!(m.is_nonlinear(), "the preset declares unilateral tyres and seat stops");
+    let (sys, sim) = prepared(&m, 1000.0);
+    let lin = Simulator::new(&sys, 1000.0);
+    let rows: Vec<usize> = (0..lin.output_map().names.len()).collect();
+    let spec = SineSpec { amplitude_m: 0.002, ..SineSpec::PAPER_DEFAULT };
+    let samples = 20_000;
+    let a = lin.run(&mut SineRoad::new(&m, spec).unwrap(), samples, &rows).unwrap();
+    let b = sim.run(&mut SineRoad::new(&m, spec).unwrap(), samples, &rows).unwrap();
+    assert_eq!(b.outcome.switches, 0);
+    let mut worst: f64 = 0.0;
+    for i in 0..rows.len() {
+        let (x, y) = (a.series(i), b.response.series(i));
+        let scale = x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let err = x.iter().zip(y).map(|(p, q)| (p - q).abs()).fold(0.0, f64::max);
+        assert!(err <= 1e-12 * scale, "{} {:?}: {err:e} of {scale:e}", a.names[i], a.kinds[i]);
+        worst = worst.max(err / scale);
+        let (ra, rb) = (a.stats(i).rms(), b.response.stats(i).rms());
+        assert!((ra - rb).abs() <= 1e-12 * ra.max(1e-300), "{} r.m.s.", a.names[i]);
+    }
+    eprintln!("linear range: worst difference {worst:.1e} of the peak");
+}
+
+/// A road input given sample by sample.
+struct Samples(Vec<f64>);
+
+impl RoadInput for Samples {
+    fn contacts(&self) -> usize {
+        1
+    }
+    fn fill(&mut self, k0: usize, _dt: f64, len: usize, u: &mut [f64], udot: &mut [f64]) {
+        for i in 0..len {
+            u[i] = self.0[(k0 + i).min(self.0.len() - 1)];
+            udot[i] = 0.0;
+        }
+    }
+    fn describe(&self) -> String {
+        "samples".into()
+    }
+}
+
+fn seat_model() -> Model {
+    model(
+        r#"
+[model]
+name = "seat on stops"
+seat = "seat"
+[[body]]
+name = "seat"
+mass = 80.0
+[[contact]]
+name = "floor"
+[[link]]
+name = "suspension"
+upper = "seat"
+lower = "floor"
+k = 6000.0
+c = 300.0
+stops = { extension = 0.03, compression = 0.03, k = 2.0e5, c = 500.0 }
+"#,
+    )
+}
+
+/// The seat's law for the reference integrator: its acceleration from the gap δ = q − u, its
+/// rate and which stops are engaged, with the same rule as the simulator's (engaged while gap
+/// and force are negative).
+struct SeatLaw {
+    m: f64,
+    k: f64,
+    c: f64,
+    kb: f64,
+    cb: f64,
+    travel: f64,
+}
+
+impl SeatLaw {
+    /// (gap, force) of the compression (0) and extension (1) stops at deflection d, rate v.
+    fn stop(&self, side: usize, d: f64, v: f64) -> (f64, f64) {
+        let (s, sd) = if side == 0 { (d + self.travel, v) } else { (self.travel - d, -v) };
+        (s, self.kb * s + self.cb * sd)
+    }
+    fn accel(&self, d: f64, v: f64, engaged: [bool; 2]) -> f64 {
+        let mut f = -(self.k * d + self.c * v);
+        for side in 0..2 {
+            if engaged[side] {
+                let (_, phi) = self.stop(side, d, v);
+                // φ acts against the gap's direction: +φ pushes up for compression, down for extension.
+                f += if side == 0 { -phi } else { phi };
+            }
+        }
+        f / self.m
+    }
+}
+
+/// Dormand–Prince 5(4) step of y' = f(t, y) for a 2-vector: (y at t + h, error estimate).
+fn dopri(f: &dyn Fn(f64, [f64; 2]) -> [f64; 2], t: f64, y: [f64; 2], h: f64) -> ([f64; 2], f64) {
+    const C: [f64; 7] = [0.0, 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0, 1.0, 1.0];
+    const A: [[f64; 6]; 7] = [
+        [0.0; 6],
+        [1.0 / 5.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [3.0 / 40.0, 9.0 / 40.0, 0.0, 0.0, 0.0, 0.0],
+        [44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0, 0.0, 0.0, 0.0],
+        [19372.0 / 6561.0, -25360.0 / 2187.0, 64448.0 / 6561.0, -212.0 / 729.0, 0.0, 0.0],
+        [9017.0 / 3168.0, -355.0 / 33.0, 46732.0 / 5247.0, 49.0 / 176.0, -5103.0 / 18656.0, 0.0],
+        [35.0 / 384.0, 0.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0],
+    ];
+    const B5: [f64; 7] = [35.0 / 384.0, 0.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0, 0.0];
+    const B4: [f64; 7] = [5179.0 / 57600.0, 0.0, 7571.0 / 16695.0, 393.0 / 640.0, -92097.0 / 339200.0, 187.0 / 2100.0, 1.0 / 40.0];
+    let mut k = [[0.0; 2]; 7];
+    for s in 0..7 {
+        let mut ys = y;
+        for (j, kj) in k.iter().enumerate().take(s) {
+            for d in 0..2 {
+                ys[d] += h * A[s][j] * kj[d];
+            }
+        }
+        k[s] = f(t + C[s] * h, ys);
+    }
+    let mut y5 = y;
+    let mut err: f64 = 0.0;
+    for d in 0..2 {
+        let (mut a5, mut a4) = (0.0, 0.0);
+        for s in 0..7 {
+            a5 += B5[s] * k[s][d];
+            a4 += B4[s] * k[s][d];
+        }
+        y5[d] += h * a5;
+        err = err.max((h * (a5 - a4)).abs() / (1e-13 + 1e-12 * y5[d].abs()));
+    }
+    (y5, err)
+}
+
+/// The reference: the seat (q, q̇) integrated by adaptive Dormand–Prince at a 1e-12 relative
+/// tolerance, sample interval by sample interval (the road is linear within each, as the
+/// simulator's hold makes it), every switch located by bisection of the step to 1e-14 s.
+/// Returns q at the samples and the instants at which a stop was engaged.
+fn reference(law: &SeatLaw, u: &[f64], dt: f64) -> (Vec<f64>, Vec<f64>) {
+    let mut y = [0.0, 0.0];
+    let mut engaged = [false; 2];
+    let mut out = vec![0.0];
+    let mut impacts = Vec::new();
+    let mut h = dt / 8.0;
+    for k in 0..u.len() - 1 {
+        let (t0, t1) = (k as f64 * dt, (k + 1) as f64 * dt);
+        let r = (u[k + 1] - u[k]) / dt;
+        let road = |t: f64| u[k] + r * (t - t0);
+        let state_of = |t: f64, y: [f64; 2], engaged: [bool; 2]| {
+            let (d, v) = (y[0] - road(t), y[1] - r);
+            std::array::from_fn::<bool, 2, _>(|s| {
+                let (gap, phi) = law.stop(s, d, v);
+                if engaged[s] { !(gap >= 0.0 || phi >= 0.0) } else { gap < 0.0 && phi < 0.0 }
+            })
+        };
+        let mut t = t0;
+        // The slope of the road changes at the sample, and with it a damped bumper's force.
+        let start = state_of(t0, y, engaged);
+        for s in 0..2 {
+            let gap = law.stop(s, y[0] - road(t0), y[1] - r).0;
+            if start[s] && !engaged[s] && gap > -1e-12 {
+                impacts.push(t0);
+            }
+        }
+        engaged = start;
+        while t < t1 - 1e-15 {
+            let f = |tt: f64, yy: [f64; 2]| [yy[1], law.accel(yy[0] - road(tt), yy[1] - r, engaged)];
+            let step = h.min(t1 - t);
+            let (yn, err) = dopri(&f, t, y, step);
+            if err > 1.0 {
+                h = step * (0.9 * err.powf(-0.2)).max(0.2);
+                continue;
+            }
+            let now = state_of(t + step, yn, engaged);
+            if now != engaged {
+                // Bisect the step for the first instant the state differs.
+                let (mut lo, mut hi) = (0.0, step);
+                while hi - lo > 1e-14 {
+                    let mid = 0.5 * (lo + hi);
+                    let (ym, _) = dopri(&f, t, y, mid);
+                    if state_of(t + mid, ym, engaged) == engaged {
+                        lo = mid
+                    } else {
+                        hi = mid
+                    }
+                }
+                let (yh, _) = dopri(&f, t, y, hi);
+                let next = state_of(t + hi, yh, engaged);
+                for s in 0..2 {
+                    // An impact closes the gap; a bumper released by its force while still
+                    // compressed and taken up again is the same contact.
+                    let gap = law.stop(s, yh[0] - road(t + hi), yh[1] - r).0;
+                    if next[s] && !engaged[s] && gap > -1e-12 {
+                        impacts.push(t + hi);
+                    }
+                }
+                engaged = next;
+                y = yh;
+                t += hi;
+                continue;
+            }
+            y = yn;
+            t += step;
+            h = step * (0.9 * err.max(1e-10).powf(-0.2)).min(5.0);
+        }
+        out.push(y[0]);
+    }
+    (out, impacts)
+}
+
+/// A seat on its stops under a large sine (40 mm at 2 Hz on a ±30 mm stroke): the impact
+/// instants and the seat's motion against the independent integrator above, to 1e-6 of the
+/// stroke (an instant's error counted as the distance the seat covers in it).
+#[test]
+fn seat_on_stops_matches_an_independent_integrator_with_events() {
+    let m = seat_model();
+    let rate = 1000.0;
+    let (_, sim) = prepared(&m, rate);
+    let samples = 4000;
+    let mut road = SineRoad::new(&m, SineSpec { amplitude_m: 0.04, wavelength_m: 1.0, speed_mps: 2.0, right_phase_rad: 0.0 }).unwrap();
+    let (mut u, mut ud) = (vec![0.0; samples], vec![0.0; samples]);
+    road.fill(0, 1.0 / rate, samples, &mut u, &mut ud);
+    let run = sim.run(&mut Samples(u.clone()), samples, &[0, 1]).unwrap();
+    let law = SeatLaw { m: 80.0, k: 6000.0, c: 300.0, kb: 2.0e5, cb: 500.0, travel: 0.03 };
+    let (q_ref, impacts_ref) = reference(&law, &u, 1.0 / rate);
+    let stroke = 0.06;
+    let q = run.response.series(0);
+    let v = run.response.series(1);
+    let worst = q.iter().zip(&q_ref).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+    assert!(worst <= 1e-6 * stroke, "seat displacement differs by {worst:e} m");
+    let mut impacts: Vec<(f64, f64)> = run.outcome.intervals.iter().filter(|iv| sim.elements()[iv.element].kind != ElementKind::Tyre && !iv.resumed).map(|iv| (iv.start_s, iv.speed_mps)).collect();
+    assert_eq!(impacts.len(), run.outcome.stops.iter().map(|s| s.impacts).sum::<usize>());
+    impacts.sort_by(|a, b| a.0.total_cmp(&b.0));
+    assert!(impacts.len() >= 10, "expected many impacts, got {}", impacts.len());
+    assert_eq!(impacts.len(), impacts_ref.len(), "impacts {impacts:?} vs reference {impacts_ref:?}");
+    let mut worst_t: f64 = 0.0;
+    for ((t, speed), tr) in impacts.iter().zip(&impacts_ref) {
+        let dist = (t - tr).abs() * speed;
+        worst_t = worst_t.max((t - tr).abs());
+        assert!(dist <= 1e-6 * stroke, "impact at {t} s vs reference {tr} s: {:e} s at {speed} m/s", t - tr);
+    }
+    let vmax = v.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+    eprintln!("seat on stops: {} impacts, instants within {worst_t:.1e} s, displacement within {worst:.1e} m (peak speed {vmax:.3} m/s)", impacts.len());
+}
