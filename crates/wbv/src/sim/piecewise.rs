@@ -213,6 +213,9 @@ pub struct NonlinearOutcome {
     pub switches: usize,
     /// Distinct configurations visited.
     pub configurations: usize,
+    /// Steps redone on the exact solution (a possible switch found on the grid), of which
+    /// some switched and the rest did not.
+    pub steps_redone: usize,
     /// Every flight of a tyre and every stay on a stop.
     #[serde(skip)]
     pub intervals: Vec<Interval>,
@@ -668,6 +671,7 @@ impl PiecewiseSimulator {
                         let u0: Vec<f64> = (0..nc).map(|j| u[j * stride + k]).collect();
                         let r0: Vec<f64> = (0..nc).map(|j| slope[j * len + k]).collect();
                         let t0 = (k0 + k) as f64 * self.dt;
+                        track.redone += 1;
                         match self.resolve_step(cfg.clone(), x, &u0, &r0, t0, track)? {
                             Some((c, x1)) => {
                                 cfg = c;
@@ -1201,12 +1205,13 @@ struct Tracker {
     intervals: Vec<Interval>,
     peak_force: Vec<f64>,
     switches: usize,
+    redone: usize,
     default: Vec<bool>,
 }
 
 impl Tracker {
     fn new(elements: &[Element]) -> Tracker {
-        Tracker { open: vec![None; elements.len()], intervals: Vec::new(), peak_force: vec![0.0; elements.len()], switches: 0, default: elements.iter().map(|e| e.default_engaged).collect() }
+        Tracker { open: vec![None; elements.len()], intervals: Vec::new(), peak_force: vec![0.0; elements.len()], switches: 0, redone: 0, default: elements.iter().map(|e| e.default_engaged).collect() }
     }
 
     /// Element `i` became `engaged` at `t` with gap rate `speed`, its gap `closed` or not.
@@ -1231,7 +1236,7 @@ impl Tracker {
         let mut tyres = Vec::new();
         let mut stops = Vec::new();
         for (i, e) in elements.iter().enumerate() {
-            let total: f64 = of(i).map(|iv| iv.end_s - iv.start_s).sum();
+            let total: f64 = of(i).map(|iv| iv.end_s - iv.start_s).fold(0.0, |a, b| a + b);
             // A tyre's flight begins when it leaves (its gap open or not); a stop's impact only
             // when its gap closes.
             let count = of(i).filter(|iv| e.kind == ElementKind::Tyre || !iv.resumed).count();
@@ -1258,7 +1263,7 @@ impl Tracker {
                 });
             }
         }
-        NonlinearOutcome { duration_s: end, tyres, stops, switches: self.switches, configurations, intervals: self.intervals }
+        NonlinearOutcome { duration_s: end, tyres, stops, switches: self.switches, configurations, steps_redone: self.redone, intervals: self.intervals }
     }
 }
 
