@@ -191,21 +191,37 @@ pub static CLASSES: [ClassSpec; 16] = [
 /// An input spectral class, by name.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum InputClass {
+    /// Earth-moving machinery input class EM1 (ISO 7096).
     Em1,
+    /// Earth-moving machinery input class EM2 (ISO 7096).
     Em2,
+    /// Earth-moving machinery input class EM3 (ISO 7096).
     Em3,
+    /// Earth-moving machinery input class EM4 (ISO 7096).
     Em4,
+    /// Earth-moving machinery input class EM5 (ISO 7096).
     Em5,
+    /// Earth-moving machinery input class EM6 (ISO 7096).
     Em6,
+    /// Earth-moving machinery input class EM7 (ISO 7096).
     Em7,
+    /// Earth-moving machinery input class EM8 (ISO 7096).
     Em8,
+    /// Earth-moving machinery input class EM9 (ISO 7096).
     Em9,
+    /// Agricultural tractor input class AG1.
     Ag1,
+    /// Agricultural tractor input class AG2.
     Ag2,
+    /// Agricultural tractor input class AG3.
     Ag3,
+    /// Industrial truck input class IT1 (EN 13490).
     It1,
+    /// Industrial truck input class IT2 (EN 13490).
     It2,
+    /// Industrial truck input class IT3 (EN 13490).
     It3,
+    /// Industrial truck input class IT4 (EN 13490).
     It4,
 }
 

@@ -5,10 +5,13 @@ mod discrete;
 mod fused;
 mod modal;
 mod outputs;
+pub mod piecewise;
 mod response;
 mod stepping;
+pub mod validity;
 
 pub use discrete::Discrete;
+pub use piecewise::{simulate_nonlinear, NonlinearOutcome, NonlinearRun, PiecewiseSimulator};
 use fused::{FusedPlan, RoadSeries};
 pub use modal::{ModalStepper, Modes};
 use outputs::{History, OutputWeights};
