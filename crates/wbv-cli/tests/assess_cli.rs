@@ -351,7 +351,7 @@ fn time_not_uniform() {
 fn rate_too_low_for_the_weighting() {
     let d = tempfile::tempdir().unwrap();
     let p = write_csv(d.path(), "slow.csv", "t,z", 500, |k| format!("{:.2},0.1", k as f64 / 100.0));
-    refused(&wbv(&["assess", p.to_str().unwrap()]), 1, &["slow.csv", "Wk", "130 Hz", "100 Hz"]);
+    refused(&wbv(&["assess", p.to_str().unwrap()]), 1, &["slow.csv", "Wk", "at least 180 Hz", "100 Hz", "Nyquist"]);
 }
 
 #[test]
@@ -495,4 +495,40 @@ fn exposure_combines_assess_summaries_axis_by_axis() {
     // mixing with --op is a usage error; a file that is no summary is named
     assert_eq!(wbv(&["exposure", "--summary", &format!("{}:5h", sa.display()), "--op", "0.5:1h"]).status.code(), Some(2));
     refused(&wbv(&["exposure", "--summary", &format!("{}:5h", a.display())]), 1, &["not the summary of `wbv assess`"]);
+}
+
+#[path = "../../wbv-iso2631/examples/logger_record.rs"]
+#[allow(dead_code)]
+mod logger_record;
+
+/// The README's example: a DC-coupled logger in g, ';'-separated with decimal commas and the time
+/// in ms. The weighted values of its three sines are closed forms; gravity is named, the units
+/// are not questioned, and 1.4·a_wx governs.
+#[test]
+fn readme_logger_example_gives_the_closed_form_and_says_what_it_found() {
+    let d = tempfile::tempdir().unwrap();
+    let p = d.path().join("logger.csv");
+    logger_record::write_logger_record(&p).unwrap();
+    let v = json(&wbv(&["assess", p.to_str().unwrap(), "--units", "g", "--json"]));
+    let g = wbv_iso2631::record::G;
+    let [sx, sy, sz] = logger_record::SINES;
+    let (awx, awy, awz) = (aw((sx.0 * g, sx.1), Weighting::Wd), aw((sy.0 * g, sy.1), Weighting::Wd), aw((sz.0 * g, sz.1), Weighting::Wk));
+    assert_relative_eq!(f(&v["rate_hz"]), logger_record::RATE_HZ, max_relative = 1e-9);
+    // five-decimal g values quantise by 5e-6 g; the sines' start-up is over in 300 s
+    assert_relative_eq!(f(&axis(&v, "x")["aw"]), awx, max_relative = 0.002);
+    assert_relative_eq!(f(&axis(&v, "y")["aw"]), awy, max_relative = 0.002);
+    assert_relative_eq!(f(&axis(&v, "z")["aw"]), awz, max_relative = 0.002);
+    assert_relative_eq!(f(&axis(&v, "z")["mean"]), logger_record::GRAVITY_Z_G * g, max_relative = 1e-4);
+    let e = &v["exposure"];
+    assert_eq!(e["governing_axis"], "x");
+    assert_relative_eq!(f(&e["hours_to_action_a8"]), 8.0 * (0.5 / (1.4 * awx)).powi(2), max_relative = 0.005);
+    assert!(e["a8"].is_null(), "no day assumed");
+    let kinds: Vec<(&str, &str)> = v["findings"].as_array().unwrap().iter().map(|x| (x["kind"].as_str().unwrap(), x["axis"].as_str().unwrap_or("-"))).collect();
+    assert_eq!(kinds, vec![("gravity", "z")], "{:#}", v["findings"]);
+    let notes = v["notes"].to_string();
+    assert!(notes.contains("decimal commas") && notes.contains("ms"), "{notes}");
+    // and in the terminal, the checks come before the verdict
+    let out = stdout(&wbv(&["assess", p.to_str().unwrap(), "--units", "g"]));
+    let (checks, verdict) = (out.find("z carries 1.00 g of gravity").expect(&out), out.find("Verdict").or_else(|| out.find("verdict")).expect(&out));
+    assert!(checks < verdict, "{out}");
 }

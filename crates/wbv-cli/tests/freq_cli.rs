@@ -3,7 +3,7 @@
 
 mod support;
 use approx::assert_abs_diff_eq;
-use support::{json, refused, stderr, wbv_in as wbv};
+use support::{json, refused, stderr, stdout, wbv_in as wbv};
 
 const FREE: &str = "[[body]]\nname = \"floating\"\nmass = 10.0\n[[body]]\nname = \"mass\"\nmass = 10.0\n[[contact]]\nname = \"ground\"\n[[link]]\nupper = \"mass\"\nlower = \"ground\"\nk = 4000.0\n";
 
@@ -66,7 +66,8 @@ fn frf_seat_to_head_of_the_wan_schimmels_occupant() {
     let pk = s["peak_magnitude"].as_f64().unwrap();
     let f = s["peak_frequency_hz"].as_f64().unwrap();
     assert!((pk - 1.37).abs() < 0.03 && (f - 4.0).abs() < 0.25, "{pk} at {f} Hz");
-    assert_eq!(v["outputs"][1]["unit"], "kg");
+    assert_eq!(v["outputs"][1]["name"], "ISO 5982 mean");
+    assert_eq!(v["outputs"][2]["unit"], "kg");
 }
 
 #[test]
@@ -128,11 +129,12 @@ fn rigid_body_mode_is_refused_by_modes_and_frf() {
 }
 
 #[test]
-fn seat_to_head_needs_a_seat_and_a_head() {
+fn seat_to_head_without_a_head_takes_the_top_body_and_says_so() {
     let d = tempfile::tempdir().unwrap();
     let p = d.path().join("one.toml");
     std::fs::write(&p, "[model]\nseat = \"mass\"\n[[body]]\nname = \"mass\"\nmass = 10.0\n[[body]]\nname = \"rider\"\nmass = 60.0\n[[contact]]\nname = \"ground\"\n[[link]]\nupper = \"mass\"\nlower = \"ground\"\nk = 4000.0\n[[link]]\nupper = \"rider\"\nlower = \"mass\"\nk = 40000.0\nc = 900.0\n").unwrap();
-    refused(&wbv(&["frf", &p.display().to_string(), "--seat-to-head"], d.path()), 1, &["no occupant body named 'head'", "rider"]);
+    let out = stdout(&wbv(&["frf", &p.display().to_string(), "--seat-to-head"], d.path()));
+    assert!(out.contains("'rider' acceleration over seat acceleration"), "{out}");
 }
 
 #[test]

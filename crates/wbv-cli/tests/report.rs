@@ -153,7 +153,7 @@ fn assess_writes_a_report_with_its_sections() {
     let opts = roxmltree::ParsingOptions { allow_dtd: true, ..Default::default() };
     let doc = roxmltree::Document::parse_with_options(&html, opts).expect("well-formed");
     let ids: Vec<&str> = doc.descendants().filter(|n| n.has_tag_name("section")).filter_map(|n| n.attribute("id")).collect();
-    assert_eq!(ids, ["verdict", "record", "assessment"]);
+    assert_eq!(ids, ["verdict", "record", "assessment", "pictures"]);
     assert!(html.contains("caution zone") && html.contains("<svg"));
     assert!(html.contains("Vibration total value a_v"), "the per-axis section lacks a_v");
     // Every warning of the assessment (e.g. the Directive's values reached) is in the report.

@@ -92,9 +92,7 @@ pub fn check(w: Weighting, fs_hz: f64) -> ToleranceReport {
             worst_phase_at_hz: ihi,
             checked_to_hz: 0.0,
             reason: Some(format!(
-                "the Nyquist frequency {nyq:.4} Hz is below the upper end of the tolerance band, {ihi:.4} Hz, \
-                 so a sampling rate above {:.4} Hz is needed",
-                2.0 * ihi
+                "at {fs_hz} Hz the Nyquist frequency, {nyq:.4} Hz, is below the upper end of the inner tolerance band, {ihi:.4} Hz"
             )),
         };
     }
