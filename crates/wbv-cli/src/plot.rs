@@ -505,10 +505,10 @@ where
     root.fill(&WHITE).map_err(to_anyhow("filling the background"))?;
 
     let mut ctx = ChartBuilder::on(root)
-        .caption(chart.title, font(20.0))
+        .caption(chart.title, font(22.0))
         .margin(px(12.0) as u32)
-        .x_label_area_size(px(46.0) as u32)
-        .y_label_area_size(px(72.0) as u32)
+        .x_label_area_size(px(52.0) as u32)
+        .y_label_area_size(px(84.0) as u32)
         .build_cartesian_2d(x_spec, y_spec)
         .map_err(to_anyhow("laying out the chart"))?;
 
@@ -528,8 +528,8 @@ where
         .y_desc(chart.y_label)
         .x_label_formatter(&x_fmt)
         .y_label_formatter(&y_fmt)
-        .label_style(font(13.0))
-        .axis_desc_style(font(15.0))
+        .label_style(font(16.0))
+        .axis_desc_style(font(17.0))
         .bold_line_style(BLACK.mix(0.12))
         .light_line_style(BLACK.mix(0.04))
         .axis_style(BLACK.mix(0.8))
@@ -583,7 +583,7 @@ where
         ctx.configure_series_labels()
             .position(SeriesLabelPosition::UpperRight)
             .legend_area_size(px(28.0) as u32)
-            .label_font(font(13.0))
+            .label_font(font(15.0))
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK.mix(0.4))
             .draw()

@@ -33,10 +33,12 @@ pub enum WbvError {
     },
 
     /// An unknown preset name.
-    #[error("unknown preset '{name}'; known presets: {known}")]
+    #[error("unknown preset '{name}'{suggestion}; known presets: {known}")]
     UnknownPreset {
         /// The name asked for.
         name: String,
+        /// " (did you mean 'NAME'?)" when a known name is near, else empty.
+        suggestion: String,
         /// The known preset names, comma-separated.
         known: String,
     },

@@ -10,6 +10,8 @@ pub mod equations;
 pub mod error;
 pub mod freq;
 pub mod model;
+pub mod names;
+pub mod numbers;
 pub mod optimize;
 pub mod presets;
 pub mod road;

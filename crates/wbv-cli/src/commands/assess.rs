@@ -10,7 +10,7 @@ use serde::Serialize;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use wbv_iso2631::assessment::{Assessment, Assessor, AxisSpec, AxisTrace, DeclaredUnits, Setup, ShockRequest};
-use wbv_iso2631::record::{parse_mapping, CsvOptions, CsvRecord, RecordSource, TimeUnit, Units, WavOptions, WavRecord};
+use wbv_iso2631::record::{parse_mapping, CsvOptions, CsvRecord, RecordSource, TimeUnit, Units, WavOptions, TIME_COLUMN_NAMES, WavRecord};
 use wbv_iso2631::{Axis, Position, Purpose, Weighting};
 
 /// Samples per axis read and processed at a time.
@@ -137,15 +137,6 @@ fn parse_weightings(items: &[String]) -> Result<Vec<(Axis, Weighting)>> {
 
 /// The column names of a CSV file's header row, or None when it cannot be read (the record
 /// reader then reports why).
-fn peek_header(path: &Path) -> Option<Vec<String>> {
-    let f = std::fs::File::open(path).ok()?;
-    let mut r = csv::ReaderBuilder::new().has_headers(true).trim(csv::Trim::All).comment(Some(b'#')).from_reader(std::io::BufReader::new(f));
-    let h = r.headers().ok()?;
-    Some(h.iter().map(str::to_string).collect())
-}
-
-const TIME_NAMES: [&str; 5] = ["t", "time", "time_s", "t_s", "time (s)"];
-
 /// Opens the record; returns the reader, the (source index, axis, source name) to assess, and
 /// whether the axes were named by the user (an undefined one is then an error, not skipped).
 #[allow(clippy::type_complexity)]
@@ -206,7 +197,7 @@ fn open_record(args: &AssessArgs, units: Units, notes: &mut Vec<String>) -> Resu
     if args.scale.is_some() {
         bail!("--scale applies to WAV records; for {file} give --units g if the values are in g");
     }
-    let header = peek_header(&args.file);
+    let header = CsvRecord::read_header(&args.file)?.columns;
     let mut opts = CsvOptions { rate_hz: args.rate, time_column: args.time_column.clone(), mapping: Vec::new(), only_axes: Vec::new(), units: Some(units) };
     if let Some(m) = &args.columns {
         opts.mapping = parse_mapping(m).context("--columns")?;
@@ -215,11 +206,10 @@ fn open_record(args: &AssessArgs, units: Units, notes: &mut Vec<String>) -> Resu
         // A single data column is this axis, whatever its name.
         let data: Vec<&String> = header
             .iter()
-            .flatten()
             .filter(|c| !c.is_empty())
             .filter(|c| match &args.time_column {
                 Some(t) => !c.eq_ignore_ascii_case(t),
-                None => !TIME_NAMES.iter().any(|t| c.eq_ignore_ascii_case(t)),
+                None => !TIME_COLUMN_NAMES.iter().any(|t| c.eq_ignore_ascii_case(t)),
             })
             .collect();
         if data.len() == 1 {
@@ -230,31 +220,7 @@ fn open_record(args: &AssessArgs, units: Units, notes: &mut Vec<String>) -> Resu
     }
     let time_unit: Option<TimeUnit> = args.time_unit.as_deref().map(str::parse).transpose().context("--time-unit")?;
     let rec = CsvRecord::open_with_time_unit(&args.file, &opts, time_unit)?;
-    let names: Vec<String> = match &header {
-        Some(h) => h.clone(),
-        None => rec.header().to_vec(),
-    };
-    // Recover the column of each axis for the report.
-    let sel = rec
-        .axes()
-        .iter()
-        .enumerate()
-        .map(|(i, &a)| {
-            let col = opts
-                .mapping
-                .iter()
-                .find(|(x, _)| *x == a)
-                .map(|(_, c)| c.clone())
-                .or_else(|| {
-                    let n = a.name();
-                    [n.to_string(), format!("a{n}"), format!("acc_{n}"), format!("a_{n}")]
-                        .into_iter()
-                        .find_map(|d| names.iter().find(|h| h.eq_ignore_ascii_case(&d)).cloned())
-                })
-                .unwrap_or_else(|| a.name().to_string());
-            (i, a, col)
-        })
-        .collect();
+    let sel = rec.axes().iter().zip(rec.sources()).enumerate().map(|(i, (&a, s))| (i, a, s.clone())).collect();
     Ok((Box::new(rec), sel, explicit, "csv"))
 }
 

@@ -276,10 +276,15 @@ pub fn write_outputs(dir: &Path, s: &FrfSummary) -> Result<()> {
         // One chart per unit (ratios, m, N, kg…), named after it: frf_magnitude_ratio.svg.
         let slug: String = if *unit == "1" { "ratio".into() } else { unit.chars().map(|c| if c.is_ascii_alphanumeric() { c } else { '_' }).collect() };
         let suffix = if groups.len() == 1 { String::new() } else { format!("_{}", slug.trim_matches('_')) };
+        // Named by what the curves are (apparent mass, impedance, transmissibility …), not by a
+        // bare "magnitude" beside a unit that is not one of a ratio.
+        let mut names: Vec<&str> = members.iter().map(|c| c.name.as_str()).collect();
+        names.dedup();
+        let what = if *unit == "1" { "transmissibility (ratio)".to_string() } else if names.len() == 1 { format!("{} ({unit})", names[0]) } else { format!("{} ({unit})", names.join(", ")) };
         let mag = Chart {
-            title: &format!("{}: magnitude ({})", s.model, unit),
+            title: &format!("{}: {what}", s.model),
             x_label: "frequency (Hz)",
-            y_label: &format!("magnitude ({unit})"),
+            y_label: &what,
             x_scale: Scale::Log10,
             y_scale: Scale::Log10,
             series: members.iter().map(|c| Series { label: &c.name, x: &s.frequencies_hz, y: &c.magnitude }).collect(),
@@ -312,7 +317,7 @@ pub fn run(args: &FrfArgs) -> Result<()> {
     println!();
     let mut t = Table::new(["output", "peak magnitude", "unit", "at (Hz)", "what"]);
     for c in &s.outputs {
-        t.row([c.name.clone(), format!("{:.4}", c.peak_magnitude), c.unit.clone(), format!("{:.3}", c.peak_frequency_hz), c.quantity.clone()]);
+        t.row([c.name.clone(), wbv::numbers::sig(c.peak_magnitude, 5), c.unit.clone(), format!("{:.3}", c.peak_frequency_hz), c.quantity.clone()]);
     }
     print!("{}", t.render());
     // A coarse view: about 3 points per octave.
@@ -325,7 +330,7 @@ pub fn run(args: &FrfArgs) -> Result<()> {
     let mut k = 0;
     while k < nf {
         let mut row = vec![format!("{:.3}", s.frequencies_hz[k])];
-        row.extend(s.outputs.iter().map(|c| format!("{:.4} ∠{:.0}°", c.magnitude[k], c.phase_deg[k])));
+        row.extend(s.outputs.iter().map(|c| format!("{} ∠{:.0}°", wbv::numbers::sig(c.magnitude[k], 5), c.phase_deg[k])));
         t.row(row);
         k += step;
     }

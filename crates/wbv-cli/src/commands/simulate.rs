@@ -380,7 +380,9 @@ pub fn check_settle(opts: &RunOptions) -> Result<()> {
 fn model_notes(model: &Model, road_args: &RoadArgs, road: &str) -> Vec<String> {
     let mut notes = model.model.notes.clone();
     if road_args.is_default() {
-        notes.push(format!("Assumption (wbv): the paper gives no excitation; wbv's default road (docs/models.md §6) is used: {road}."));
+        // Only the paper's models come with the paper's silence about the road.
+        let why = if model.model.name.starts_with("saravanan") { "the paper gives no excitation" } else { "no road was given" };
+        notes.push(format!("Assumption (wbv): {why}; wbv's default road (docs/models.md §6) is used: {road}."));
     }
     notes
 }

@@ -139,15 +139,7 @@ pub fn assessment_text(a: &Assessment, title: &str) -> String {
             sh.basis
         );
         if let Some(r) = &sh.risk {
-            s += &format!(
-                "  Annex C ({}, from age {} for {} years, {} days a year): R = {:.2}, probability of an adverse health effect {:.0} %\n",
-                r.sex.name(),
-                r.history.start_age_years,
-                r.history.years,
-                r.history.days_per_year,
-                r.r,
-                100.0 * r.probability
-            );
+            s += &format!("  {}\n", risk_sentence(r));
         }
         for n in &sh.notes {
             s += &format!("  note: {n}\n");
@@ -164,4 +156,17 @@ pub fn assessment_text(a: &Assessment, title: &str) -> String {
         }
     }
     s
+}
+
+/// The ISO 2631-5 Annex C risk in one sentence: the person and history it rests on, R and P.
+pub fn risk_sentence(r: &wbv_iso2631::shock::ShockAssessment) -> String {
+    format!(
+        "Annex C ({}, exposure from age {} for {} years, {} days a year): R = {:.2}, probability of an adverse health effect {:.0} %",
+        r.sex.name(),
+        r.history.start_age_years,
+        r.history.years,
+        r.history.days_per_year,
+        r.r,
+        100.0 * r.probability
+    )
 }

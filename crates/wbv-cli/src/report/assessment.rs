@@ -105,16 +105,7 @@ pub fn assessment_html(figures: &mut Figures, a: &Assessment) -> Result<String> 
             esc(sh.basis)
         );
         if let Some(r) = &sh.risk {
-            let _ = write!(
-                b,
-                "<p>Annex C ({}, exposure from age {} for {} years, {} days a year): R = {:.2}, probability of an adverse health effect {:.0} %.</p>",
-                r.sex.name(),
-                r.history.start_age_years,
-                r.history.years,
-                r.history.days_per_year,
-                r.r,
-                100.0 * r.probability
-            );
+            let _ = write!(b, "<p>{}.</p>", esc(&crate::render::assessment::risk_sentence(r)));
         }
         for n in &sh.notes {
             let _ = write!(b, "<p class=\"note\">ISO 2631-5: {}</p>", esc(n));

@@ -13,6 +13,16 @@ use crate::error::{Result, WbvError};
 use crate::model::{LowerEnd, Model, Point};
 use nalgebra::{DMatrix, DVector};
 
+/// An eigenvalue of the state matrix whose imaginary part is at most this fraction of the
+/// spectrum's scale (the largest |λ|, at least 1 s⁻¹) is taken as real: an overdamped root,
+/// not half of a complex pair. One rule for the modes, the modal stepper and the FRF.
+pub const REAL_EIGENVALUE_TOLERANCE: f64 = 1e-10;
+
+/// Whether an eigenvalue with imaginary part `im` (s⁻¹) is real on a spectrum of `scale` (s⁻¹).
+pub fn is_real_eigenvalue(im: f64, scale: f64) -> bool {
+    im.abs() <= REAL_EIGENVALUE_TOLERANCE * scale
+}
+
 /// What a degree of freedom measures.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum DofKind {

@@ -108,7 +108,7 @@ impl ModalFrf {
         let mut kept = Vec::new();
         let mut count = 0;
         for l in lam.iter() {
-            if l.im.abs() <= 1e-12 * scale {
+            if crate::assembly::is_real_eigenvalue(l.im, scale) {
                 kept.push((C64::new(l.re, 0.0), true));
                 count += 1;
             } else if l.im > 0.0 {

@@ -70,7 +70,7 @@ pub fn modal_analysis(sys: &LinearSystem) -> Result<ModalAnalysis> {
         let lam = C64::new(s[j].re, s[j].im);
         let q: Vec<C64> = (0..n).map(|i| C64::new(u[(i, j)].re, u[(i, j)].im)).collect();
         let shape = normalise(sys, &q);
-        if lam.im.abs() <= 1e-10 * scale {
+        if crate::assembly::is_real_eigenvalue(lam.im, scale) {
             overdamped.push(RealRoot { lambda: lam.re, time_constant_s: -1.0 / lam.re, shape });
         } else if lam.im > 0.0 {
             let wn = lam.norm();

@@ -442,10 +442,10 @@ pub fn random_response_integral(
         rms: var.iter().map(|v| v.sqrt()).collect(),
         weighted_rms: wv.map(f64::sqrt),
         method: format!(
-            "frequency integral: Simpson's rule in ln f, {} points from {:.4} to {:.1} Hz ({} per decade){}; delays {}",
+            "frequency integral: Simpson's rule in ln f, {} points from {} to {} Hz ({} per decade){}; delays {}",
             ev.frequencies().len(),
-            grid.f_min_hz,
-            grid.f_max_hz,
+            crate::numbers::sig(grid.f_min_hz, 3),
+            crate::numbers::sig(grid.f_max_hz, 3),
             grid.points_per_decade,
             if road.spectrum == RoadSpectrum::FirstOrder { ", analytic tails" } else { "" },
             match delay {

@@ -124,8 +124,8 @@ fn decorate(message: &str) -> String {
     };
     let Some((given, expected)) = rest.split_once('`') else { return message };
     let candidates: Vec<&str> = expected.split('`').skip(1).step_by(2).collect();
-    match candidates.iter().map(|c| (strsim::levenshtein(given, c), *c)).min().filter(|(d, c)| *d <= (c.len().max(given.len()) / 2).max(2)) {
-        Some((_, best)) => format!("{message} (did you mean `{best}`?)"),
+    match crate::names::nearest(given, candidates) {
+        Some(best) => format!("{message} (did you mean `{best}`?)"),
         None => message,
     }
 }

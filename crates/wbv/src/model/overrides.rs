@@ -56,8 +56,7 @@ pub fn apply(table: &mut toml::Table, set: &str) -> Result<()> {
             return Ok(());
         }
     }
-    let nearest = names.iter().min_by_key(|n| strsim::levenshtein(n, item));
-    Err(err(path, format!("no body, link or contact is named '{item}'{}", nearest.map(|n| format!(" (did you mean '{n}'?)")).unwrap_or_default())))
+    Err(err(path, format!("no body, link or contact is named '{item}'{}", crate::names::did_you_mean(item, names.iter().map(|n| n.as_str())))))
 }
 
 fn item_name(array: &str, t: &toml::Table) -> String {

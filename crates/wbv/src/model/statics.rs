@@ -14,7 +14,7 @@ use serde::Serialize;
 use thiserror::Error;
 
 /// Standard gravity, m/s² (ISO 80000-3), used by every verb for the static equilibrium.
-pub const STANDARD_GRAVITY: f64 = 9.80665;
+pub const STANDARD_GRAVITY: f64 = wbv_iso2631::record::G;
 
 /// wbv's default bound on a link's static deflection, m, for links without a stroke: a
 /// deflection beyond it is reported as a warning on every verb (it is how a stiffness typed in

@@ -23,9 +23,6 @@ use std::f64::consts::PI;
 use std::sync::Arc;
 use wbv_iso2631::Weighting;
 
-/// Standard gravity, m/s², for the static tyre loads.
-pub const G: f64 = 9.80665;
-
 /// A number of the model a design variable sets, resolved once to an index.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Target {
@@ -214,7 +211,7 @@ impl Evaluator {
         let head_acc = if want(Metric::HeadRms) { self.head.as_ref().and_then(|h| map.row(h, OutputKind::Acceleration)) } else { None };
         let travel = map.row(&self.seat_link, OutputKind::Deflection).ok_or_else(|| missing("the seat travel"))?;
         let tyres: Vec<(usize, f64)> = if want(Metric::TyreLoadRms) {
-            let statics = crate::model::static_link_deflections(sys, G)?;
+            let statics = crate::model::static_link_deflections(sys, crate::model::STANDARD_GRAVITY)?;
             sys.links
                 .iter()
                 .zip(&statics)

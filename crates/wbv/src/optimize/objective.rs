@@ -76,10 +76,9 @@ impl Metric {
     /// Parses a spec name, listing the valid ones when it is unknown.
     pub fn parse(s: &str) -> Result<Metric> {
         Metric::ALL.iter().copied().find(|m| m.name() == s.trim()).ok_or_else(|| {
-            let best = Metric::ALL.iter().map(|m| m.name()).min_by_key(|n| strsim::levenshtein(n, s)).filter(|n| strsim::levenshtein(n, s) <= 4);
             WbvError::Option(format!(
                 "unknown metric '{s}'{}; valid metrics: {}",
-                best.map(|b| format!(" (did you mean '{b}'?)")).unwrap_or_default(),
+                crate::names::did_you_mean(s.trim(), Metric::ALL.iter().map(|m| m.name())),
                 Metric::ALL.iter().map(|m| format!("{} ({}, {})", m.name(), m.describe(), m.unit())).collect::<Vec<_>>().join(", ")
             ))
         })

@@ -71,7 +71,11 @@ pub fn find(name: &str) -> Result<&'static Preset> {
     PRESETS
         .iter()
         .find(|p| p.name == name)
-        .ok_or_else(|| WbvError::UnknownPreset { name: name.to_string(), known: PRESETS.iter().map(|p| p.name).collect::<Vec<_>>().join(", ") })
+        .ok_or_else(|| WbvError::UnknownPreset {
+            name: name.to_string(),
+            suggestion: crate::names::did_you_mean(name, PRESETS.iter().map(|p| p.name)),
+            known: PRESETS.iter().map(|p| p.name).collect::<Vec<_>>().join(", "),
+        })
 }
 
 /// Parses a preset with `--set` overrides applied.

@@ -297,8 +297,7 @@ fn parse_term(term: &str, defaults: &RoadDefaults, dir: Option<&Path>) -> Result
         "bump" | "step" => &["height", "length", "at", "track"],
         "pothole" => &["depth", "height", "length", "at", "track"],
         other => {
-            let best = KINDS.split(", ").min_by_key(|k| strsim::levenshtein(k, other)).filter(|k| strsim::levenshtein(k, other) <= 2);
-            return Err(ctx(format!("unknown road kind '{other}'{}; known kinds: {KINDS}", best.map(|b| format!(" (did you mean '{b}'?)")).unwrap_or_default())));
+            return Err(ctx(format!("unknown road kind '{other}'{}; known kinds: {KINDS}", crate::names::did_you_mean(other, KINDS.split(", ")))));
         }
     };
     let mut kv: Vec<(String, String)> = Vec::new();
@@ -307,10 +306,9 @@ fn parse_term(term: &str, defaults: &RoadDefaults, dir: Option<&Path>) -> Result
             Some((k, v)) => {
                 let k = k.trim().to_string();
                 if !known.contains(&k.as_str()) {
-                    let best = known.iter().min_by_key(|c| strsim::levenshtein(c, &k)).filter(|c| strsim::levenshtein(c, &k) <= 2);
                     return Err(ctx(format!(
                         "unknown parameter '{k}'{}; {kind} takes {}",
-                        best.map(|b| format!(" (did you mean '{b}'?)")).unwrap_or_default(),
+                        crate::names::did_you_mean(&k, known.iter().copied()),
                         known.join(", ")
                     )));
                 }

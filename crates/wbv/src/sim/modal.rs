@@ -49,7 +49,7 @@ impl Modes {
         let mut keep = Vec::new();
         let mut weight = Vec::new();
         for (j, l) in lam.iter().enumerate() {
-            if l.im.abs() <= 1e-12 * scale {
+            if crate::assembly::is_real_eigenvalue(l.im, scale) {
                 keep.push(j);
                 weight.push(1.0);
             } else if l.im > 0.0 {
