@@ -25,10 +25,23 @@ pub use model::Model;
 /// Resolves a MODEL argument: an existing file (or a name ending in `.toml`) is read from disk,
 /// anything else must be a preset name.
 pub fn resolve_model(spec: &str, sets: &[String]) -> Result<Model> {
+    model::parse_model(&model_source(spec, None)?, sets)
+}
+
+/// The text of a MODEL argument and the name its errors cite, by the one rule: a file that
+/// exists (looked for first in `relative_to`, for a relative path), or any name ending in
+/// `.toml`, is read from disk; anything else must be a preset (with "did you mean").
+pub fn model_source(spec: &str, relative_to: Option<&std::path::Path>) -> Result<model::ModelSource> {
     let path = std::path::Path::new(spec);
+    let path = match relative_to {
+        Some(d) if path.is_relative() && d.join(path).exists() => d.join(path),
+        _ => path.to_path_buf(),
+    };
     if path.exists() || spec.ends_with(".toml") {
-        model::load_model(path, sets)
+        let text = std::fs::read_to_string(&path).map_err(|e| WbvError::Unreadable { path: path.display().to_string(), reason: e.to_string() })?;
+        Ok(model::ModelSource { name: path.display().to_string(), text })
     } else {
-        presets::load(spec, sets)
+        let p = presets::find(spec)?;
+        Ok(model::ModelSource { name: format!("preset {}", p.name), text: p.toml.to_string() })
     }
 }

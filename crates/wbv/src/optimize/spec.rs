@@ -38,10 +38,10 @@ use super::objective::{Constraint, Metric, Objective};
 use super::operators::Variation;
 use super::search::{Settings, MIN_GENERATIONS, MIN_POPULATION};
 use crate::error::{Result, WbvError};
-use crate::model::{parse_model, Model, ModelSource};
+use crate::model::{parse_model, Model};
 use crate::road::{RoadDefaults, RoadSpec, SineSpec, Term};
 use serde::Deserialize;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// Points per decade of the frequency integral inside a search: coarser than the 400 used
 /// elsewhere, for speed; the test suite checks it stays within 0.2 % of 400 on the paper's cars.
@@ -275,33 +275,7 @@ pub fn parse_spec(source: &str, text: &str, dir: Option<&Path>) -> Result<Spec> 
     };
 
     // Base model.
-    let model_path: Option<PathBuf> = {
-        let p = Path::new(&file.model);
-        match dir {
-            Some(d) if p.is_relative() && d.join(p).exists() => Some(d.join(p)),
-            _ if p.exists() || file.model.ends_with(".toml") => Some(p.to_path_buf()),
-            _ => None,
-        }
-    };
-    let base_text = match &model_path {
-        Some(p) => ModelSource {
-            name: p.display().to_string(),
-            text: std::fs::read_to_string(p).map_err(|e| err(&file.model, format!("model = \"{}\": cannot read it: {e}", file.model)))?,
-        },
-        None => {
-            let preset = crate::presets::PRESETS.iter().find(|p| p.name == file.model).ok_or_else(|| {
-                err(
-                    &format!("\"{}\"", file.model),
-                    format!(
-                        "model = \"{}\" is neither a model file nor a preset; presets: {}",
-                        file.model,
-                        crate::presets::PRESETS.iter().map(|p| p.name).collect::<Vec<_>>().join(", ")
-                    ),
-                )
-            })?;
-            ModelSource { name: format!("preset {}", preset.name), text: preset.toml.to_string() }
-        }
-    };
+    let base_text = crate::model_source(&file.model, dir).map_err(|e| err(&format!("\"{}\"", file.model), format!("model = \"{}\": {e}", file.model)))?;
     let base = parse_model(&base_text, &file.set).map_err(|e| err("set", format!("base model: {e}")))?;
     let seat = base
         .seat_body()
