@@ -6,12 +6,14 @@ use crate::table::Table;
 use anyhow::Result;
 use clap::Args;
 use serde::Serialize;
-use wbv::freq::modes::{modal_analysis, ShapeEntry};
+use wbv::freq::modes::{modal_analysis, mode_name, top_energy, ShapeEntry};
 use wbv::LinearSystem;
 
 /// List a model's modes: natural frequency, damping ratio and shape of each.
 #[derive(Args)]
-#[command(after_help = "Examples:\n  wbv modes saravanan-half-car\n  wbv modes my-tractor.toml --json --set seat-body.c=400")]
+#[command(
+    after_help = "Examples:\n  wbv modes saravanan-half-car\n  wbv modes my-tractor.toml --json --set seat-body.c=400\n  wbv modes saravanan-full-car --occupant boileau-rakheja-4dof"
+)]
 pub struct ModesArgs {
     #[command(flatten)]
     pub model: super::ModelArgs,
@@ -33,6 +35,11 @@ struct ModeJson {
     shape: serde_json::Map<String, serde_json::Value>,
     /// Phase per DOF relative to the largest, degrees.
     phase_deg: serde_json::Map<String, serde_json::Value>,
+    /// Share of the mode's kinetic energy per DOF, 0…1, summing to 1 (m_i|φ_i|²/Σ m_j|φ_j|²).
+    energy: serde_json::Map<String, serde_json::Value>,
+    /// The mode's character from where its energy lies ("bounce", "front wheel hop (…)", "seat",
+    /// "occupant head" …).
+    character: String,
 }
 
 /// One real root.
@@ -44,6 +51,10 @@ struct RootJson {
     time_constant_s: f64,
     shape: serde_json::Map<String, serde_json::Value>,
     phase_deg: serde_json::Map<String, serde_json::Value>,
+    /// Share of the root's kinetic energy per DOF, 0…1.
+    energy: serde_json::Map<String, serde_json::Value>,
+    /// Where its energy lies, named as for a mode.
+    character: String,
 }
 
 #[derive(Serialize)]
@@ -53,18 +64,44 @@ struct ModesJson {
     modes: Vec<ModeJson>,
     overdamped: Vec<RootJson>,
     undamped_hz: Vec<f64>,
+    /// What a part swap replaced (`--vehicle/--seat/--occupant/--mount`); absent without one.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    notes: Vec<String>,
 }
 
 const METHOD: &str = "damped: eigenvalues of the first-order state matrix (faer); undamped: K φ = ω² M φ as the symmetric eigenproblem of M^(-1/2) K M^(-1/2) (nalgebra)";
 
-fn maps(shape: &[ShapeEntry]) -> (serde_json::Map<String, serde_json::Value>, serde_json::Map<String, serde_json::Value>) {
-    let mut a = serde_json::Map::new();
-    let mut p = serde_json::Map::new();
+type JsonMap = serde_json::Map<String, serde_json::Value>;
+
+/// Amplitude, phase and kinetic-energy fraction per DOF.
+fn maps(shape: &[ShapeEntry]) -> (JsonMap, JsonMap, JsonMap) {
+    let (mut a, mut p, mut e) = (JsonMap::new(), JsonMap::new(), JsonMap::new());
     for s in shape {
         a.insert(s.dof.clone(), s.amplitude.into());
         p.insert(s.dof.clone(), s.phase_deg.into());
+        e.insert(s.dof.clone(), s.energy_fraction.into());
     }
-    (a, p)
+    (a, p, e)
+}
+
+/// The DOFs holding the most kinetic energy: "body 80 %, lower_torso 11 %" (those ≥ 10 %, at
+/// least one, at most three).
+pub fn energy_text(shape: &[ShapeEntry]) -> String {
+    let top = top_energy(shape, 3);
+    top.iter()
+        .enumerate()
+        .filter(|(i, s)| *i == 0 || s.energy_fraction >= 0.1)
+        .map(|(_, s)| format!("{} {:.0} %", s.dof, 100.0 * s.energy_fraction))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+fn energy_cell(s: &ShapeEntry) -> String {
+    if s.energy_fraction < 5e-4 {
+        "·".into()
+    } else {
+        format!("{:.1} %", 100.0 * s.energy_fraction)
+    }
 }
 
 fn cell(s: &ShapeEntry) -> String {
@@ -88,35 +125,50 @@ pub fn run(args: &ModesArgs) -> Result<()> {
                 .modes
                 .iter()
                 .map(|m| {
-                    let (shape, phase_deg) = maps(&m.shape);
-                    ModeJson { frequency_hz: m.frequency_hz, damped_frequency_hz: m.damped_frequency_hz, damping_ratio: m.damping_ratio, shape, phase_deg }
+                    let (shape, phase_deg, energy) = maps(&m.shape);
+                    let character = mode_name(&model, &sys, &m.shape);
+                    ModeJson {
+                        frequency_hz: m.frequency_hz,
+                        damped_frequency_hz: m.damped_frequency_hz,
+                        damping_ratio: m.damping_ratio,
+                        shape,
+                        phase_deg,
+                        energy,
+                        character,
+                    }
                 })
                 .collect(),
             overdamped: an
                 .overdamped
                 .iter()
                 .map(|r| {
-                    let (shape, phase_deg) = maps(&r.shape);
-                    RootJson { lambda_per_s: r.lambda, time_constant_s: r.time_constant_s, shape, phase_deg }
+                    let (shape, phase_deg, energy) = maps(&r.shape);
+                    let character = mode_name(&model, &sys, &r.shape);
+                    RootJson { lambda_per_s: r.lambda, time_constant_s: r.time_constant_s, shape, phase_deg, energy, character }
                 })
                 .collect(),
             undamped_hz: an.undamped_hz.clone(),
+            notes: super::replaced_notes(&model),
         };
         return print_json(&out);
     }
     println!("Modes of '{}' ({} DOF)", model.model.name, sys.n());
+    for n in super::replaced_notes(&model) {
+        println!("Note: {n}");
+    }
     println!();
-    let mut t = Table::new(["mode", "natural freq. (Hz)", "damped freq. (Hz)", "damping ratio", "undamped (Hz)", "largest DOF"]);
+    let mut t = Table::new(["mode", "natural freq. (Hz)", "damped freq. (Hz)", "damping ratio", "undamped (Hz)", "character", "most energy"]);
     for (i, m) in an.modes.iter().enumerate() {
-        let top = m
-            .shape
-            .iter()
-            .find(|s| s.amplitude == 1.0)
-            .or_else(|| m.shape.iter().max_by(|a, b| a.amplitude.total_cmp(&b.amplitude)))
-            .map(|s| s.dof.clone())
-            .unwrap_or_default();
         let und = an.undamped_hz.get(i).map(|f| format!("{f:.3}")).unwrap_or_else(|| "–".into());
-        t.row([format!("{}", i + 1), format!("{:.3}", m.frequency_hz), format!("{:.3}", m.damped_frequency_hz), format!("{:.3}", m.damping_ratio), und, top]);
+        t.row([
+            format!("{}", i + 1),
+            format!("{:.3}", m.frequency_hz),
+            format!("{:.3}", m.damped_frequency_hz),
+            format!("{:.3}", m.damping_ratio),
+            und,
+            mode_name(&model, &sys, &m.shape),
+            energy_text(&m.shape),
+        ]);
     }
     print!("{}", t.render());
     if an.undamped_hz.len() > an.modes.len() {
@@ -136,18 +188,28 @@ pub fn run(args: &ModesArgs) -> Result<()> {
             s.row(row);
         }
         print!("{}", s.render());
+        println!();
+        println!("Kinetic energy per DOF (% of each mode's: m_i|φ_i|² / Σ m_j|φ_j|², masses in kg and inertias in kg·m², so metres and radians are never compared):");
+        let mut header = vec!["DOF".to_string()];
+        header.extend((1..=an.modes.len()).map(|i| format!("mode {i}")));
+        let mut s = Table::new(header);
+        for (d, dof) in sys.dofs.iter().enumerate() {
+            let mut row = vec![dof.name.clone()];
+            row.extend(an.modes.iter().map(|m| energy_cell(&m.shape[d])));
+            s.row(row);
+        }
+        print!("{}", s.render());
     }
     if !an.overdamped.is_empty() {
         println!();
         println!("Overdamped (real) roots: decays without oscillation");
-        let mut t = Table::new(["root", "λ (1/s)", "time constant (s)", "largest DOF"]);
+        let mut t = Table::new(["root", "λ (1/s)", "time constant (s)", "character", "most energy"]);
         for (i, r) in an.overdamped.iter().enumerate() {
-            let top = r.shape.iter().max_by(|a, b| a.amplitude.total_cmp(&b.amplitude)).map(|s| s.dof.clone()).unwrap_or_default();
-            t.row([format!("{}", i + 1), format!("{:.4}", r.lambda), format!("{:.4}", r.time_constant_s), top]);
+            t.row([format!("{}", i + 1), format!("{:.4}", r.lambda), format!("{:.4}", r.time_constant_s), mode_name(&model, &sys, &r.shape), energy_text(&r.shape)]);
         }
         print!("{}", t.render());
     }
     println!();
-    println!("Method: {METHOD}.");
+    println!("Method: {METHOD}. Characters are named from where the kinetic energy lies (and, between the seat and the occupant, which links hold the strain energy); thresholds are wbv's convention (docs/json.md, modes).");
     Ok(())
 }

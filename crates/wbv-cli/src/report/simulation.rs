@@ -68,11 +68,15 @@ pub fn simulation_report(outcome: &Outcome, paper: Option<PaperTable>, png_dir: 
                 .modes
                 .iter()
                 .map(|d| {
-                    let main = d.shape.iter().max_by(|a, b| a.amplitude.total_cmp(&b.amplitude)).map(|s| s.dof.clone()).unwrap_or_default();
-                    vec![format!("{:.3}", d.frequency_hz), format!("{:.3}", d.damping_ratio), main]
+                    vec![
+                        format!("{:.3}", d.frequency_hz),
+                        format!("{:.3}", d.damping_ratio),
+                        wbv::freq::modes::mode_name(model, &sys, &d.shape),
+                        crate::commands::modes::energy_text(&d.shape),
+                    ]
                 })
                 .collect();
-            let mut b = table(&["natural frequency (Hz)", "damping ratio", "DOF moving most"], &rows);
+            let mut b = table(&["natural frequency (Hz)", "damping ratio", "character", "most kinetic energy"], &rows);
             if !m.overdamped.is_empty() {
                 let od: Vec<String> = m.overdamped.iter().map(|o| format!("{:.4} s", o.time_constant_s)).collect();
                 let _ = write!(b, "<p>Overdamped roots, time constants: {}.</p>", esc(&od.join(", ")));
