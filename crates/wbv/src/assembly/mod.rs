@@ -197,7 +197,7 @@ impl LinearSystem {
                 contact,
             });
         }
-        let sys = LinearSystem {
+        let mut sys = LinearSystem {
             dofs,
             contacts: model.contacts.iter().map(|c| c.name.clone()).collect(),
             contact_symbols: model.contacts.iter().map(|c| c.symbol.clone().unwrap_or_else(|| format!("u_{}", c.name))).collect(),
@@ -208,8 +208,53 @@ impl LinearSystem {
             bk,
             bc,
         };
+        sys.tidy_symbols();
         sys.check_grounded()?;
         Ok(sys)
+    }
+
+    /// Makes every symbol of the printed equations readable and its owner's own: a '-' or '−'
+    /// in a symbol (it reads as a minus sign) becomes '_', and a symbol that two DOFs, links or
+    /// contacts share (two parts that both call their spring `k_s`) gets its owner's name as a
+    /// further subscript: `k_s` → `k_{s,body_wheel}` and `k_{s,seat_body}`.
+    fn tidy_symbols(&mut self) {
+        let clean = |s: &str| s.replace(['-', '−'], "_");
+        let mut slots: Vec<(&mut String, String)> = Vec::new();
+        for d in &mut self.dofs {
+            let owner = clean(&d.name);
+            slots.push((&mut d.symbol, owner.clone()));
+            slots.push((&mut d.inertia_symbol, owner));
+        }
+        for l in &mut self.links {
+            let owner = clean(&l.name);
+            slots.push((&mut l.k_symbol, owner.clone()));
+            slots.push((&mut l.c_symbol, owner));
+        }
+        for (s, c) in self.contact_symbols.iter_mut().zip(&self.contacts) {
+            slots.push((s, clean(c)));
+        }
+        for (s, _) in &mut slots {
+            **s = clean(s);
+        }
+        let shared: Vec<String> = {
+            let mut seen: Vec<&str> = Vec::new();
+            let mut twice: Vec<String> = Vec::new();
+            for (s, _) in &slots {
+                if seen.contains(&s.as_str()) {
+                    if !twice.contains(*s) {
+                        twice.push(s.to_string());
+                    }
+                } else {
+                    seen.push(s.as_str());
+                }
+            }
+            twice
+        };
+        for (s, owner) in &mut slots {
+            if shared.contains(*s) {
+                **s = subscripted(s, owner);
+            }
+        }
     }
 
     /// A singular K means a free rigid-body motion; name the DOF that moves most in it.
@@ -230,6 +275,17 @@ impl LinearSystem {
                 self.dofs[free].name
             ),
         })
+    }
+}
+
+/// `k_s` with `owner` → `k_{s,owner}`; `k_{s}` → `k_{s,owner}`; `k` → `k_{owner}`.
+fn subscripted(symbol: &str, owner: &str) -> String {
+    match symbol.split_once('_') {
+        Some((base, sub)) => {
+            let sub = sub.strip_prefix('{').and_then(|s| s.strip_suffix('}')).unwrap_or(sub);
+            format!("{base}_{{{sub},{owner}}}")
+        }
+        None => format!("{symbol}_{{{owner}}}"),
     }
 }
 
