@@ -128,7 +128,7 @@ pub fn compute(args: &FrfArgs) -> Result<FrfSummary> {
     let f = log_grid(args.fmin, args.fmax, args.points)?;
     let sys = LinearSystem::assemble(&model)?;
     let map = sys.outputs();
-    let mut notes = Vec::new();
+    let mut notes = super::replaced_notes(&model);
     let mut outputs = Vec::new();
     let per = |kind_unit: &str| match args.quantity {
         Quantity::Displacement => format!("{kind_unit}/m"),

@@ -14,23 +14,61 @@ pub mod simulate;
 
 use anyhow::{bail, Result};
 
-/// The model a verb works on: a preset or a TOML file, with parameters overridden. Flattened
-/// into every verb that takes one, so the argument, `--set` and their help are the same
-/// everywhere.
+/// The model a verb works on: a preset or a TOML file, with parameters overridden and parts
+/// swapped. Flattened into every verb that takes one, so the argument, `--set`, the part options
+/// and their help are the same everywhere.
 #[derive(clap::Args, Clone, Debug)]
 pub struct ModelArgs {
-    /// A preset name or a model file (TOML).
+    /// A preset name or a model file (TOML; a parts file composes a vehicle, seat and occupant).
     pub model: String,
-    /// Override a parameter, e.g. `seat-body.k=3000` (SI units); repeatable.
+    /// Override a parameter, e.g. `seat-body.k=3000` (SI units); repeatable. Applied after any
+    /// part swap.
     #[arg(long = "set", value_name = "PATH=VALUE")]
     pub sets: Vec<String>,
+    #[command(flatten)]
+    pub parts: PartArgs,
 }
 
 impl ModelArgs {
-    /// The model, overrides applied.
+    /// The model, parts swapped and overrides applied.
     pub fn resolve(&self) -> Result<wbv::Model> {
-        Ok(wbv::resolve_model(&self.model, &self.sets)?)
+        Ok(wbv::model::parts::resolve(&self.model, &self.sets, &self.parts.swaps()?)?)
     }
+}
+
+/// Parts to swap into the model (a preset name or a model file each).
+#[derive(clap::Args, Clone, Debug, Default)]
+pub struct PartArgs {
+    /// Replace the vehicle (e.g. saravanan-half-car-vehicle, quarter-car, a file).
+    #[arg(long, value_name = "PART")]
+    pub vehicle: Option<String>,
+    /// Replace the seat (e.g. saravanan-seat, a file).
+    #[arg(long, value_name = "PART")]
+    pub seat: Option<String>,
+    /// Replace the occupant (wan-schimmels-4dof, boileau-rakheja-4dof, rigid-occupant, a file).
+    #[arg(long, value_name = "PART")]
+    pub occupant: Option<String>,
+    /// Where the seat stands on the vehicle: BODY[:X[,Y]] in m, e.g. body:-0.3,0.
+    #[arg(long, value_name = "BODY:X,Y", allow_hyphen_values = true)]
+    pub mount: Option<String>,
+}
+
+impl PartArgs {
+    /// The swaps these options ask for.
+    pub fn swaps(&self) -> Result<wbv::model::Swaps> {
+        Ok(wbv::model::Swaps {
+            vehicle: self.vehicle.clone(),
+            seat: self.seat.clone(),
+            occupant: self.occupant.clone(),
+            mount: self.mount.as_deref().map(str::parse).transpose()?,
+        })
+    }
+}
+
+/// The notes of `model` saying which of its parts a `--vehicle/--seat/--occupant/--mount` swap
+/// replaced (empty without a swap).
+pub fn replaced_notes(model: &wbv::Model) -> Vec<String> {
+    wbv::model::parts::replaced_notes(model).into_iter().map(str::to_string).collect()
 }
 
 /// Checks `--hours` (hours of such driving a day), when given: more than 0, at most a day.

@@ -36,6 +36,9 @@ pub struct OptimizeArgs {
     /// Worker threads (overrides the spec's; 0: one per core). The result does not depend on it.
     #[arg(long, value_name = "N")]
     pub threads: Option<usize>,
+    /// Parts swapped into the spec's base model, before its `set` and the design variables.
+    #[command(flatten)]
+    pub parts: super::PartArgs,
 }
 
 /// A design variable, baseline against optimum (SI units).
@@ -168,7 +171,7 @@ fn iso(model: &wbv::Model, spec: &Spec, s: &optimize::Scenario, notes: &mut Vec<
 /// Builds the summary of a finished run.
 pub fn summarise(spec: &Spec, out: &Outcome) -> Summary {
     let names = spec.scenario_names();
-    let mut notes = Vec::new();
+    let mut notes = super::replaced_notes(&spec.base);
     let variables = spec
         .variables
         .iter()
@@ -550,7 +553,7 @@ fn write_outputs(dir: &Path, spec: &Spec, s: &Summary, out: &Outcome) -> Result<
 
 /// Runs `wbv optimize`.
 pub fn run(args: &OptimizeArgs) -> Result<()> {
-    let mut spec = optimize::load_spec(&args.spec)?;
+    let mut spec = optimize::load_spec_with(&args.spec, &args.parts.swaps()?)?;
     if let Some(t) = args.threads {
         spec.settings.threads = t;
     }

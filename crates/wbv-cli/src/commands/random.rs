@@ -94,6 +94,9 @@ struct Report {
     seat_aw_lyapunov: Option<f64>,
     /// The ISO 2631 assessment of the seat (docs/assessment.md), from seat_aw.
     iso2631: Option<wbv_iso2631::Assessment>,
+    /// What a part swap replaced (`--vehicle/--seat/--occupant/--mount`); absent without one.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    notes: Vec<String>,
 }
 
 /// Runs `wbv random`.
@@ -172,12 +175,17 @@ pub fn run(args: &RandomArgs) -> Result<()> {
         seat_aw_lyapunov: second.as_ref().and_then(|s| s.weighted_rms),
         iso2631,
         outputs,
+        notes: super::replaced_notes(&model),
     };
     if args.json {
         return print_json(&report);
     }
     println!("Random response of '{}' to {} at {} m/s", report.model, report.road, report.speed_mps);
-    println!("Method: {}\n", report.method);
+    println!("Method: {}", report.method);
+    for n in &report.notes {
+        println!("Note: {n}");
+    }
+    println!();
     let mut header = vec!["output", "quantity", "r.m.s.", "unit"];
     if second.is_some() {
         header.push("r.m.s. (Lyapunov)");

@@ -9,7 +9,6 @@ use serde::Serialize;
 use std::io::Write;
 use std::path::Path;
 use wbv::assembly::OutputKind;
-use wbv::model::Swaps;
 use wbv::road::{contact_delays, RoadDefaults, RoadInput, RoadSpec, SineRoad, SineSpec};
 use wbv::sim::{SimOptions, TimeResponse};
 use wbv::{LinearSystem, Model};
@@ -118,30 +117,6 @@ impl RoadArgs {
     }
 }
 
-/// Parts to swap into the model (a preset name or a model file each).
-#[derive(Args, Clone, Debug, Default)]
-pub struct PartArgs {
-    /// Replace the vehicle (e.g. saravanan-half-car-vehicle, quarter-car, a file).
-    #[arg(long, value_name = "PART")]
-    pub vehicle: Option<String>,
-    /// Replace the seat (e.g. saravanan-seat, a file).
-    #[arg(long, value_name = "PART")]
-    pub seat: Option<String>,
-    /// Replace the occupant (wan-schimmels-4dof, boileau-rakheja-4dof, rigid-occupant, a file).
-    #[arg(long, value_name = "PART")]
-    pub occupant: Option<String>,
-    /// Where the seat stands on the vehicle: BODY[:X[,Y]] in m, e.g. body:-0.3,0.
-    #[arg(long, value_name = "BODY:X,Y", allow_hyphen_values = true)]
-    pub mount: Option<String>,
-}
-
-impl PartArgs {
-    /// The swaps these options ask for.
-    pub fn swaps(&self) -> Result<Swaps> {
-        Ok(Swaps { vehicle: self.vehicle.clone(), seat: self.seat.clone(), occupant: self.occupant.clone(), mount: self.mount.as_deref().map(str::parse).transpose()? })
-    }
-}
-
 /// Run length, sampling and the working day.
 #[derive(Args, Clone, Debug)]
 pub struct RunOptions {
@@ -168,14 +143,11 @@ pub struct RunOptions {
     after_help = "Examples:\n  wbv simulate saravanan-half-car\n  wbv simulate my-tractor.toml --speed 3 --wavelength 2 --duration 60 --json\n  wbv simulate saravanan-half-car --set seat-body.k=3000 --out results/\n  wbv simulate saravanan-full-car --road iso8608:D --speed 3 --tracks independent --seed 7\n  wbv simulate saravanan-full-car --occupant boileau-rakheja-4dof --road bump:height=0.05,length=0.5,at=10 --duration 20\n  wbv simulate saravanan-full-car --road iso8608:D --tracks exponential:rho=2,width=1.8"
 )]
 #[command(mut_arg("out", out_help("Write timeseries.csv, summary.json and plots to this folder")))]
-#[command(mut_arg("model", |a| a.help("A preset name or a model file (TOML; a parts file composes a vehicle, seat and occupant)")))]
 pub struct SimulateArgs {
     #[command(flatten)]
     pub model: super::ModelArgs,
     #[command(flatten)]
     pub road: RoadArgs,
-    #[command(flatten)]
-    pub parts: PartArgs,
     #[command(flatten)]
     pub options: RunOptions,
     /// The exact steady sinusoidal response from the frequency domain instead of a time run:
@@ -576,7 +548,7 @@ pub fn steady_summary(model: &Model, road_args: &RoadArgs, opts: &RunOptions) ->
 
 /// Runs `wbv simulate`.
 pub fn run(args: &SimulateArgs) -> Result<()> {
-    let model = wbv::model::parts::resolve(&args.model.model, &args.model.sets, &args.parts.swaps()?)?;
+    let model = args.model.resolve()?;
     if args.steady {
         let summary = steady_summary(&model, &args.road, &args.options)?;
         if args.output.json {

@@ -44,21 +44,23 @@ pub fn parse_model_with(source: &ModelSource, sets: &[String], swaps: &Swaps) ->
         let mut p: Parts = value
             .try_into()
             .map_err(|e: toml::de::Error| WbvError::Parse { source_name: source.name.clone(), message: format!("[parts]: {}", decorate(e.message())) })?;
-        if let Some(v) = &swaps.vehicle {
-            p.vehicle = v.clone();
-        }
-        if let Some(v) = &swaps.seat {
-            p.seat = v.clone();
-        }
-        if let Some(v) = &swaps.occupant {
-            p.occupant = v.clone();
+        let mut replaced = Vec::new();
+        let prefix = parts::REPLACED_PREFIX;
+        for (role, given, slot) in [("vehicle", &swaps.vehicle, &mut p.vehicle), ("seat", &swaps.seat, &mut p.seat), ("occupant", &swaps.occupant, &mut p.occupant)] {
+            if let Some(v) = given {
+                replaced.push(format!("{prefix}the {role} '{slot}' of parts file {} by '{v}'.", source.name));
+                *slot = v.clone();
+            }
         }
         if let Some(m) = &swaps.mount {
+            let old = p.mount.as_ref().map(|o| format!("on '{}' at x = {} m, y = {} m", o.body, o.x, o.y)).unwrap_or_else(|| "the vehicle's default".into());
+            replaced.push(format!("{prefix}the seat's mount of parts file {} ({old}) by '{}' at x = {} m, y = {} m.", source.name, m.body, m.x, m.y));
             p.mount = Some(m.clone());
         }
         let own: Model =
             toml::Value::Table(table).try_into().map_err(|e: toml::de::Error| WbvError::Parse { source_name: source.name.clone(), message: decorate(e.message()) })?;
-        let composed = parts::compose_parts(&p, own, source_dir(source).as_deref()).map_err(invalid)?;
+        let mut composed = parts::compose_parts(&p, own, source_dir(source).as_deref()).map_err(invalid)?;
+        composed.model.notes.splice(0..0, replaced);
         return finish(source, composed, sets);
     }
     if !swaps.is_empty() {

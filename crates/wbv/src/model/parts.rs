@@ -323,7 +323,25 @@ pub fn split(model: &Model) -> Result<(Model, Model, Model, Mount)> {
     Ok((vehicle, seat_part, occupant, mount))
 }
 
-/// Replaces parts of a flat model, keeping its own where none is given.
+/// How every note saying which part a swap replaced begins (`Replaced from the command line: the
+/// occupant of 'my-tractor' (head, upper_torso; 19.2 kg) by 'rigid-occupant'.`), so that a front
+/// end can show these notes on their own.
+pub const REPLACED_PREFIX: &str = "Replaced from the command line: ";
+
+/// The notes of `model` that say which part a command-line swap replaced.
+pub fn replaced_notes(model: &Model) -> Vec<&str> {
+    model.model.notes.iter().filter(|n| n.starts_with(REPLACED_PREFIX)).map(String::as_str).collect()
+}
+
+/// A part in a few words: its bodies and their total mass, kg ("head, upper_torso; 19.2 kg").
+pub fn part_summary(part: &Model) -> String {
+    let bodies: Vec<&str> = part.bodies.iter().map(|b| b.name.as_str()).collect();
+    let mass: f64 = part.bodies.iter().map(|b| b.mass).sum();
+    format!("{}; {} kg", if bodies.is_empty() { "no bodies".to_string() } else { bodies.join(", ") }, (mass * 1000.0).round() / 1000.0)
+}
+
+/// Replaces parts of a flat model, keeping its own where none is given. The model's notes say
+/// what each swap replaced (notes beginning with [`REPLACED_PREFIX`]).
 pub fn swap(model: &Model, swaps: &Swaps, dir: Option<&Path>) -> Result<Model> {
     let (vehicle, seat, occupant, mount) = split(model)?;
     let own = model.model.name.clone();
@@ -333,6 +351,18 @@ pub fn swap(model: &Model, swaps: &Swaps, dir: Option<&Path>) -> Result<Model> {
             None => Ok((format!("{own} ({role})"), mine)),
         }
     };
+    let mut replaced = Vec::new();
+    for (role, given, old) in [("vehicle", &swaps.vehicle, &vehicle), ("seat", &swaps.seat, &seat), ("occupant", &swaps.occupant, &occupant)] {
+        if let Some(n) = given {
+            replaced.push(format!("{REPLACED_PREFIX}the {role} of '{own}' ({}) by '{n}'.", part_summary(old)));
+        }
+    }
+    if let Some(m) = &swaps.mount {
+        replaced.push(format!(
+            "{REPLACED_PREFIX}the seat's mount of '{own}' (on '{}' at x = {} m, y = {} m) by '{}' at x = {} m, y = {} m.",
+            mount.body, mount.x, mount.y, m.body, m.x, m.y
+        ));
+    }
     let (vn, v) = pick("vehicle", &swaps.vehicle, vehicle)?;
     let (sn, s) = pick("seat", &swaps.seat, seat)?;
     let (on, o) = pick("occupant", &swaps.occupant, occupant)?;
@@ -340,7 +370,7 @@ pub fn swap(model: &Model, swaps: &Swaps, dir: Option<&Path>) -> Result<Model> {
     let mount = swaps.mount.clone().or(if swaps.vehicle.is_some() { None } else { Some(mount) });
     let swapped: Vec<String> =
         [("vehicle", &swaps.vehicle), ("seat", &swaps.seat), ("occupant", &swaps.occupant)].iter().filter_map(|(r, n)| n.as_ref().map(|n| format!("{r} {n}"))).collect();
-    let mut info = ModelInfo { notes: Vec::new(), ..model.model.clone() };
+    let mut info = ModelInfo { notes: replaced, ..model.model.clone() };
     if !swapped.is_empty() {
         info.name = format!("{own} with {}", swapped.join(", "));
     }

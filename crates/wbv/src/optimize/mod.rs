@@ -25,7 +25,7 @@ pub mod spec;
 pub use evaluate::Evaluator;
 pub use objective::{Constraint, Metric, Objective, ScenarioMetrics};
 pub use search::{Fitness, GenerationInfo, Individual, Settings};
-pub use spec::{load_spec, parse_spec, Algorithm, Method, Scenario, Spec, Variable};
+pub use spec::{load_spec, load_spec_with, parse_spec, parse_spec_with, Algorithm, Method, Scenario, Spec, Variable};
 
 use crate::error::{Result, WbvError};
 use crate::model::{parse_model, Model, ModelSource};

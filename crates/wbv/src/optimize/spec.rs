@@ -38,7 +38,7 @@ use super::objective::{Constraint, Metric, Objective};
 use super::operators::Variation;
 use super::search::{Settings, MIN_GENERATIONS, MIN_POPULATION};
 use crate::error::{Result, WbvError};
-use crate::model::{parse_model, Model, ModelSource};
+use crate::model::{parse_model_with, Model, ModelSource, Swaps};
 use crate::road::{RoadDefaults, RoadSpec, SineSpec, Term};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
@@ -252,8 +252,14 @@ pub struct Spec {
 
 /// Reads and validates a spec file.
 pub fn load_spec(path: &Path) -> Result<Spec> {
+    load_spec_with(path, &Swaps::default())
+}
+
+/// Reads and validates a spec file whose base model has `swaps` applied (parts from the
+/// command line: `wbv optimize --occupant …`).
+pub fn load_spec_with(path: &Path, swaps: &Swaps) -> Result<Spec> {
     let text = std::fs::read_to_string(path).map_err(|e| WbvError::Unreadable { path: path.display().to_string(), reason: e.to_string() })?;
-    parse_spec(&path.display().to_string(), &text, path.parent())
+    parse_spec_with(&path.display().to_string(), &text, path.parent(), swaps)
 }
 
 /// 1-based line of the first occurrence of `needle` in `text`.
@@ -264,6 +270,12 @@ fn line_of(text: &str, needle: &str) -> Option<usize> {
 /// Parses and validates spec text from `source` (a file name, for messages); relative model
 /// files are looked up in `dir` first.
 pub fn parse_spec(source: &str, text: &str, dir: Option<&Path>) -> Result<Spec> {
+    parse_spec_with(source, text, dir, &Swaps::default())
+}
+
+/// [`parse_spec`] with parts of the base model swapped (`swaps`), before its `set` overrides
+/// and the design variables apply.
+pub fn parse_spec_with(source: &str, text: &str, dir: Option<&Path>, swaps: &Swaps) -> Result<Spec> {
     let file: SpecFile = toml::from_str(text).map_err(|e| {
         let at = e.span().map(|s| format!(", line {}", text[..s.start.min(text.len())].matches('\n').count() + 1)).unwrap_or_default();
         WbvError::Parse { source_name: format!("{source}{at}"), message: e.message().trim().to_string() }
@@ -302,7 +314,7 @@ pub fn parse_spec(source: &str, text: &str, dir: Option<&Path>) -> Result<Spec> 
             ModelSource { name: format!("preset {}", preset.name), text: preset.toml.to_string() }
         }
     };
-    let base = parse_model(&base_text, &file.set).map_err(|e| err("set", format!("base model: {e}")))?;
+    let base = parse_model_with(&base_text, &file.set, swaps).map_err(|e| err("set", format!("base model: {e}")))?;
     let seat = base
         .seat_body()
         .map(str::to_string)
@@ -470,7 +482,7 @@ pub fn parse_spec(source: &str, text: &str, dir: Option<&Path>) -> Result<Spec> 
             return Err(err(&here, format!("{what}: given twice")));
         }
         let probe: Vec<String> = file.set.iter().cloned().chain([format!("{}={}", v.path, v.min)]).collect();
-        parse_model(&base_text, &probe).map_err(|e| err(&here, format!("{what}: {e}")))?;
+        parse_model_with(&base_text, &probe, swaps).map_err(|e| err(&here, format!("{what}: {e}")))?;
         if super::evaluate::Target::resolve(&base, &v.path).is_none() {
             return Err(err(
                 &here,
@@ -481,7 +493,7 @@ pub fn parse_spec(source: &str, text: &str, dir: Option<&Path>) -> Result<Spec> 
     }
     for corner in ["min", "max"] {
         let sets: Vec<String> = file.set.iter().cloned().chain(variables.iter().map(|v| format!("{}={}", v.path, if corner == "min" { v.min } else { v.max }))).collect();
-        parse_model(&base_text, &sets).map_err(|e| err("", format!("the design variables at their {corner} bounds make an invalid model: {e}")))?;
+        parse_model_with(&base_text, &sets, swaps).map_err(|e| err("", format!("the design variables at their {corner} bounds make an invalid model: {e}")))?;
     }
 
     // Algorithm.
