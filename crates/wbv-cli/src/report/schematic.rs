@@ -96,33 +96,75 @@ pub fn schematic_svg(model: &Model) -> String {
         "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 {W} {height}\" width=\"{W}\" height=\"{height}\" font-family=\"sans-serif\" font-size=\"11\">\n<title>Schematic of {}</title>\n",
         esc(&model.model.name)
     );
-    // Links first, under the blocks.
-    for l in &model.links {
+    // Blocks: wide enough for their labels (the label stays inside its box).
+    let labels: Vec<String> = model
+        .bodies
+        .iter()
+        .map(|body| {
+            let mut label = format!("{} {} kg", body.name, body.mass);
+            if body.pitch_inertia.is_some() || body.roll_inertia.is_some() {
+                label.push_str(" (+pitch/roll)");
+            }
+            label
+        })
+        .collect();
+    let halves: Vec<f64> = places.iter().zip(&labels).map(|(p, label)| block_half_width(p.half_width / (hi - lo) * (W - 180.0), label)).collect();
+    // The printed equations' symbols (each link its own, no minus signs), when the model assembles.
+    let symbols: Vec<String> = match wbv::LinearSystem::assemble(model) {
+        Ok(sys) if sys.links.len() == model.links.len() => sys.links.iter().map(|l| l.k_symbol.clone()).collect(),
+        _ => model.links.iter().map(|l| l.k_symbol.clone().unwrap_or_else(|| l.name())).collect(),
+    };
+    // Links first, under the blocks. A link that skips a level (Wan & Schimmels' upper–lower
+    // torso spring past the viscera) and would run behind a block in between is routed around
+    // the side of those blocks.
+    let mut detours = 0usize;
+    for (li, l) in model.links.iter().enumerate() {
         let Some(u) = model.body_index(&l.upper) else { continue };
         let x1 = sx(places[u].x + l.upper_at.x + OBLIQUE * l.upper_at.y);
         let y1 = sy(places[u].level) + BLOCK_H / 2.0;
-        let (x2, y2) = match model.lower_end(l) {
-            Some(LowerEnd::Body(p)) => (sx(places[p].x + l.lower_at.x + OBLIQUE * l.lower_at.y), sy(places[p].level) - BLOCK_H / 2.0),
-            Some(LowerEnd::Contact(j)) => (sx(contact_x(j)), sy(0)),
+        let (x2, y2, lower_level) = match model.lower_end(l) {
+            Some(LowerEnd::Body(p)) => (sx(places[p].x + l.lower_at.x + OBLIQUE * l.lower_at.y), sy(places[p].level) - BLOCK_H / 2.0, places[p].level),
+            Some(LowerEnd::Contact(j)) => (sx(contact_x(j)), sy(0), 0),
             None => continue,
         };
         let damper = l.c > 0.0;
         let off = if damper { 9.0 } else { 0.0 };
-        spring(&mut s, x1 - off, y1, x2 - off, y2);
-        if damper {
-            dashpot(&mut s, x1 + off, y1, x2 + off, y2);
+        let (lo_x, hi_x) = (x1.min(x2) - off - 6.0, x1.max(x2) + off + 6.0);
+        let blocking: Vec<usize> = (0..nb)
+            .filter(|&b| b != u && places[b].level > lower_level && places[b].level < places[u].level)
+            .filter(|&b| sx(places[b].x) - halves[b] < hi_x && sx(places[b].x) + halves[b] > lo_x)
+            .collect();
+        let label = &symbols[li];
+        if blocking.is_empty() {
+            spring(&mut s, x1 - off, y1, x2 - off, y2);
+            if damper {
+                dashpot(&mut s, x1 + off, y1, x2 + off, y2);
+            }
+            let _ = writeln!(s, "<text x=\"{:.1}\" y=\"{:.1}\" fill=\"#555\">{}</text>", (x1 + x2) / 2.0 + 16.0, (y1 + y2) / 2.0 + 4.0, esc(label));
+        } else {
+            // Out to the right of the blocks in between, down, and back in.
+            let edge = blocking.iter().map(|&b| sx(places[b].x) + halves[b]).fold(f64::NEG_INFINITY, f64::max);
+            let xd = edge + 30.0 + 40.0 * detours as f64;
+            detours += 1;
+            let _ = writeln!(
+                s,
+                "<polyline class=\"detour\" points=\"{x1:.1},{y1:.1} {x1:.1},{:.1} {xd:.1},{:.1}\" fill=\"none\" stroke=\"#333\"/><polyline class=\"detour\" points=\"{xd:.1},{:.1} {x2:.1},{:.1} {x2:.1},{y2:.1}\" fill=\"none\" stroke=\"#333\"/>",
+                y1 + 8.0,
+                y1 + 8.0,
+                y2 - 8.0,
+                y2 - 8.0
+            );
+            spring(&mut s, xd - off, y1 + 8.0, xd - off, y2 - 8.0);
+            if damper {
+                dashpot(&mut s, xd + off, y1 + 8.0, xd + off, y2 - 8.0);
+            }
+            let _ = writeln!(s, "<text x=\"{:.1}\" y=\"{:.1}\" fill=\"#555\">{}</text>", xd + off + 8.0, (y1 + y2) / 2.0 + 4.0, esc(label));
         }
-        let label = l.k_symbol.clone().unwrap_or_else(|| l.name());
-        let _ = writeln!(s, "<text x=\"{:.1}\" y=\"{:.1}\" fill=\"#555\">{}</text>", (x1 + x2) / 2.0 + 16.0, (y1 + y2) / 2.0 + 4.0, esc(&label));
     }
     for (b, p) in places.iter().enumerate() {
-        let half = (p.half_width / (hi - lo) * (W - 180.0)).max(45.0) + 10.0;
+        let half = halves[b];
         let (x, y) = (sx(p.x), sy(p.level));
-        let body = &model.bodies[b];
-        let mut label = format!("{} {} kg", body.name, body.mass);
-        if body.pitch_inertia.is_some() || body.roll_inertia.is_some() {
-            label.push_str(" (+pitch/roll)");
-        }
+        let label = &labels[b];
         let _ = writeln!(
             s,
             "<rect x=\"{:.1}\" y=\"{:.1}\" width=\"{:.1}\" height=\"{BLOCK_H}\" rx=\"3\" fill=\"#dde7f3\" stroke=\"#335\"/><text x=\"{x:.1}\" y=\"{:.1}\" text-anchor=\"middle\">{}</text>",
@@ -130,7 +172,7 @@ pub fn schematic_svg(model: &Model) -> String {
             y - BLOCK_H / 2.0,
             2.0 * half,
             y + 4.0,
-            esc(&label)
+            esc(label)
         );
     }
     for j in 0..nc {
@@ -145,6 +187,17 @@ pub fn schematic_svg(model: &Model) -> String {
     }
     s.push_str("</svg>\n");
     s
+}
+
+/// Width of one character of the 11 px sans-serif labels, px: a generous average (digits and
+/// lower case are about 6 px, capitals and 'm' up to 9).
+const CHAR_W: f64 = 6.6;
+
+/// Half the width of a body's block, px: its extent along x (`span_px`, half of it) or, when
+/// wider, its label with 8 px either side, and never less than 55 px.
+fn block_half_width(span_px: f64, label: &str) -> f64 {
+    let text = label.chars().count() as f64 * CHAR_W / 2.0 + 8.0;
+    (span_px.max(45.0) + 10.0).max(text)
 }
 
 /// A zigzag spring from (x1, y1) down to (x2, y2).
@@ -186,4 +239,68 @@ fn dashpot(s: &mut String, x1: f64, y1: f64, x2: f64, y2: f64) {
         ym - 8.0,
         ym + 8.0
     );
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn rects(svg: &str) -> Vec<(f64, f64, f64, f64)> {
+        svg.lines()
+            .filter(|l| l.starts_with("<rect"))
+            .map(|l| {
+                let attr = |name: &str| -> f64 {
+                    let at = l.find(&format!(" {name}=\"")).unwrap() + name.len() + 3;
+                    l[at..].split('"').next().unwrap().parse().unwrap()
+                };
+                (attr("x"), attr("y"), attr("width"), attr("height"))
+            })
+            .collect()
+    }
+
+    /// Wan & Schimmels' upper–lower torso link skips the viscera: drawn around it, not behind.
+    #[test]
+    fn a_link_that_skips_a_body_is_drawn_around_the_block_between() {
+        let m = wbv::presets::load("saravanan-half-car", &[]).unwrap();
+        let svg = schematic_svg(&m);
+        assert_eq!(svg.matches("<polyline class=\"detour\"").count(), 2, "one link detoured, two leads");
+        // Every spring's label is drawn: one per link, the half car's k_u among them.
+        for l in &m.links {
+            let sym = l.k_symbol.clone().unwrap_or_else(|| l.name());
+            assert!(svg.contains(&format!(">{sym}</text>")), "label {sym} missing");
+        }
+        // The detoured spring's vertical run is right of the viscera's block.
+        let viscera = m.body_index("viscera").unwrap();
+        let (x, _, w, _) = rects(&svg)[viscera];
+        let detour = svg.lines().find(|l| l.starts_with("<polyline class=\"detour\"")).unwrap();
+        let pts: Vec<f64> = detour.split("points=\"").nth(1).unwrap().split('"').next().unwrap().split([' ', ',']).map(|t| t.parse().unwrap()).collect();
+        assert!(pts[4] > x + w, "detour at x = {} px, viscera block ends at {} px", pts[4], x + w);
+    }
+
+    /// Every block's label fits inside its block (at the generous character width).
+    #[test]
+    fn labels_fit_inside_their_blocks() {
+        for p in ["saravanan-half-car", "saravanan-full-car", "full-car-boileau-rakheja", "quarter-car"] {
+            let m = wbv::presets::load(p, &[]).unwrap();
+            let svg = schematic_svg(&m);
+            for (b, (_, _, w, _)) in rects(&svg).iter().enumerate() {
+                let body = &m.bodies[b];
+                let mut label = format!("{} {} kg", body.name, body.mass);
+                if body.pitch_inertia.is_some() || body.roll_inertia.is_some() {
+                    label.push_str(" (+pitch/roll)");
+                }
+                assert!(label.chars().count() as f64 * CHAR_W + 16.0 <= w + 1e-9, "{p}: '{label}' wider than its block ({w} px)");
+            }
+        }
+    }
+
+    /// Link labels are the printed equations' symbols: two springs both called k_s in their parts
+    /// are told apart.
+    #[test]
+    fn link_labels_are_the_equations_own_symbols() {
+        let m = wbv::model::parts::resolve("saravanan-half-car", &[], &wbv::model::Swaps { vehicle: Some("quarter-car".into()), ..Default::default() }).unwrap();
+        let svg = schematic_svg(&m);
+        assert!(svg.contains(">k_{s,body_wheel}</text>") && svg.contains(">k_{s,seat_body}</text>"), "{svg}");
+        assert!(!svg.contains(">k_s</text>"));
+    }
 }
