@@ -6,7 +6,7 @@ use clap::{Args, Subcommand};
 /// List the built-in models, or print one as TOML to copy and edit.
 #[derive(Args)]
 #[command(
-    after_help = "Kinds: model (complete: vehicle, seat and occupant), vehicle, seat, occupant (parts: combine them in a parts file, or swap them with wbv simulate --vehicle/--seat/--occupant).\n\nExamples:\n  wbv presets\n  wbv presets show saravanan-half-car > my-tractor.toml\n  wbv presets show full-car-boileau-rakheja   # a model from parts"
+    after_help = "Kinds: model (complete: vehicle, seat and occupant), vehicle, seat, occupant (parts: combine them in a parts file, or swap them with --vehicle/--seat/--occupant/--mount on any verb that takes a model).\n\nExamples:\n  wbv presets\n  wbv presets show saravanan-half-car > my-tractor.toml\n  wbv presets show full-car-boileau-rakheja   # a model from parts"
 )]
 pub struct PresetsArgs {
     #[command(subcommand)]
