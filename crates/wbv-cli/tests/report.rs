@@ -53,7 +53,9 @@ fn report_is_well_formed_and_has_every_section_in_order() {
     }
     assert!(html.contains("paper Table 2") && html.contains("cannot be reproduced"));
     // The modes by their character and where their energy lies, not by the DOF moving most.
-    for s in ["character", "most kinetic energy", ">bounce<", ">seat<", "rear wheel hop (rear wheel)", "front wheel hop (front wheel)", "occupant viscera", "front_wheel 99 %"] {
+    for s in
+        ["character", "most kinetic energy", ">bounce<", ">seat<", "rear wheel hop (rear wheel)", "front wheel hop (front wheel)", "occupant viscera", "front_wheel 99 %"]
+    {
         assert!(html.contains(s), "modes section lacks {s:?}");
     }
     assert!(!html.contains("DOF moving most"));
