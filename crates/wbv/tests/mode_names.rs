@@ -177,3 +177,26 @@ fn occupant_alone_names_its_whole_body_and_head_modes() {
     assert_eq!(modes[1].name, "occupant head neck");
     assert!(energy_of(&modes[1], "head_neck") > 0.8);
 }
+
+/// Two resonators stacked and tuned alike (a 1000 kg body on 400 kN/m, an 80 kg seat with its
+/// rider on 32 kN/m: both 3.18 Hz alone) share their energy, 57 % : 43 % by hand (the 2×2
+/// eigenproblem); when the first unit holds less than 60 %, the name says so and gives the second
+/// unit's share.
+#[test]
+fn a_shared_mode_names_the_second_unit_with_its_share() {
+    let text = "[model]\nseat = \"seat\"\n[[body]]\nname = \"body\"\nmass = 1000.0\n[[body]]\nname = \"seat\"\nmass = 80.0\n[[contact]]\nname = \"road\"\nx = 0.0\n[[link]]\nupper = \"body\"\nlower = \"road\"\nk = 400000.0\nc = 50.0\n[[link]]\nupper = \"seat\"\nlower = \"body\"\nk = 32000.0\nc = 40.0\n";
+    let m = wbv::model::parse_model(&wbv::model::ModelSource { name: "stack".into(), text: text.into() }, &[]).unwrap();
+    let modes = named(&m);
+    assert_eq!(modes.len(), 2);
+    for n in &modes {
+        let (body, seat) = (energy_of(n, "body"), energy_of(n, "seat"));
+        let (first, second, second_share) = if body >= seat { ("bounce", "seat", seat) } else { ("seat", "bounce", body) };
+        assert!((second_share - 0.43).abs() < 0.01, "{second_share}");
+        if second_share > 0.4 {
+            assert_eq!(n.name, format!("{first}, with {second} {:.0} %", 100.0 * second_share), "{body} {seat}");
+        } else {
+            assert_eq!(n.name, first);
+        }
+    }
+    assert!(modes.iter().any(|n| n.name.contains(", with ")), "{:?}", modes.iter().map(|n| &n.name).collect::<Vec<_>>());
+}
