@@ -210,5 +210,6 @@ pub fn print_json(value: &impl Serialize) -> Result<()> {
 
 /// Tells people where the results went: `Wrote DIR/ (what)`, after a blank line.
 pub fn print_written(folder: &Path, what: &str) {
-    println!("\nWrote {}/ ({what})", folder.display());
+    let shown = folder.display().to_string();
+    println!("\nWrote {}/ ({what})", shown.trim_end_matches('/'));
 }

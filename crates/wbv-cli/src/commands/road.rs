@@ -93,7 +93,9 @@ struct Summary {
     psd_segment_m: f64,
     psd_resolution_cycles_per_m: f64,
     psd_averages: usize,
-    output_folder: String,
+    /// The folder written, on stdout's JSON only; null in summary.json inside the folder (the
+    /// folder may be moved) and when nothing was written.
+    output_folder: Option<String>,
 }
 
 /// Mean density in fractional-octave bands (1/`per_octave` octave) from the first non-zero
@@ -221,14 +223,14 @@ pub fn run(args: &RoadArgs) -> Result<()> {
             psd_segment_m: segment as f64 * args.step,
             psd_resolution_cycles_per_m: psd[0].frequency[1],
             psd_averages: psd[0].segments,
-            output_folder: String::new(),
+            output_folder: None,
         };
         Ok(Generated { distance, heights, psd, summary })
     };
     let (generated, written) = with_output(&args.output, generate, |dir, g| write_outputs(dir, g, &band))?;
     let mut summary = generated.summary;
     // summary.json inside the folder keeps it empty: the folder may be moved.
-    summary.output_folder = written.as_deref().map(|p| p.display().to_string()).unwrap_or_default();
+    summary.output_folder = written.as_deref().map(|p| p.display().to_string());
     if args.output.json {
         return print_json(&summary);
     }

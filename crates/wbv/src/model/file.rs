@@ -68,36 +68,51 @@ pub fn parse_model_with(source: &ModelSource, sets: &[String], swaps: &Swaps) ->
         let composed = parts::swap(&flat, swaps, source_dir(source).as_deref()).map_err(invalid)?;
         return finish(source, composed, sets);
     }
-    for set in sets {
-        overrides::apply(&mut table, set)?;
-    }
+    let applied = sets.iter().map(|set| overrides::apply(&mut table, set)).collect::<Result<Vec<_>>>()?;
     // Re-serialising loses spans, so schema errors are first checked on the original text
     // (where lines are meaningful) and only then on the overridden table.
     let _: Model = toml::from_str(&source.text).map_err(|e| parse_error(source, &e))?;
-    let model: Model =
-        toml::Value::Table(table).try_into().map_err(|e: toml::de::Error| WbvError::Parse { source_name: source.name.clone(), message: decorate(e.message()) })?;
+    let mut model: Model =
+        toml::Value::Table(table).try_into().map_err(|e: toml::de::Error| WbvError::Parse { source_name: with_sets(&source.name, sets), message: decorate(e.message()) })?;
     validate::validate(&model).map_err(|message| {
-        let line = locate(&source.text, &message);
+        // With overrides the value at fault may be one of them, not the file's line.
+        let line = if sets.is_empty() { locate(&source.text, &message) } else { None };
         WbvError::Invalid {
             source_name: match line {
                 Some(l) => format!("{}, line {l}", source.name),
-                None => source.name.clone(),
+                None => with_sets(&source.name, sets),
             },
             message,
         }
     })?;
+    record_sets(&mut model, applied);
     Ok(model)
+}
+
+/// The source's name with the overrides applied to it, for errors that may be theirs.
+fn with_sets(name: &str, sets: &[String]) -> String {
+    if sets.is_empty() {
+        name.to_string()
+    } else {
+        format!("{name} with --set {}", sets.join(", --set "))
+    }
+}
+
+/// The overrides, recorded in the model's notes so every output says what was changed.
+fn record_sets(model: &mut Model, applied: Vec<String>) {
+    if !applied.is_empty() {
+        model.model.notes.insert(0, format!("Overridden (--set): {}.", applied.join("; ")));
+    }
 }
 
 /// Overrides and validation of a composed model (no lines to point at: it has no text).
 fn finish(source: &ModelSource, composed: Model, sets: &[String]) -> Result<Model> {
     let mut table = toml::Table::try_from(&composed).map_err(|e| WbvError::Parse { source_name: source.name.clone(), message: e.to_string() })?;
-    for set in sets {
-        overrides::apply(&mut table, set)?;
-    }
-    let model: Model =
-        toml::Value::Table(table).try_into().map_err(|e: toml::de::Error| WbvError::Parse { source_name: source.name.clone(), message: decorate(e.message()) })?;
-    validate::validate(&model).map_err(|message| WbvError::Invalid { source_name: format!("{} (composed from parts)", source.name), message })?;
+    let applied = sets.iter().map(|set| overrides::apply(&mut table, set)).collect::<Result<Vec<_>>>()?;
+    let mut model: Model =
+        toml::Value::Table(table).try_into().map_err(|e: toml::de::Error| WbvError::Parse { source_name: with_sets(&source.name, sets), message: decorate(e.message()) })?;
+    validate::validate(&model).map_err(|message| WbvError::Invalid { source_name: format!("{} (composed from parts)", with_sets(&source.name, sets)), message })?;
+    record_sets(&mut model, applied);
     Ok(model)
 }
 

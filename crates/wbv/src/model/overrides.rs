@@ -12,8 +12,9 @@ const LINK_FIELDS: &[&str] = &[
 ];
 const CONTACT_FIELDS: &[&str] = &["x", "delay", "track", "symbol"];
 
-/// Applies one `PATH=VALUE` to the model's TOML table.
-pub fn apply(table: &mut toml::Table, set: &str) -> Result<()> {
+/// Applies one `PATH=VALUE` to the model's TOML table; returns the sentence that records it
+/// ("seat-body.k = 3000 (was 2943)"), which the model's notes carry into every output.
+pub fn apply(table: &mut toml::Table, set: &str) -> Result<String> {
     let err = |path: &str, message: String| WbvError::Override { path: path.to_string(), message };
     let Some((path, value)) = set.split_once('=') else {
         return Err(err(set, "expected PATH=VALUE, e.g. seat-body.k=3000".into()));
@@ -44,16 +45,17 @@ pub fn apply(table: &mut toml::Table, set: &str) -> Result<()> {
                     let p = t.entry(point).or_insert_with(|| toml::Value::Table(Default::default()));
                     match p.as_table_mut() {
                         Some(p) => {
-                            p.insert(coord.to_string(), value);
+                            let was = p.insert(coord.to_string(), value.clone());
+                            return Ok(record(path, &value, was));
                         }
                         None => return Err(err(path, format!("{point} is not a point table"))),
                     }
                 }
                 None => {
-                    t.insert(field.to_string(), value);
+                    let was = t.insert(field.to_string(), value.clone());
+                    return Ok(record(path, &value, was));
                 }
             }
-            return Ok(());
         }
     }
     Err(err(path, format!("no body, link or contact is named '{item}'{}", crate::names::did_you_mean(item, names.iter().map(|n| n.as_str())))))
@@ -65,5 +67,16 @@ fn item_name(array: &str, t: &toml::Table) -> String {
         (_, Some(n)) => n.to_string(),
         ("link", None) => format!("{}-{}", get("upper"), get("lower")),
         _ => String::new(),
+    }
+}
+
+fn record(path: &str, value: &toml::Value, was: Option<toml::Value>) -> String {
+    let show = |v: &toml::Value| match v {
+        toml::Value::String(s) => s.clone(),
+        other => other.to_string(),
+    };
+    match was {
+        Some(w) => format!("{path} = {} (was {})", show(value), show(&w)),
+        None => format!("{path} = {} (not in the model before)", show(value)),
     }
 }
