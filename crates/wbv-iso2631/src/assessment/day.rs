@@ -43,7 +43,7 @@ pub fn combine_day(setup: Setup, parts: &[DayPart]) -> Result<Assessment, Iso263
     }
     let mut total_h = 0.0;
     for p in parts {
-        if !(p.hours.is_finite() && p.hours > 0.0) || !(p.measured_s.is_finite() && p.measured_s > 0.0) {
+        if !(p.hours.is_finite() && p.hours > 0.0 && p.measured_s.is_finite() && p.measured_s > 0.0) {
             return Err(Iso2631Error::invalid(
                 "working day",
                 format!("{}: the hours a day ({} h) and the record's length ({} s) must be positive", p.source, p.hours, p.measured_s),
