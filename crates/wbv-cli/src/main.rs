@@ -45,6 +45,8 @@ enum Command {
     Optimize(commands::optimize::OptimizeArgs),
     /// Generate a road profile for inspection: heights (CSV), PSD against the ISO 8608 classes (SVG) and r.m.s. height
     Road(commands::road::RoadArgs),
+    /// Static equilibrium under gravity: every link's static force and deflection, every body's sag.
+    Statics(commands::statics::StaticsArgs),
 }
 
 fn main() -> ExitCode {
@@ -68,6 +70,7 @@ fn main() -> ExitCode {
         Command::Random(a) => commands::random::run(a),
         Command::Optimize(a) => commands::optimize::run(a),
         Command::Road(a) => commands::road::run(a),
+        Command::Statics(a) => commands::statics::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -11,6 +11,7 @@ pub mod random;
 pub mod road;
 pub mod run;
 pub mod simulate;
+pub mod statics;
 
 use anyhow::{bail, Result};
 
