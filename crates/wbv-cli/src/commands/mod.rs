@@ -5,6 +5,7 @@ pub mod equations;
 pub mod exposure;
 pub mod frf;
 pub mod modes;
+pub mod nonlinear;
 pub mod optimize;
 pub mod presets;
 pub mod random;

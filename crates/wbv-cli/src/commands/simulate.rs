@@ -1,5 +1,6 @@
-//! `wbv simulate MODEL [road] [--duration S] [--rate HZ] [--set P=V]… [--out DIR] [--json]`.
+//! `wbv simulate MODEL [road] [--duration S] [--rate HZ] [--set P=V]… [--nonlinear] [--out DIR] [--json]`.
 
+use super::nonlinear::NonlinearSummary;
 use crate::output::{out_help, print_json, print_written, with_output, write_json, OutputArgs};
 use crate::report::simulation::{simulation_report, PaperTable};
 use crate::table::Table;
@@ -9,11 +10,12 @@ use serde::Serialize;
 use std::io::Write;
 use std::path::Path;
 use wbv::assembly::OutputKind;
-use wbv::model::Swaps;
+use wbv::model::{Statics, Swaps, STANDARD_GRAVITY};
 use wbv::road::{contact_delays, RoadDefaults, RoadInput, RoadSpec, SineRoad, SineSpec};
+use wbv::sim::validity::LinearValidity;
 use wbv::sim::{SimOptions, TimeResponse};
 use wbv::{LinearSystem, Model};
-use wbv_iso2631::assessment::{assess_levels, assess_series, Assessment, AxisLevels, AxisSpec, Finding, FindingKind, Setup, VdvBasis};
+use wbv_iso2631::assessment::{assess_levels, assess_series, Assessment, AxisLevels, AxisSpec, Finding, FindingKind, Setup, ShockRequest, VdvBasis};
 use wbv_iso2631::Axis;
 
 /// The road: wbv's default sinusoid (docs/models.md §6, wbv's choice), or any road by `--road`.
@@ -165,7 +167,7 @@ pub struct RunOptions {
 /// ISO 2631-1 assessment of the seat.
 #[derive(Args)]
 #[command(
-    after_help = "Examples:\n  wbv simulate saravanan-half-car\n  wbv simulate my-tractor.toml --speed 3 --wavelength 2 --duration 60 --json\n  wbv simulate saravanan-half-car --set seat-body.k=3000 --out results/\n  wbv simulate saravanan-full-car --road iso8608:D --speed 3 --tracks independent --seed 7\n  wbv simulate saravanan-full-car --occupant boileau-rakheja-4dof --road bump:height=0.05,length=0.5,at=10 --duration 20\n  wbv simulate saravanan-full-car --road iso8608:D --tracks exponential:rho=2,width=1.8"
+    after_help = "Examples:\n  wbv simulate saravanan-half-car\n  wbv simulate my-tractor.toml --speed 3 --wavelength 2 --duration 60 --json\n  wbv simulate saravanan-half-car --set seat-body.k=3000 --out results/\n  wbv simulate saravanan-full-car --road iso8608:D --speed 3 --tracks independent --seed 7\n  wbv simulate saravanan-full-car --occupant boileau-rakheja-4dof --road bump:height=0.05,length=0.5,at=10 --duration 20\n  wbv simulate saravanan-full-car --road iso8608:D --tracks exponential:rho=2,width=1.8\n  wbv simulate saravanan-half-car --road iso8608:E --speed 5 --nonlinear   # tyres that fly, a seat that hits its stops"
 )]
 #[command(mut_arg("out", out_help("Write timeseries.csv, summary.json and plots to this folder")))]
 #[command(mut_arg("model", |a| a.help("A preset name or a model file (TOML; a parts file composes a vehicle, seat and occupant)")))]
@@ -182,6 +184,11 @@ pub struct SimulateArgs {
     /// no transient; ISO figures of the seat by the sine identities. Sine roads only.
     #[arg(long, conflicts_with_all = ["out", "road"])]
     pub steady: bool,
+    /// Run the full nonlinear behaviour instead of the linearisation about static equilibrium:
+    /// unilateral tyres leave the road, seats hit their end-stops (exact piecewise-linear
+    /// simulation, docs/nonlinear.md). Flights, impacts and the ISO 2631-5 dose are reported.
+    #[arg(long, conflicts_with = "steady")]
+    pub nonlinear: bool,
     #[command(flatten)]
     pub output: OutputArgs,
     /// With --out, also write PNG copies of the plots.
@@ -255,8 +262,18 @@ pub struct Summary {
     /// The body whose surface ISO 2631 judges (model.seat), if any.
     pub seat: Option<String>,
     /// The ISO 2631 assessment of the seat surface (docs/assessment.md); null when the model
-    /// has no seat or the run cannot be assessed (see `notes`).
+    /// has no seat or the run cannot be assessed (see `notes`). Its findings of kind `model`
+    /// say where the linear answer stops holding.
     pub iso2631: Option<Assessment>,
+    /// A `--nonlinear` run's tyre flights and end-stop impacts (docs/nonlinear.md); absent from
+    /// linear runs.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub nonlinear: Option<NonlinearSummary>,
+    /// Whether a linear answer holds: smallest total tyre loads, largest travels of links with
+    /// stops, and the warnings (docs/nonlinear.md); absent from `--nonlinear` runs and when the
+    /// model has no static equilibrium to judge from.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub linear_validity: Option<LinearValidity>,
     /// Sources, corrections and assumptions of the model and the run.
     pub notes: Vec<String>,
 }
@@ -269,18 +286,43 @@ pub struct Outcome {
     pub summary: Summary,
 }
 
-/// Validates, simulates and summarises: the part shared by `wbv simulate` and `wbv run`.
-pub fn simulate(model: Model, road_args: &RoadArgs, opts: &RunOptions) -> Result<Outcome> {
+/// Validates, simulates and summarises: the part shared by `wbv simulate` and `wbv run`. With
+/// `nonlinear` the model's unilateral tyres and end-stops act (the piecewise-linear run);
+/// without, the linear run says where its answer stops holding, as findings of the assessment.
+pub fn simulate(model: Model, road_args: &RoadArgs, opts: &RunOptions, nonlinear: bool) -> Result<Outcome> {
     let sys = LinearSystem::assemble(&model)?;
     let sim_opts = SimOptions { duration_s: opts.duration, rate_hz: opts.rate };
     wbv::sim::check_options(&sys, &sim_opts)?;
     super::check_hours(opts.hours)?;
     check_settle(opts)?;
+    // The preloads of the tyres and the origin of the stops' travel; a nonlinear run cannot go
+    // without them, a linear one says why it cannot judge its own validity.
+    let statics = Statics::new(&model, &sys, STANDARD_GRAVITY);
     let (mut road, road_summary) = road_args.build(&model, opts.duration)?;
-    let sim = wbv::sim::Simulator::new(&sys, opts.rate);
-    let rows: Vec<usize> = (0..sim.output_map().names.len()).collect();
     let samples = (opts.duration * opts.rate).round() as usize;
-    let response = sim.run(road.as_mut(), samples, &rows)?;
+    let mut model_findings = Vec::new();
+    let (response, stepper, nonlinear, linear_validity) = if nonlinear {
+        let statics = statics?;
+        let (response, s) = super::nonlinear::run(&model, &sys, &statics, road.as_mut(), samples, opts.rate)?;
+        model_findings.extend(s.sag_warnings.iter().map(|w| Finding::new(FindingKind::Model, w.message())));
+        (response, "piecewise-linear", Some(s), None)
+    } else {
+        let sim = wbv::sim::Simulator::new(&sys, opts.rate);
+        let rows: Vec<usize> = (0..sim.output_map().names.len()).collect();
+        let response = sim.run(road.as_mut(), samples, &rows)?;
+        let validity = match &statics {
+            Ok(st) => {
+                let v = LinearValidity::from_time_run(&model, st, &response);
+                model_findings.extend(v.warnings.iter().map(|w| Finding::new(FindingKind::Model, w.message())));
+                Some(v)
+            }
+            Err(e) => {
+                model_findings.push(Finding::new(FindingKind::Model, format!("the linear answer cannot be judged against the model's nonlinear links: {e}")));
+                None
+            }
+        };
+        (response, if sim.is_modal() { "modal" } else { "dense" }, None, validity)
+    };
     // Gathered by the run as it wrote each block: no pass over the series here.
     let stats = |name: &str, kind| response.index(name, kind).map_or((0.0, 0.0), |i| (response.stats(i).rms(), response.stats(i).peak()));
     let (dofs, links) = summaries(&sys, stats);
@@ -293,7 +335,10 @@ pub fn simulate(model: Model, road_args: &RoadArgs, opts: &RunOptions) -> Result
         }
         Some(seat) => {
             let acc = response.get(seat, OutputKind::Acceleration).context("seat output")?;
-            match seat_assessment(seat, acc, opts) {
+            // End-stop impacts make the seat's record shocky: ISO 2631-5 is always computed for a
+            // nonlinear run, not only above a crest factor of 9.
+            let shock = if nonlinear.is_some() { ShockRequest::Always } else { ShockRequest::Auto };
+            match seat_assessment(seat, acc, opts, shock, model_findings.clone()) {
                 Ok(a) => Some(a),
                 Err(e) => {
                     notes.push(format!("ISO 2631: not assessed: {e}"));
@@ -306,28 +351,32 @@ pub fn simulate(model: Model, road_args: &RoadArgs, opts: &RunOptions) -> Result
         model: model.model.name.clone(),
         duration_s: opts.duration,
         rate_hz: opts.rate,
-        stepper: if sim.is_modal() { "modal" } else { "dense" },
+        stepper,
         road: road_summary,
         dofs,
         links,
         seat: model.seat_body().map(str::to_string),
         iso2631,
+        nonlinear,
+        linear_validity,
         notes,
     };
     Ok(Outcome { model, response, summary })
 }
 
 /// The seat's ISO 2631 assessment from its vertical acceleration `acc` (m/s² at `opts.rate`),
-/// leaving out the first `opts.settle` seconds.
-pub fn seat_assessment(seat: &str, acc: &[f64], opts: &RunOptions) -> Result<Assessment> {
+/// leaving out the first `opts.settle` seconds; `shock` says when ISO 2631-5 is computed, and
+/// `model_findings` (the model's, e.g. a tyre that would lift off) are said before the verdict.
+pub fn seat_assessment(seat: &str, acc: &[f64], opts: &RunOptions, shock: ShockRequest, model_findings: Vec<Finding>) -> Result<Assessment> {
     let settle = opts.settle.unwrap_or(0.0);
     let skip = ((settle * opts.rate).round() as usize).min(acc.len());
-    let mut findings = Vec::new();
+    let mut findings = model_findings;
     if settle > 0.0 {
         findings.push(Finding::new(FindingKind::Settle, format!("the first {settle:.2} s of the run (its start-up from rest) are left out of the ISO 2631 metrics")));
     }
     let spec = AxisSpec::new(Axis::Z, format!("{seat} (vertical)"));
-    Ok(assess_series(Setup::seat_health(opts.hours), opts.rate, &[(spec, &acc[skip..])], findings, Vec::new(), skip as f64 / opts.rate)?)
+    let setup = Setup { shock, ..Setup::seat_health(opts.hours) };
+    Ok(assess_series(setup, opts.rate, &[(spec, &acc[skip..])], findings, Vec::new(), skip as f64 / opts.rate)?)
 }
 
 /// The per-DOF and per-link figures from `stats(name, kind)` = (r.m.s., peak): shared by the
@@ -552,12 +601,21 @@ pub fn steady_summary(model: &Model, road_args: &RoadArgs, opts: &RunOptions) ->
     let mut notes = model_notes(model, road_args, &road.describe());
     road_summary.start_note = "Steady state: the exact response of the frequency domain, without any start-up transient.".into();
     notes.push(road_summary.start_note.clone());
+    // Validity from the amplitudes (√2 × r.m.s. of a sinusoid).
+    let (linear_validity, model_findings) = match Statics::new(model, &sys, STANDARD_GRAVITY) {
+        Ok(st) => {
+            let v = LinearValidity::from_steady(model, &st, |name, kind| map.row(name, kind).map(|r| root2 * rms_all[r]));
+            let f = v.warnings.iter().map(|w| Finding::new(FindingKind::Model, w.message())).collect();
+            (Some(v), f)
+        }
+        Err(e) => (None, vec![Finding::new(FindingKind::Model, format!("the linear answer cannot be judged against the model's nonlinear links: {e}"))]),
+    };
     let iso2631 = match model.seat_body() {
         None => None,
         Some(seat) => {
             let aw = wbv::freq::steady::steady_weighted_rms(&sys, seat, &road)?;
             let spec = AxisSpec::new(Axis::Z, format!("{seat} (vertical)"));
-            Some(assess_levels(Setup::seat_health(opts.hours), opts.duration, &[(spec, AxisLevels { aw, basis: VdvBasis::Sine })], Vec::new(), Vec::new())?)
+            Some(assess_levels(Setup::seat_health(opts.hours), opts.duration, &[(spec, AxisLevels { aw, basis: VdvBasis::Sine })], model_findings, Vec::new())?)
         }
     };
     Ok(Summary {
@@ -570,6 +628,8 @@ pub fn steady_summary(model: &Model, road_args: &RoadArgs, opts: &RunOptions) ->
         links,
         seat: model.seat_body().map(str::to_string),
         iso2631,
+        nonlinear: None,
+        linear_validity,
         notes,
     })
 }
@@ -586,7 +646,7 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         }
         return Ok(());
     }
-    let (outcome, written) = with_output(&args.output, || simulate(model, &args.road, &args.options), |dir, o| write_outputs(dir, o, None, args.png))?;
+    let (outcome, written) = with_output(&args.output, || simulate(model, &args.road, &args.options, args.nonlinear), |dir, o| write_outputs(dir, o, None, args.png))?;
     if args.output.json {
         print_json(&outcome.summary)?;
     } else {
@@ -606,6 +666,19 @@ pub fn print_human(summary: &Summary, extra: Option<ExtraColumn>) {
     println!();
     print!("{}", dof_table(summary, extra));
     println!();
+    if let Some(n) = &summary.nonlinear {
+        print!("{}", super::nonlinear::outcome_text(n));
+        println!();
+    }
+    // With an assessment the model's findings come with it, before the verdict.
+    if summary.iso2631.is_none() {
+        if let Some(v) = &summary.linear_validity {
+            print!("{}", super::nonlinear::validity_text(v));
+        }
+        for w in summary.nonlinear.iter().flat_map(|n| &n.sag_warnings) {
+            println!("warning: {}", w.message());
+        }
+    }
     print!("{}", iso_text(summary));
     if !summary.notes.is_empty() {
         println!("\nNotes:");

@@ -137,6 +137,13 @@ pub fn simulation_report(outcome: &Outcome, paper: Option<PaperTable>, png_dir: 
     }
     rep.section("rms", "r.m.s. and peak accelerations", b);
 
+    // Tyres in the air and end-stop impacts (a nonlinear run), or where the linear answer
+    // stops holding when no assessment carries it as findings.
+    let validity = if sum.iso2631.is_none() { sum.linear_validity.as_ref() } else { None };
+    if let Some((title, b)) = crate::commands::nonlinear::report_section(sum.nonlinear.as_ref(), validity) {
+        rep.section("nonlinear", title, b);
+    }
+
     // ISO 2631.
     if let Some(iso) = &sum.iso2631 {
         let b = super::assessment::assessment_html(&mut figures, iso)?;
