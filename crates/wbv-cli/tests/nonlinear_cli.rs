@@ -80,3 +80,190 @@ fn statics_refuses_bad_gravity_and_usage() {
     refused(&wbv(&["statics"], d.path()), 2, &["MODEL"]);
     refused(&wbv(&["statics", "no-such-model"], d.path()), 1, &["no-such-model"]);
 }
+
+/// A seat (80 kg) on a cab (500 kg) on one unilateral tyre: the seat link has ±50 mm stops.
+const SEAT_ON_TYRE: &str = r#"[model]
+name = "seat-on-tyre"
+seat = "seat"
+
+[[body]]
+name = "seat"
+mass = 80.0
+
+[[body]]
+name = "cab"
+mass = 500.0
+
+[[contact]]
+name = "ground"
+
+[[link]]
+upper = "seat"
+lower = "cab"
+k = 20000.0
+c = 800.0
+stops = { extension = 0.05, compression = 0.05, k = 2.0e5, c = 500.0 }
+
+[[link]]
+name = "tyre"
+upper = "cab"
+lower = "ground"
+contact = "unilateral"
+k = 400000.0
+c = 0.0
+"#;
+
+fn model_file(dir: &std::path::Path, name: &str, text: &str) -> String {
+    std::fs::write(dir.join(name), text).unwrap();
+    name.to_string()
+}
+
+fn model_findings(v: &serde_json::Value) -> Vec<String> {
+    v["iso2631"]["findings"].as_array().unwrap().iter().filter(|f| f["kind"] == "model").map(|f| f["message"].as_str().unwrap().to_string()).collect()
+}
+
+/// The issue's case, shortened to 30 s at 10 m/s for the dev profile: the nonlinear run flies
+/// and hits its stops, its counts agree with their own definitions, ISO 2631-5 is given, and
+/// the linear run of the same case says its answer does not hold.
+#[test]
+fn nonlinear_run_reports_flights_impacts_and_the_shock_dose() {
+    let d = tempfile::tempdir().unwrap();
+    let case = ["simulate", "saravanan-half-car", "--road", "iso8608:E", "--speed", "10", "--duration", "30", "--json"];
+    let v = json(&wbv(&[&case[..], &["--nonlinear"]].concat(), d.path()));
+    assert_eq!(v["stepper"], "piecewise-linear");
+    assert!(v.get("linear_validity").is_none());
+    let n = &v["nonlinear"];
+    let duration = n["duration_s"].as_f64().unwrap();
+    assert!((duration - 30.0).abs() <= 1e-3 + 1e-9, "{duration}");
+    let tyres = n["tyres"].as_array().unwrap();
+    assert_eq!(tyres.len(), 2);
+    let mut flights = 0;
+    for t in tyres {
+        let (air, frac, longest) = (t["time_in_air_s"].as_f64().unwrap(), t["fraction_in_air"].as_f64().unwrap(), t["longest_flight_s"].as_f64().unwrap());
+        assert!((frac - air / duration).abs() <= 1e-12, "{t}");
+        assert!(longest <= air + 1e-12 && (t["flights"].as_u64().unwrap() == 0) == (air == 0.0), "{t}");
+        flights += t["flights"].as_u64().unwrap();
+    }
+    assert!(flights > 0, "a tyre flies at 10 m/s on class E: {n}");
+    let stops = n["stops"].as_array().unwrap();
+    assert_eq!(stops.len(), 2, "seat-body has an extension and a compression stop");
+    let mut impacts = 0;
+    for s in stops {
+        assert_eq!(s["link"], "seat-body");
+        assert_eq!(s["travel_m"].as_f64().unwrap(), 0.05);
+        let k = s["impacts"].as_u64().unwrap();
+        assert!((s["impacts_per_hour"].as_f64().unwrap() - k as f64 * 3600.0 / duration).abs() <= 1e-9 * (1.0 + k as f64 * 120.0), "{s}");
+        if k > 0 {
+            // A 2e5 N/m bumper pushes back with more than the seat spring's force at the stop.
+            assert!(s["peak_force_n"].as_f64().unwrap() > 0.0 && s["max_impact_speed_mps"].as_f64().unwrap() > 0.0, "{s}");
+            assert!(s["peak_seat_acceleration"].as_f64().unwrap() > 0.0, "{s}");
+        }
+        impacts += k;
+    }
+    assert!(impacts > 0, "the seat hits its stops: {n}");
+    assert!(n["switches"].as_u64().unwrap() >= 2 * (flights + impacts) - 2);
+    // The ISO 2631-5 dose is always computed for a nonlinear run.
+    let dz = v["iso2631"]["iso2631_5"]["dz"].as_f64().unwrap_or_else(|| panic!("ISO 2631-5 D_z: {}", v["iso2631"]));
+    assert!(dz > 0.0 && v["iso2631"]["iso2631_5"]["peaks"].as_u64().unwrap() > 0);
+
+    // The linear run of the same case: its validity in JSON and its findings before the verdict.
+    let lin = json(&wbv(&case, d.path()));
+    assert!(lin.get("nonlinear").is_none());
+    let lv = &lin["linear_validity"];
+    assert_eq!(lv["basis"], "time_run");
+    let min_loads: Vec<f64> = lv["tyres"].as_array().unwrap().iter().map(|t| t["min_load_n"].as_f64().unwrap()).collect();
+    assert!(min_loads.iter().any(|&l| l < 0.0), "a tyre would pull: {min_loads:?}");
+    let f = model_findings(&lin);
+    assert!(f.iter().any(|m| m.contains("would lift off") && m.contains("simulate with --nonlinear")), "{f:?}");
+    assert!(f.iter().any(|m| m.contains("'seat-body'") && m.contains("stop")), "{f:?}");
+}
+
+#[test]
+fn linear_terminal_says_its_validity_before_the_verdict_and_nonlinear_shows_its_tables() {
+    let d = tempfile::tempdir().unwrap();
+    let f = model_file(d.path(), "m.toml", SEAT_ON_TYRE);
+    let o = wbv(&["simulate", &f, "--duration", "10"], d.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let t = stdout(&o);
+    let lift = t.find("would lift off").unwrap_or_else(|| panic!("no lift-off warning in\n{t}"));
+    let verdict = t.find("Verdict:").expect("a verdict");
+    assert!(lift < verdict, "the finding comes before the verdict:\n{t}");
+    let o = wbv(&["simulate", &f, "--duration", "10", "--nonlinear"], d.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let t = stdout(&o);
+    for s in ["Nonlinear run", "time in the air (s)", "longest flight (s)", "impacts", "per hour", "peak force (N)", "ISO 2631-5"] {
+        assert!(t.contains(s), "missing {s:?} in\n{t}");
+    }
+    assert!(!t.contains("would lift off"), "a nonlinear run does not say its linear answer fails:\n{t}");
+}
+
+/// Within its linear range (a gentle sine: no flight, no stop) the nonlinear run is the linear
+/// one: same seat a_w to rounding.
+#[test]
+fn nonlinear_within_its_linear_range_equals_the_linear_run() {
+    let d = tempfile::tempdir().unwrap();
+    let f = model_file(d.path(), "m.toml", SEAT_ON_TYRE);
+    let case = ["simulate", f.as_str(), "--amplitude", "0.002", "--duration", "10", "--json"];
+    let lin = json(&wbv(&case, d.path()));
+    assert!(model_findings(&lin).is_empty(), "{:?}", model_findings(&lin));
+    let nl = json(&wbv(&[&case[..], &["--nonlinear"]].concat(), d.path()));
+    assert_eq!(nl["nonlinear"]["switches"].as_u64(), Some(0));
+    // ISO 2631-5 is asked for always in a nonlinear run, even with a crest factor of a sine.
+    assert!(nl["iso2631"]["iso2631_5"]["dz"].as_f64().unwrap() > 0.0, "{}", nl["iso2631"]);
+    let aw = |v: &serde_json::Value| v["iso2631"]["axes"][0]["aw"].as_f64().unwrap();
+    assert!((aw(&nl) - aw(&lin)).abs() <= 1e-10 * aw(&lin), "{} against {}", aw(&nl), aw(&lin));
+    for (a, b) in lin["dofs"].as_array().unwrap().iter().zip(nl["dofs"].as_array().unwrap()) {
+        let (x, y) = (a["rms_acceleration"].as_f64().unwrap(), b["rms_acceleration"].as_f64().unwrap());
+        assert!((x - y).abs() <= 1e-10 * x, "{}: {x} against {y}", a["name"]);
+    }
+}
+
+#[test]
+fn nonlinear_report_has_its_section() {
+    let d = tempfile::tempdir().unwrap();
+    let f = model_file(d.path(), "m.toml", SEAT_ON_TYRE);
+    let o = wbv(&["simulate", &f, "--duration", "10", "--nonlinear", "--out", "res"], d.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let html = std::fs::read_to_string(d.path().join("res/report.html")).unwrap();
+    for s in ["Tyres in the air and end-stop impacts", "longest flight (s)", "peak force (N)", "ISO 2631-5"] {
+        assert!(html.contains(s), "report lacks {s:?}");
+    }
+    let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(d.path().join("res/summary.json")).unwrap()).unwrap();
+    assert!(summary["nonlinear"]["tyres"].is_array());
+}
+
+/// The issue's bad inputs: each refused with a message naming the thing, exit code 1, no panic.
+#[test]
+fn bad_nonlinear_input_is_refused_clearly() {
+    let d = tempfile::tempdir().unwrap();
+    let bad = |name: &str, from: &str, to: &str| {
+        assert!(SEAT_ON_TYRE.contains(from), "{from}");
+        model_file(d.path(), name, &SEAT_ON_TYRE.replacen(from, to, 1))
+    };
+    let zero = bad("zero.toml", "extension = 0.05", "extension = 0.0");
+    let negative = bad("negative.toml", "compression = 0.05", "compression = -0.02");
+    let unilateral = bad("unilateral.toml", "c = 800.0\n", "c = 800.0\ncontact = \"unilateral\"\n");
+    // 80 kg on 10 kN/m deflects 78.5 mm: past a compression travel of 50 mm from the unloaded length.
+    let on_stop = bad(
+        "on-stop.toml",
+        "k = 20000.0\nc = 800.0\nstops = { extension = 0.05, compression = 0.05, k = 2.0e5, c = 500.0 }",
+        "k = 10000.0\nc = 800.0\nstops = { extension = 0.05, compression = 0.05, k = 2.0e5, c = 500.0, from = \"unloaded\" }",
+    );
+    let free = bad("free.toml", "k = 20000.0", "k = 0.0");
+    let pitch = bad("pitch.toml", "mass = 500.0", "mass = 500.0\npitch_inertia = 300.0");
+    for verb in [&["statics"][..], &["simulate", "--duration", "5"], &["simulate", "--duration", "5", "--nonlinear"]] {
+        let run = |f: &str| wbv(&[verb, &[f]].concat(), d.path());
+        refused(&run(&zero), 1, &["zero.toml", "line 17", "stops.extension must be a positive free travel", "got 0 m"]);
+        refused(&run(&negative), 1, &["negative.toml", "stops.compression must be a positive free travel", "-0.02 m"]);
+        refused(&run(&unilateral), 1, &["unilateral.toml", "contact = \"unilateral\" is for a link standing on a road contact", "'cab' is a body"]);
+        refused(&run(&free), 1, &["free.toml", "body 'seat' has no path through springs", "no static equilibrium"]);
+        refused(&run(&pitch), 1, &["DOF 'cab_pitch' has no elastic path to the road"]);
+    }
+    for verb in [&["statics"][..], &["simulate", "--duration", "5", "--nonlinear"]] {
+        refused(&wbv(&[verb, &[on_stop.as_str()]].concat(), d.path()), 1, &["link 'seat-cab'", "deflects -0.0785 m", "already on its compression stop", "stops.from"]);
+    }
+    // A linear run can still be made, and says why it cannot judge itself.
+    let v = json(&wbv(&["simulate", &on_stop, "--duration", "5", "--json"], d.path()));
+    assert!(model_findings(&v).iter().any(|m| m.contains("already on its compression stop")), "{:?}", model_findings(&v));
+    refused(&wbv(&["simulate", "saravanan-half-car", "--steady", "--nonlinear"], d.path()), 2, &["--nonlinear", "--steady"]);
+}

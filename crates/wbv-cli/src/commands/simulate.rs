@@ -302,7 +302,7 @@ pub fn simulate(model: Model, road_args: &RoadArgs, opts: &RunOptions, nonlinear
     let samples = (opts.duration * opts.rate).round() as usize;
     let mut model_findings = Vec::new();
     let (response, stepper, nonlinear, linear_validity) = if nonlinear {
-        let statics = statics?;
+        let statics = statics.with_context(|| format!("model '{}': no static equilibrium to start the nonlinear run from", model.model.name))?;
         let (response, s) = super::nonlinear::run(&model, &sys, &statics, road.as_mut(), samples, opts.rate)?;
         model_findings.extend(s.sag_warnings.iter().map(|w| Finding::new(FindingKind::Model, w.message())));
         (response, "piecewise-linear", Some(s), None)

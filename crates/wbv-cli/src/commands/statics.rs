@@ -4,7 +4,7 @@
 
 use crate::output::print_json;
 use crate::table::Table;
-use anyhow::Result;
+use anyhow::{Context, Result};
 use clap::Args;
 use serde::Serialize;
 use wbv::model::{Statics, STANDARD_GRAVITY};
@@ -48,7 +48,7 @@ pub fn run(args: &StaticsArgs) -> Result<()> {
         anyhow::bail!("--gravity must be positive and finite, got {} m/s²", args.gravity);
     }
     let sys = LinearSystem::assemble(&model)?;
-    let statics = Statics::new(&model, &sys, args.gravity)?;
+    let statics = Statics::new(&model, &sys, args.gravity).with_context(|| format!("model '{}'", args.model.model))?;
     let warnings: Vec<String> = statics.sag_warnings().iter().map(|w| w.message()).collect();
     if args.json {
         return print_json(&StaticsJson { model: model.model.name.clone(), statics: &statics, warnings, notes: NOTES.to_vec() });
