@@ -267,3 +267,43 @@ fn bad_nonlinear_input_is_refused_clearly() {
     assert!(model_findings(&v).iter().any(|m| m.contains("already on its compression stop")), "{:?}", model_findings(&v));
     refused(&wbv(&["simulate", "saravanan-half-car", "--steady", "--nonlinear"], d.path()), 2, &["--nonlinear", "--steady"]);
 }
+
+/// erfc by Numerical Recipes' Chebyshev fit (fractional error below 1.2e-7), independent of the
+/// library's.
+fn erfc(x: f64) -> f64 {
+    let z = x.abs();
+    let t = 1.0 / (1.0 + 0.5 * z);
+    let poly = -z * z - 1.26551223
+        + t * (1.00002368
+            + t * (0.37409196 + t * (0.09678418 + t * (-0.18628806 + t * (0.27886807 + t * (-1.13520398 + t * (1.48851587 + t * (-0.82215223 + t * 0.17087277))))))));
+    let r = t * poly.exp();
+    if x >= 0.0 {
+        r
+    } else {
+        2.0 - r
+    }
+}
+
+/// `wbv random` over class E at 10 m/s: the rear tyre's Gaussian P(total load < 0) follows from
+/// its static load and the r.m.s. of its force (min_load = L₀ − 3σ), and is said as a finding.
+#[test]
+fn random_response_says_the_gaussian_lift_off_probability() {
+    let d = tempfile::tempdir().unwrap();
+    let v = json(&wbv(&["random", "saravanan-half-car", "--class", "E", "--speed", "10", "--json"], d.path()));
+    let lv = &v["linear_validity"];
+    assert_eq!(lv["basis"], "random");
+    for t in lv["tyres"].as_array().unwrap() {
+        let l0 = t["static_load_n"].as_f64().unwrap();
+        let sigma = (l0 - t["min_load_n"].as_f64().unwrap()) / 3.0;
+        let p = 0.5 * erfc(l0 / (sigma * 2f64.sqrt()));
+        let got = t["lift_off_fraction"].as_f64().unwrap();
+        assert!((got - p).abs() <= 1e-6 * p.max(1e-12), "{}: {got} against Φ(−L₀/σ) = {p}", t["link"]);
+    }
+    let rear = lv["tyres"].as_array().unwrap().iter().find(|t| t["link"] == "rear_tyre").unwrap();
+    assert!(rear["lift_off_fraction"].as_f64().unwrap() > 1e-3, "{rear}");
+    let f = model_findings(&v);
+    assert!(f.iter().any(|m| m.contains("'rear_tyre' would lift off") && m.contains("Gaussian")), "{f:?}");
+    // A smooth road at walking pace: no tyre near lifting, no finding of it.
+    let v = json(&wbv(&["random", "saravanan-half-car", "--class", "A", "--speed", "1", "--json"], d.path()));
+    assert!(!model_findings(&v).iter().any(|m| m.contains("lift off")), "{:?}", model_findings(&v));
+}

@@ -11,8 +11,11 @@ use wbv::assembly::OutputKind;
 use wbv::freq::random::{
     random_response_integral, random_response_lyapunov, DelayModel, FrequencyGrid, RandomResponse, RandomRoad, RoadGeometry, RoadSpectrum, TrackCorrelation,
 };
+use wbv::model::{Statics, STANDARD_GRAVITY};
 use wbv::road::iso8608::{Iso8608, RoadClass};
+use wbv::sim::validity::LinearValidity;
 use wbv::LinearSystem;
+use wbv_iso2631::assessment::{Finding, FindingKind};
 
 /// How the variances are computed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -92,8 +95,13 @@ struct Report {
     seat_aw: Option<f64>,
     /// The same by Lyapunov, with `--method both`.
     seat_aw_lyapunov: Option<f64>,
-    /// The ISO 2631 assessment of the seat (docs/assessment.md), from seat_aw.
+    /// The ISO 2631 assessment of the seat (docs/assessment.md), from seat_aw; its findings of
+    /// kind `model` say where the linear answer stops holding.
     iso2631: Option<wbv_iso2631::Assessment>,
+    /// Whether the linear answer holds, from the Gaussian r.m.s. of every tyre force and
+    /// stop-link deflection: P(total tyre load < 0), P(beyond a stop) (docs/nonlinear.md).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    linear_validity: Option<LinearValidity>,
 }
 
 /// Runs `wbv random`.
@@ -145,6 +153,16 @@ pub fn run(args: &RandomArgs) -> Result<()> {
         })
         .collect();
     let aw = main.weighted_rms;
+    // The Gaussian response is linear about the static equilibrium: how often would a tyre pull
+    // or a stop be passed? Always by the integral over the ISO band.
+    let (linear_validity, findings) = match Statics::new(&model, &sys, STANDARD_GRAVITY) {
+        Ok(st) => {
+            let v = LinearValidity::from_random(&model, &sys, &st, road(RoadSpectrum::IsoBand))?;
+            let f = v.warnings.iter().map(|w| Finding::new(FindingKind::Model, w.message())).collect();
+            (Some(v), f)
+        }
+        Err(e) => (None, vec![Finding::new(FindingKind::Model, format!("the linear answer cannot be judged against the model's nonlinear links: {e}"))]),
+    };
     let iso2631 = match (aw, model.seat_body()) {
         (Some(a), Some(seat)) => {
             use wbv_iso2631::assessment::{assess_levels, AxisLevels, AxisSpec, Setup, VdvBasis};
@@ -154,7 +172,7 @@ pub fn run(args: &RandomArgs) -> Result<()> {
                 Setup::seat_health(args.hours),
                 wbv_iso2631::exposure::EIGHT_HOURS_S,
                 &[(spec, AxisLevels { aw: a, basis: VdvBasis::Gaussian })],
-                Vec::new(),
+                findings.clone(),
                 Vec::new(),
             )?)
         }
@@ -171,6 +189,7 @@ pub fn run(args: &RandomArgs) -> Result<()> {
         seat_aw: aw,
         seat_aw_lyapunov: second.as_ref().and_then(|s| s.weighted_rms),
         iso2631,
+        linear_validity,
         outputs,
     };
     if args.json {
@@ -208,6 +227,11 @@ pub fn run(args: &RandomArgs) -> Result<()> {
     if let Some(iso) = &report.iso2631 {
         println!();
         print!("{}", crate::render::assessment::assessment_text(iso, "Seat surface (frequency domain)"));
+    } else if !findings.is_empty() {
+        println!();
+        for f in &findings {
+            println!("warning: {}", f.message);
+        }
     }
     Ok(())
 }
