@@ -307,3 +307,23 @@ fn random_response_says_the_gaussian_lift_off_probability() {
     let v = json(&wbv(&["random", "saravanan-half-car", "--class", "A", "--speed", "1", "--json"], d.path()));
     assert!(!model_findings(&v).iter().any(|m| m.contains("lift off")), "{:?}", model_findings(&v));
 }
+
+/// `simulate --steady`: a sinusoidal travel of amplitude δ̂ = √2·r.m.s. is beyond a stop at ±s
+/// for arccos(s/δ̂)/π of each period on each side; the finding says so.
+#[test]
+fn steady_response_judges_its_stroke_from_the_amplitude() {
+    let d = tempfile::tempdir().unwrap();
+    let v = json(&wbv(&["simulate", "saravanan-half-car", "--steady", "--frequency", "1.5", "--amplitude", "0.15", "--json"], d.path()));
+    let lv = &v["linear_validity"];
+    assert_eq!(lv["basis"], "steady");
+    let rms = link(&v, "seat-body")["rms_deflection"].as_f64().unwrap();
+    let amp = 2f64.sqrt() * rms;
+    assert!(amp > 0.05, "this case passes the ±50 mm stroke: amplitude {amp} m");
+    let t = &lv["travel"][0];
+    assert_eq!(t["link"], "seat-body");
+    assert!((t["max_extension_m"].as_f64().unwrap() - amp).abs() <= 1e-9 * amp);
+    let expect = 2.0 * (0.05 / amp).acos() / std::f64::consts::PI;
+    assert!((t["beyond_fraction"].as_f64().unwrap() - expect).abs() <= 1e-9, "{t} against {expect}");
+    let f = model_findings(&v);
+    assert!(f.iter().any(|m| m.contains("'seat-body'") && m.contains("of each period")), "{f:?}");
+}
