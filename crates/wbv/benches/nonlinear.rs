@@ -12,9 +12,42 @@ use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
 use std::hint::black_box;
 use wbv::assembly::OutputKind;
 use wbv::model::{Statics, STANDARD_GRAVITY};
-use wbv::road::{RoadDefaults, RoadSpec};
+use wbv::road::{RoadDefaults, RoadInput, RoadSpec};
 use wbv::sim::piecewise::PiecewiseSimulator;
 use wbv::{presets, LinearSystem};
+
+/// The road sampled once beforehand and replayed: the simulator's own time, without the
+/// generation of the random profile (1024 sinusoids per track, timed separately).
+struct Replay {
+    contacts: usize,
+    /// Per contact, every sample of the run and one more: height (m), rate (m/s).
+    u: Vec<Vec<f64>>,
+    ud: Vec<Vec<f64>>,
+}
+
+impl Replay {
+    fn record(road: &mut dyn RoadInput, dt: f64, samples: usize) -> Replay {
+        let (nc, len) = (road.contacts(), samples + 2);
+        let (mut u, mut ud) = (vec![0.0; nc * len], vec![0.0; nc * len]);
+        road.fill(0, dt, len, &mut u, &mut ud);
+        Replay { contacts: nc, u: u.chunks(len).map(<[f64]>::to_vec).collect(), ud: ud.chunks(len).map(<[f64]>::to_vec).collect() }
+    }
+}
+
+impl RoadInput for Replay {
+    fn contacts(&self) -> usize {
+        self.contacts
+    }
+    fn fill(&mut self, k0: usize, _dt: f64, len: usize, u: &mut [f64], udot: &mut [f64]) {
+        for j in 0..self.contacts {
+            u[j * len..(j + 1) * len].copy_from_slice(&self.u[j][k0..k0 + len]);
+            udot[j * len..(j + 1) * len].copy_from_slice(&self.ud[j][k0..k0 + len]);
+        }
+    }
+    fn describe(&self) -> String {
+        "a road sampled beforehand".into()
+    }
+}
 
 const RATE_HZ: f64 = 1000.0;
 const DURATION_S: f64 = 120.0;
@@ -45,14 +78,24 @@ fn half_car_class_e(c: &mut Criterion) {
             "{spec_text}: {flights} tyre flights, {impacts} stop impacts, {} switches, {} configurations, {} steps redone",
             o.switches, o.configurations, o.steps_redone
         );
-        g.bench_function(format!("{spec_text}: accelerations, tyre forces, seat travel stored ({} outputs)", read.len()), |b| {
-            b.iter_batched(road, |mut r| black_box(sim.run(&mut r, samples, &read).unwrap()), BatchSize::SmallInput)
+        let replay = Replay::record(&mut road(), 1.0 / RATE_HZ, samples);
+        let again = sim.run(&mut replay_clone(&replay), samples, &all).unwrap().outcome;
+        assert_eq!((again.switches, again.configurations), (o.switches, o.configurations), "the replayed road is the road");
+        g.bench_function(format!("{spec_text}, road sampled beforehand: accelerations, tyre forces, seat travel stored ({} outputs)", read.len()), |b| {
+            b.iter_batched(|| replay_clone(&replay), |mut r| black_box(sim.run(&mut r, samples, &read).unwrap()), BatchSize::LargeInput)
         });
-        g.bench_function(format!("{spec_text}: all {} outputs stored", all.len()), |b| {
-            b.iter_batched(road, |mut r| black_box(sim.run(&mut r, samples, &all).unwrap()), BatchSize::SmallInput)
+        g.bench_function(format!("{spec_text}, road sampled beforehand: all {} outputs stored", all.len()), |b| {
+            b.iter_batched(|| replay_clone(&replay), |mut r| black_box(sim.run(&mut r, samples, &all).unwrap()), BatchSize::LargeInput)
+        });
+        g.bench_function(format!("{spec_text}, road generated during the run (1024 sinusoids per track): {} outputs stored", read.len()), |b| {
+            b.iter_batched(road, |mut r| black_box(sim.run(&mut r, samples, &read).unwrap()), BatchSize::SmallInput)
         });
     }
     g.finish();
+}
+
+fn replay_clone(r: &Replay) -> Replay {
+    Replay { contacts: r.contacts, u: r.u.clone(), ud: r.ud.clone() }
 }
 
 criterion_group!(benches, half_car_class_e);

@@ -362,13 +362,16 @@ fn seat_on_stops_matches_an_independent_integrator_with_events() {
 /// The case: the paper's half car over ISO 8608 class E at 5 m/s for 120 s. The tyres
 /// leave the road and the seat hits its stops; while a tyre is in the air its force output is
 /// minus its preload (it carries nothing), in contact its total load is never tensile, and the
-/// seat never passes its stops by more than the bumpers yield.
+/// seat never passes its stops by more than the bumpers yield. Road seed 5: on the default
+/// seed (1) of today's road generator no tyre leaves the road at 5 m/s (the rear tyre's
+/// smallest load in the linear run is 930 N), only the seat hits its stops; seed 5 lifts the
+/// rear tyre once.
 #[test]
 fn half_car_over_class_e_flies_and_hits_its_stops() {
     let m = presets::load("saravanan-half-car", &[]).unwrap();
     let (sys, sim) = prepared(&m, 1000.0);
     let statics = Statics::new(&m, &sys, G).unwrap();
-    let spec = wbv::road::RoadSpec::parse("iso8608:E", &Default::default()).unwrap();
+    let spec = wbv::road::RoadSpec::parse("iso8608:E,seed=5", &Default::default()).unwrap();
     let mut road = spec.road(&m, 5.0, 120.0).unwrap();
     let map = sim.output_map();
     let rows: Vec<usize> = ["front_tyre", "rear_tyre", "seat-body"].iter().map(|n| map.row(n, OutputKind::Force).unwrap()).chain([map.row("seat-body", OutputKind::Deflection).unwrap(), map.row("seat", OutputKind::Acceleration).unwrap()]).collect();

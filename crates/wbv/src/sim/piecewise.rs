@@ -1028,7 +1028,11 @@ fn root_in(f: &[f64], a: f64, b: f64, tol: f64, depth: usize) -> Option<f64> {
     if fb.abs() > tol && fb.signum() != sa {
         return Some(bisect(f, a, b, sa));
     }
-    if depth >= 40 {
+    // Splitting stops at 2⁻²⁴ of the piece (about 4e-9 of the span searched): two crossings
+    // closer than that are one touch of no duration, and a value within tolerance of zero at
+    // an end (a switch just made) would otherwise split both halves down to the last level
+    // and grow the search exponentially.
+    if depth >= 24 {
         return None;
     }
     let (da, db) = (eval_d(f, a), eval_d(f, b));
