@@ -87,6 +87,13 @@ fn half_car_class_e(c: &mut Criterion) {
         g.bench_function(format!("{spec_text}, road sampled beforehand: all {} outputs stored", all.len()), |b| {
             b.iter_batched(|| replay_clone(&replay), |mut r| black_box(sim.run(&mut r, samples, &all).unwrap()), BatchSize::LargeInput)
         });
+        if spec_text == "iso8608:E" {
+            // The linear run of the same outputs over the same replayed road, for scale.
+            let lin = wbv::sim::Simulator::new(&sys, RATE_HZ);
+            g.bench_function(format!("{spec_text}, road sampled beforehand: LINEAR run, same {} outputs", read.len()), |b| {
+                b.iter_batched(|| replay_clone(&replay), |mut r| black_box(lin.run(&mut r, samples, &read).unwrap()), BatchSize::LargeInput)
+            });
+        }
         g.bench_function(format!("{spec_text}, road generated during the run (1024 sinusoids per track): {} outputs stored", read.len()), |b| {
             b.iter_batched(road, |mut r| black_box(sim.run(&mut r, samples, &read).unwrap()), BatchSize::SmallInput)
         });
