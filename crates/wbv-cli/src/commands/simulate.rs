@@ -328,6 +328,12 @@ pub fn simulate(model: Model, road_args: &RoadArgs, opts: &RunOptions, nonlinear
     let (dofs, links) = summaries(&sys, stats);
     let mut notes = model_notes(&model, road_args, &road.describe());
     notes.push(road_summary.start_note.clone());
+    if nonlinear.is_some() && !model.is_nonlinear() {
+        notes.push(
+            "--nonlinear: the model declares no unilateral link (contact = \"unilateral\") and no stops, so the nonlinear run is the linear one (docs/nonlinear.md §1)."
+                .into(),
+        );
+    }
     let iso2631 = match model.seat_body() {
         None => {
             notes.push("ISO 2631: not assessed, the model names no seat (model.seat).".into());
