@@ -5,12 +5,14 @@ pub mod equations;
 pub mod exposure;
 pub mod frf;
 pub mod modes;
+pub mod nonlinear;
 pub mod optimize;
 pub mod presets;
 pub mod random;
 pub mod road;
 pub mod run;
 pub mod simulate;
+pub mod statics;
 
 use anyhow::{bail, Result};
 
