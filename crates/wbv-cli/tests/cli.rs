@@ -36,7 +36,7 @@ fn simulate_file(text: &str, extra: &[&str]) -> (Output, tempfile::TempDir) {
 #[test]
 fn run_prints_the_table_beside_table_2_and_writes_its_folder() {
     let d = tempfile::tempdir().unwrap();
-    let o = wbv(&["run"], d.path());
+    let o = wbv(&["run", "--timeseries"], d.path());
     assert!(o.status.success(), "{}", stderr(&o));
     let text = String::from_utf8_lossy(&o.stdout);
     for s in ["paper Table 2", "head", "rear_wheel", "A(8)", "action value", "cannot be reproduced", "Assumption (wbv)"] {
@@ -51,8 +51,9 @@ fn run_prints_the_table_beside_table_2_and_writes_its_folder() {
     assert!(header.starts_with("time [s],head displacement [m]"), "{header}");
     assert!(header.contains("seat acceleration [m/s²]") && header.contains("rear_tyre force [N]"), "{header}");
     assert_eq!(csv.lines().count(), 120_000 + 1);
-    // A second run replaces wbv's own folder.
+    // A second run replaces wbv's own folder; without --timeseries it writes no time series.
     assert!(wbv(&["run"], d.path()).status.success());
+    assert!(out.join("summary.json").exists() && !out.join("timeseries.csv").exists());
 }
 
 #[test]

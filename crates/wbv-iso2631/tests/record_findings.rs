@@ -42,7 +42,10 @@ fn csv(header: &str, n: usize, fs: f64, tdec: usize, row: impl Fn(f64) -> String
     s
 }
 
-fn open_read(text: &str, opts: &CsvOptions) -> Result<(Vec<Vec<f64>>, Vec<RecordFinding>, CsvRecord), Iso2631Error> {
+/// The samples of every axis, the findings, and the reader.
+type Read = (Vec<Vec<f64>>, Vec<RecordFinding>, CsvRecord);
+
+fn open_read(text: &str, opts: &CsvOptions) -> Result<Read, Iso2631Error> {
     let d = tempfile::tempdir().unwrap();
     let p = write(&d, "r.csv", text);
     let mut r = CsvRecord::open(&p, opts)?;

@@ -151,13 +151,8 @@ fn open_record(args: &AssessArgs, units: Units, notes: &mut Vec<String>) -> Resu
         if args.time_column.is_some() || args.time_unit.is_some() {
             bail!("--time-column and --time-unit apply to CSV records, not to the WAV file {file}");
         }
-        let scale = match args.scale {
-            Some(s) => s,
-            None => {
-                // Assessed in full-scale units, with no exposure verdict (a finding says so).
-                1.0
-            }
-        };
+        // Without --scale: assessed in full-scale units, with no exposure verdict (a finding says so).
+        let scale = args.scale.unwrap_or(1.0);
         let rec = WavRecord::open(&args.file, &WavOptions { scale, units, channel_axes: Vec::new() })?;
         let channels = rec.axes().len();
         let mut sel: Vec<(usize, Axis, String)> = Vec::new();

@@ -24,7 +24,7 @@ const SETTLE_FRACTION: f64 = 0.01;
 
 /// The main job: the paper's 8-DOF half car, 120 s over wbv's default road, judged by ISO 2631.
 #[derive(Args)]
-#[command(after_help = "Examples:\n  wbv run\n  wbv run --out results/ --hours 6\n  wbv run --json\n  wbv run --road iso8608:C --speed 3 --seed 7")]
+#[command(after_help = "Examples:\n  wbv run\n  wbv run --out results/ --hours 6 --timeseries\n  wbv run --json\n  wbv run --road iso8608:C --speed 3 --seed 7")]
 #[command(mut_arg("out", out_default("Folder for the results", "wbv-out")))]
 pub struct RunArgs {
     #[command(flatten)]
@@ -32,6 +32,10 @@ pub struct RunArgs {
     /// Also write PNG copies of the plots.
     #[arg(long)]
     pub png: bool,
+    /// Also write timeseries.csv: every output at every sample (about 65 MB for the 120 s run;
+    /// not written by default, the report and summary.json hold the results).
+    #[arg(long)]
+    pub timeseries: bool,
     #[command(flatten)]
     pub options: RunOptions,
     #[command(flatten)]
@@ -62,7 +66,7 @@ pub fn run(args: &RunArgs) -> Result<()> {
         outcome.summary.notes.extend(settle_note.clone());
         Ok(outcome)
     };
-    let write = |dir: &Path, outcome: &_| write_outputs(dir, outcome, Some(PaperTable { rows: &PAPER_TABLE_2, why: WHY_DIFFERENT }), args.png);
+    let write = |dir: &Path, outcome: &_| write_outputs(dir, outcome, Some(PaperTable { rows: &PAPER_TABLE_2, why: WHY_DIFFERENT }), args.png, args.timeseries);
     let (outcome, written) = with_output(&args.output, compute, write)?;
     let written = written.context("wbv run always writes its folder")?;
     if args.output.json {
@@ -73,7 +77,11 @@ pub fn run(args: &RunArgs) -> Result<()> {
     } else {
         let paper = |name: &str| PAPER_TABLE_2.iter().find(|(n, _)| *n == name).map(|(_, a)| format!("{a:.2}"));
         print_human(&outcome.summary, Some(("paper Table 2 r.m.s. (m/s²)", &paper)));
-        print_written(&written, "timeseries.csv, summary.json, *.svg");
+        if args.timeseries {
+            print_written(&written, "report.html, timeseries.csv, summary.json, *.svg");
+        } else {
+            print_written(&written, "report.html, summary.json, *.svg; the time series with --timeseries");
+        }
         println!("Report: {}", written.join("report.html").display());
     }
     Ok(())

@@ -450,10 +450,23 @@ pub fn iso_text(summary: &Summary) -> String {
     }
 }
 
-/// Writes timeseries.csv, summary.json, the SVG plots and report.html into `dir` (and PNG
-/// copies of the plots with `png`).
-pub fn write_outputs(dir: &Path, outcome: &Outcome, paper: Option<PaperTable>, png: bool) -> Result<()> {
-    let r = &outcome.response;
+/// Writes summary.json, the SVG plots and report.html into `dir`, timeseries.csv with `series`
+/// (every output at every sample), and PNG copies of the plots with `png`.
+pub fn write_outputs(dir: &Path, outcome: &Outcome, paper: Option<PaperTable>, png: bool, series: bool) -> Result<()> {
+    if series {
+        write_timeseries(dir, &outcome.response)?;
+    }
+    write_json(dir, "summary.json", &outcome.summary)?;
+    let (report, figures) = simulation_report(outcome, paper, png.then_some(dir))?;
+    for f in &figures {
+        std::fs::write(dir.join(format!("{}.svg", f.file_stem)), &f.svg)?;
+    }
+    std::fs::write(dir.join("report.html"), report.render())?;
+    Ok(())
+}
+
+/// timeseries.csv: the time and every output, a row per sample.
+fn write_timeseries(dir: &Path, r: &TimeResponse) -> Result<()> {
     let path = dir.join("timeseries.csv");
     let file = std::fs::File::create(&path).with_context(|| format!("cannot write {}", path.display()))?;
     let mut w = std::io::BufWriter::with_capacity(1 << 20, file);
@@ -476,12 +489,6 @@ pub fn write_outputs(dir: &Path, outcome: &Outcome, paper: Option<PaperTable>, p
         w.write_all(&line)?;
     }
     w.flush()?;
-    write_json(dir, "summary.json", &outcome.summary)?;
-    let (report, figures) = simulation_report(outcome, paper, png.then_some(dir))?;
-    for f in &figures {
-        std::fs::write(dir.join(format!("{}.svg", f.file_stem)), &f.svg)?;
-    }
-    std::fs::write(dir.join("report.html"), report.render())?;
     Ok(())
 }
 
@@ -627,7 +634,7 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         }
         return Ok(());
     }
-    let (outcome, written) = with_output(&args.output, || simulate(model, &args.road, &args.options, args.nonlinear), |dir, o| write_outputs(dir, o, None, args.png))?;
+    let (outcome, written) = with_output(&args.output, || simulate(model, &args.road, &args.options, args.nonlinear), |dir, o| write_outputs(dir, o, None, args.png, true))?;
     if args.output.json {
         print_json(&outcome.summary)?;
     } else {
