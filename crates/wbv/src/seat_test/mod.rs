@@ -12,13 +12,30 @@
 //! - [`generate`]: a seeded random-phase multisine with the target PSD's line amplitudes, with
 //!   the platform velocity and displacement that go with it ([`signal`]).
 //! - [`welch`] / [`periodogram`]: one-sided PSD estimates of a record ([`psd`]).
+//! - [`TestRig`] / [`TestPerson`] / [`Occupant`]: the seat part on its platform, loaded by a
+//!   test person ([`rig`]).
+//! - [`seat_by_frequency`] / [`seat_by_time_runs`]: the SEAT value of ISO 10326-1 ([`run`]).
+//! - [`damping_test`]: the damping test with the 75 kg inert mass ([`damping`]).
+//! - [`measured_seat`]: the SEAT value of a measured platform/seat pair ([`measured`]).
+//!
+//! The test itself: docs/seat-test.md.
 
 pub mod classes;
+pub mod damping;
+mod error;
+pub mod measured;
 pub mod psd;
+pub mod rig;
+pub mod run;
 pub mod signal;
 
 pub use classes::{Basis, Butterworth, ClassSpec, InputClass, Standard, CLASSES};
+pub use damping::{damping_test, DampingOptions, DampingTest};
+pub use error::SeatTestError;
+pub use measured::{measured_seat, MeasuredSeat};
 pub use psd::{periodogram, welch, Spectrum, TargetPsd, Window};
+pub use rig::{Occupant, TestPerson, TestRig};
+pub use run::{seat_by_frequency, seat_by_time_runs, FrequencyPlan, FrequencySeat, RunOptions, TimeRun, TimeSeat};
 pub use signal::{generate, InputOptions, SeatInput};
 
 use thiserror::Error;
