@@ -45,6 +45,8 @@ enum Command {
     Optimize(commands::optimize::OptimizeArgs),
     /// Generate a road profile for inspection: heights (CSV), PSD against the ISO 8608 classes (SVG) and r.m.s. height
     Road(commands::road::RoadArgs),
+    /// The laboratory seat test (ISO 10326-1): SEAT values of a seat model for an input class, the damping test; or the SEAT of a measured pair
+    SeatTest(commands::seat_test::SeatTestArgs),
 }
 
 fn main() -> ExitCode {
@@ -68,6 +70,7 @@ fn main() -> ExitCode {
         Command::Random(a) => commands::random::run(a),
         Command::Optimize(a) => commands::optimize::run(a),
         Command::Road(a) => commands::road::run(a),
+        Command::SeatTest(a) => commands::seat_test::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -10,6 +10,7 @@ pub mod presets;
 pub mod random;
 pub mod road;
 pub mod run;
+pub mod seat_test;
 pub mod simulate;
 
 use anyhow::{bail, Result};

@@ -3,6 +3,7 @@
 
 pub mod assessment;
 pub mod schematic;
+pub mod seat_test;
 pub mod simulation;
 pub mod zone_chart;
 
