@@ -57,7 +57,7 @@ pub struct SeatTestArgs {
     pub rate: Option<f64>,
     /// Damping-test sweep range F1,F2 in Hz (default: half to twice the loaded seat's lowest
     /// natural frequency).
-    #[arg(long, value_delimiter = ',', num_args = 2, value_name = "F1,F2", allow_hyphen_values = true)]
+    #[arg(long, value_delimiter = ',', value_name = "F1,F2", allow_hyphen_values = true)]
     pub sweep: Vec<f64>,
     /// A measured platform record (CSV with a z column): with --seat, gives their SEAT value.
     #[arg(long, value_name = "CSV", requires = "seat")]

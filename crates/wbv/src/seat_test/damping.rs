@@ -5,7 +5,7 @@
 //! Each step is a time run (the piecewise-linear simulator when the seat has end-stops) from
 //! rest: a warm-up of [`super::run::WARM_UP_TIME_CONSTANTS`] time constants of the slowest
 //! mode rounded up to whole periods, then whole periods measured. The sweep steps by
-//! 2^(1/24) (a 24th of an octave); around its largest step a golden-section search on the
+//! 2^(1/12) (a 12th of an octave); around its largest step a golden-section search on the
 //! same time runs finds the resonance. For a linear seat the value is the peak of the FRF
 //! (the steady state of a sine is the FRF exactly), which the tests check.
 //!
@@ -32,9 +32,10 @@ pub const AMPLITUDE_OF_STROKE: f64 = 0.40;
 /// Platform peak-to-peak displacement for a seat without end-stops, m (wbv's choice).
 pub const DEFAULT_PEAK_TO_PEAK_M: f64 = 0.040;
 /// Steps a sweep takes per octave.
-pub const STEPS_PER_OCTAVE: f64 = 24.0;
-/// Golden-section steps of the refinement (the bracket shrinks to 0.618²⁴ ≈ 10⁻⁵ of a step).
-pub const REFINE_STEPS: usize = 24;
+pub const STEPS_PER_OCTAVE: f64 = 12.0;
+/// Golden-section steps of the refinement (the bracket of two steps shrinks to
+/// 0.618¹⁶ ≈ 5·10⁻⁴ of it; the peak's height errs by the square of that).
+pub const REFINE_STEPS: usize = 16;
 
 /// How to run the damping test.
 #[derive(Debug, Clone, PartialEq)]
@@ -214,7 +215,7 @@ pub fn damping_test(seat: &Model, seat_name: &str, opts: &DampingOptions) -> Res
     if tbest > transmissibility {
         (resonance_hz, transmissibility) = (fbest, tbest);
     }
-    let stop_impacts = step(&rig, resonance_hz, amp, rate, warm_s)?.1;
+    let stop_impacts = if rig.model.is_nonlinear() { step(&rig, resonance_hz, amp, rate, warm_s)?.1 } else { None };
     let frf_peak = frf_peak(&rig, lo, hi)?;
     if rig.model.is_nonlinear() {
         notes.push("The seat has end-stops: each step is a piecewise-linear run; where the stops are hit the transmissibility departs from the linear FRF peak.".into());
