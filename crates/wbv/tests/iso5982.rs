@@ -55,6 +55,7 @@ fn iso5982_fitted_mean_is_stable_and_rolls_off_as_k_over_f_squared() {
 #[test]
 fn every_occupant_preset_beside_iso5982() {
     // (preset, head found, its peak from PRESETS.md §3 when listed there: magnitude, Hz)
+    #[allow(clippy::type_complexity)]
     let cases: [(&str, &str, Option<(f64, f64)>); 5] = [
         ("wan-schimmels-4dof", "head", Some((1.37, 4.0))),
         ("boileau-rakheja-4dof", "head_neck", Some((1.78, 4.65))),
@@ -100,7 +101,7 @@ fn a_rigid_occupant_differs_from_iso5982_as_its_closed_form_does() {
         .map(|i| f1 * (f2 / f1).powf((i as f64 + 0.5) / n as f64))
         .map(|f| {
             let w = 2.0 * std::f64::consts::PI * f;
-            let h = num_complex::Complex::new(k, w * c) / num_complex::Complex::new(k - w * w * mass, w * c);
+            let h = nalgebra::Complex::new(k, w * c) / nalgebra::Complex::new(k - w * w * mass, w * c);
             (h.norm() - iso5982_seat_to_head(f).norm()).powi(2)
         })
         .sum();

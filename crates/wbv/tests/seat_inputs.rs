@@ -14,9 +14,9 @@ fn butterworth_q(n: u32, k: u32) -> f64 {
 /// |H|² of a Butterworth cascade built section by section, as `hvtestspectrum.m` builds it
 /// (two-pole sections s²/(s² + ω s/Q + ω²) or ω²/(…), a one-pole ω/(s + ω) for n = 1).
 fn cascade_gain2(n: u32, fc: f64, f: f64, high: bool) -> f64 {
-    let s = num_complex::Complex::new(0.0, 2.0 * PI * f);
+    let s = nalgebra::Complex::new(0.0, 2.0 * PI * f);
     let w = 2.0 * PI * fc;
-    let mut h = num_complex::Complex::new(1.0, 0.0);
+    let mut h = nalgebra::Complex::new(1.0, 0.0);
     if n == 1 {
         h *= if high { s / (s + w) } else { w / (s + w) };
     }
@@ -53,6 +53,7 @@ fn classes_hold_the_published_examples_ag1_and_em3() {
 }
 
 #[test]
+#[allow(clippy::approx_constant)] // 0.7071 is HVLab's value as printed, not 1/√2
 fn hvlab_section_q_values_are_butterworth() {
     // hvtestsignal.m / hvtestspectrum.m build n poles from sections of these Q (rounded to
     // 3–4 figures there); they must be the Butterworth poles wbv's closed form assumes.

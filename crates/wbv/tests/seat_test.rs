@@ -70,7 +70,7 @@ fn linear_seat_time_runs_equal_frequency_domain() {
     for (class, person, occupant) in [
         (InputClass::Ag2, TestPerson::light(), Occupant::Rigid),
         (InputClass::Em3, TestPerson::heavy(), Occupant::Rigid),
-        (InputClass::It1, TestPerson::heavy(), Occupant::Biodynamic { name: "wan-schimmels-4dof".into(), model: preset("wan-schimmels-4dof") }),
+        (InputClass::It1, TestPerson::heavy(), Occupant::Biodynamic { name: "wan-schimmels-4dof".into(), model: Box::new(preset("wan-schimmels-4dof")) }),
     ] {
         let rig = TestRig::new(&linear_saravanan(), "saravanan-seat", person.mass_kg, &occupant).unwrap();
         let fd = seat_by_frequency(&rig, class).unwrap();

@@ -208,7 +208,7 @@ pub fn run(args: &SeatTestArgs) -> Result<()> {
     if let (Some(p), Some(s)) = (&args.measured, &args.seat) {
         return run_measured(args, p, s);
     }
-    let (outcome, written) = with_output(&args.output, || compute(args), |dir, o| write(dir, o))?;
+    let (outcome, written) = with_output(&args.output, || compute(args), write)?;
     let sum = &outcome.summary;
     if args.output.json {
         print_json(sum)?;
@@ -227,7 +227,7 @@ fn persons(args: &SeatTestArgs) -> Result<Vec<TestPerson>> {
     if args.person.is_empty() {
         return Ok(vec![TestPerson::light(), TestPerson::heavy()]);
     }
-    Ok(args.person.iter().map(|p| TestPerson::parse(p)).collect::<Result<Vec<_>, _>>().context("--person")?)
+    args.person.iter().map(|p| TestPerson::parse(p)).collect::<Result<Vec<_>, _>>().context("--person")
 }
 
 /// Computes the test.
@@ -248,7 +248,7 @@ pub fn compute(args: &SeatTestArgs) -> Result<SeatTestOutcome> {
     wbv::seat_test::rig::check_seat(&seat, seat_name)?;
     let occupant = match &args.occupant {
         None => Occupant::Rigid,
-        Some(name) => Occupant::Biodynamic { name: name.clone(), model: wbv::model::parts::load_part("occupant", name, None)? },
+        Some(name) => Occupant::Biodynamic { name: name.clone(), model: Box::new(wbv::model::parts::load_part("occupant", name, None)?) },
     };
     let opts = RunOptions { runs: args.runs, duration_s: args.duration, seed: args.seed, rate_hz: args.rate };
     let mut people = Vec::new();

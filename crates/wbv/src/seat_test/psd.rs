@@ -247,7 +247,7 @@ pub fn welch(x: &[f64], fs_hz: f64, segment: usize, overlap: usize, window: Wind
         .iter()
         .enumerate()
         .map(|(k, a)| {
-            let one_sided = if k == 0 || (segment % 2 == 0 && k == segment / 2) { 1.0 } else { 2.0 };
+            let one_sided = if k == 0 || (segment.is_multiple_of(2) && k == segment / 2) { 1.0 } else { 2.0 };
             one_sided * a * norm
         })
         .collect();

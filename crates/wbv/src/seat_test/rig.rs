@@ -93,7 +93,7 @@ pub enum Occupant {
         /// Its name (a preset or a file).
         name: String,
         /// The part as loaded.
-        model: Model,
+        model: Box<Model>,
     },
 }
 

@@ -156,7 +156,7 @@ pub fn generate(class: InputClass, opts: &InputOptions) -> Result<SeatInput, Sea
                 return Err(bad());
             }
             let np = samples(p, fs).ok_or_else(bad)?;
-            if np == 0 || n % np != 0 {
+            if np == 0 || !n.is_multiple_of(np) {
                 return Err(bad());
             }
             np
