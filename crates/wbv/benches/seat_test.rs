@@ -20,17 +20,26 @@ fn rig(stops: bool) -> TestRig {
 
 fn frequency(c: &mut Criterion) {
     let r = rig(false);
-    c.bench_function("SEAT by the frequency domain, AG2, plan included (1201 frequencies)", |b| b.iter(|| black_box(seat_by_frequency(&r, InputClass::Ag2).unwrap().seat)));
+    c.bench_function("SEAT by the frequency domain, AG2, plan included (1201 frequencies)", |b| {
+        b.iter(|| black_box(seat_by_frequency(&r, InputClass::Ag2).unwrap().seat))
+    });
     let plan = FrequencyPlan::new(InputClass::Ag2);
     c.bench_function("SEAT by the frequency domain, AG2, plan prepared", |b| b.iter(|| black_box(plan.seat(&r).unwrap().seat)));
 }
 
 fn time_runs(c: &mut Criterion) {
-    let opts = RunOptions { runs: 3, duration_s: 60.0, seed: 1, rate_hz: None };
+    let opts = RunOptions { runs: 3, duration_s: 60.0, seed: 1, rate_hz: None, spectra: false };
     for (label, stops) in [("linear seat", false), ("seat with end-stops (piecewise-linear)", true)] {
         let r = rig(stops);
-        c.bench_function(&format!("SEAT by three 60 s time runs at 500 Hz, AG2, {label}"), |b| b.iter(|| black_box(seat_by_time_runs(&r, InputClass::Ag2, &opts).unwrap().mean)));
+        c.bench_function(&format!("SEAT by three 60 s time runs at 500 Hz, AG2, {label}"), |b| {
+            b.iter(|| black_box(seat_by_time_runs(&r, InputClass::Ag2, &opts).unwrap().mean))
+        });
     }
+    let r = rig(false);
+    let with = RunOptions { spectra: true, ..opts };
+    c.bench_function("SEAT by three 60 s time runs at 500 Hz, AG2, linear seat, with the first run's spectra (as the CLI)", |b| {
+        b.iter(|| black_box(seat_by_time_runs(&r, InputClass::Ag2, &with).unwrap().mean))
+    });
 }
 
 criterion_group! {

@@ -47,7 +47,7 @@ fn rigid_seat_gives_seat_one_both_ways() {
         let tol = 3.0 * (f / fn_hz).powi(2);
         let fd = seat_by_frequency(&rig, class).unwrap();
         assert!((fd.seat - 1.0).abs() <= tol, "{class}: {} (tolerance {tol})", fd.seat);
-        let td = seat_by_time_runs(&rig, class, &RunOptions { runs: 1, duration_s: 20.0, seed: 3, rate_hz: None }).unwrap();
+        let td = seat_by_time_runs(&rig, class, &RunOptions { runs: 1, duration_s: 20.0, seed: 3, rate_hz: None, spectra: false }).unwrap();
         assert!((td.mean - 1.0).abs() <= tol, "{class}: {} (tolerance {tol})", td.mean);
         assert_relative_eq!(td.mean, fd.seat, max_relative = 2e-3);
     }
@@ -91,7 +91,7 @@ fn linear_seat_time_runs_equal_frequency_domain() {
 #[test]
 fn seeds_differ_only_where_end_stops_are_hit() {
     let rig = TestRig::new(&preset("saravanan-seat"), "saravanan-seat", 98.0, &Occupant::Rigid).unwrap();
-    let td = seat_by_time_runs(&rig, InputClass::Em1, &RunOptions { runs: 3, duration_s: 30.0, seed: 5, rate_hz: None }).unwrap();
+    let td = seat_by_time_runs(&rig, InputClass::Em1, &RunOptions { runs: 3, duration_s: 30.0, seed: 5, rate_hz: None, spectra: false }).unwrap();
     assert!(td.nonlinear);
     assert_eq!(td.runs.len(), 3);
     assert!(td.runs.iter().all(|r| r.stop_impacts.is_some()));

@@ -250,7 +250,7 @@ pub fn compute(args: &SeatTestArgs) -> Result<SeatTestOutcome> {
         None => Occupant::Rigid,
         Some(name) => Occupant::Biodynamic { name: name.clone(), model: Box::new(wbv::model::parts::load_part("occupant", name, None)?) },
     };
-    let opts = RunOptions { runs: args.runs, duration_s: args.duration, seed: args.seed, rate_hz: args.rate };
+    let opts = RunOptions { runs: args.runs, duration_s: args.duration, seed: args.seed, rate_hz: args.rate, spectra: true };
     let mut people = Vec::new();
     let mut curves = Vec::new();
     for p in &persons {

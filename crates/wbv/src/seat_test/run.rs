@@ -156,12 +156,15 @@ pub struct RunOptions {
     pub seed: u64,
     /// Sample rate, Hz (None: [`DEFAULT_RATE_HZ`] or what the model needs).
     pub rate_hz: Option<f64>,
+    /// Whether to estimate the first run's spectra ([`TimeSeat::platform_psd`]); without
+    /// them those are empty.
+    pub spectra: bool,
 }
 
 impl Default for RunOptions {
     /// Three runs of 60 s, seed 1 (wbv's defaults: the standards' run durations are not public).
     fn default() -> Self {
-        RunOptions { runs: 3, duration_s: 60.0, seed: 1, rate_hz: None }
+        RunOptions { runs: 3, duration_s: 60.0, seed: 1, rate_hz: None, spectra: true }
     }
 }
 
@@ -202,7 +205,7 @@ pub struct TimeSeat {
     /// Warm-up before each measured window, s.
     pub warm_up_s: f64,
     /// Periodograms of the first run's measured window: platform and seat-surface
-    /// acceleration, (m/s²)²/Hz on the signal's lines.
+    /// acceleration, (m/s²)²/Hz on the signal's lines (empty without [`RunOptions::spectra`]).
     pub platform_psd: Spectrum,
     /// See [`TimeSeat::platform_psd`].
     pub seat_psd: Spectrum,
@@ -286,9 +289,11 @@ pub(crate) fn simulate_seat(rig: &TestRig, road: &mut dyn RoadInput, rate_hz: f6
     }
 }
 
-/// Wk-weighted r.m.s. of `x[skip..]`, the filter run over the whole of `x` (m/s²).
-pub(crate) fn weighted_rms(x: &[f64], rate_hz: f64, skip: usize) -> Result<f64, SeatTestError> {
-    let mut w = DigitalWeighting::new(SEAT_WEIGHTING, rate_hz)?;
+/// Wk-weighted r.m.s. of `x[skip..]` by (a fresh copy of) `w`, the filter run over the whole
+/// of `x` (m/s²).
+pub(crate) fn weighted_rms(w: &DigitalWeighting, x: &[f64], skip: usize) -> Result<f64, SeatTestError> {
+    let mut w = w.clone();
+    w.reset();
     let mut y = vec![0.0; x.len()];
     w.filter_block(x, &mut y);
     let tail = &y[skip.min(y.len())..];
@@ -306,6 +311,8 @@ pub fn seat_by_time_runs(rig: &TestRig, class: InputClass, opts: &RunOptions) ->
     // MIN_WARM_UP_S (the Wk filter's own start-up), at most one period.
     let warm_up_s = if decay.is_finite() { (2.0 * WARM_UP_TIME_CONSTANTS / decay).max(MIN_WARM_UP_S).min(opts.duration_s) } else { opts.duration_s };
     let warm = ((warm_up_s * rate).ceil().max(0.0) as usize).min((opts.duration_s * rate).round().max(0.0) as usize);
+    // Designed once (the fit to the analog Wk is the costly part), copied for each series.
+    let wk = DigitalWeighting::new(SEAT_WEIGHTING, rate)?;
     let mut runs = Vec::with_capacity(opts.runs);
     let mut spectra = None;
     for i in 0..opts.runs {
@@ -317,9 +324,9 @@ pub fn seat_by_time_runs(rig: &TestRig, class: InputClass, opts: &RunOptions) ->
         let mut road = Playback { d: &input.displacement, v: &input.velocity, offset: offset % n, ramp: warm / 2 };
         let (seat_acc, stop_impacts) = simulate_seat(rig, &mut road, rate, warm + n)?;
         let platform_acc: Vec<f64> = (0..warm + n).map(|k| input.acceleration[(k + offset) % n]).collect();
-        let platform_aw = weighted_rms(&platform_acc, rate, warm)?;
-        let seat_aw = weighted_rms(&seat_acc, rate, warm)?;
-        if spectra.is_none() {
+        let platform_aw = weighted_rms(&wk, &platform_acc, warm)?;
+        let seat_aw = weighted_rms(&wk, &seat_acc, warm)?;
+        if spectra.is_none() && opts.spectra {
             spectra = Some((periodogram(&platform_acc[warm..], rate)?, periodogram(&seat_acc[warm..], rate)?));
         }
         runs.push(TimeRun { seed, platform_aw, seat_aw, seat: seat_aw / platform_aw, stop_impacts });
@@ -328,7 +335,8 @@ pub fn seat_by_time_runs(rig: &TestRig, class: InputClass, opts: &RunOptions) ->
     let mean = runs.iter().map(|r| r.seat).sum::<f64>() / k;
     let std_dev = if runs.len() > 1 { (runs.iter().map(|r| (r.seat - mean).powi(2)).sum::<f64>() / (k - 1.0)).sqrt() } else { 0.0 };
     let max_deviation = runs.iter().map(|r| (r.seat - mean).abs() / mean).fold(0.0, f64::max);
-    let (platform_psd, seat_psd) = spectra.ok_or_else(|| SeatTestError::Option("no run was made".into()))?;
+    let empty = || Spectrum { freq_hz: Vec::new(), psd: Vec::new(), segments: 0 };
+    let (platform_psd, seat_psd) = spectra.unwrap_or_else(|| (empty(), empty()));
     Ok(TimeSeat {
         runs,
         mean,
