@@ -297,7 +297,7 @@ pub fn compute(args: &SeatTestArgs) -> Result<SeatTestOutcome> {
     let spec = class.spec();
     let mut notes = vec![
         format!("Persons modelled as {}.", occupant.describe()),
-        "Test persons: light 55 kg and heavy 98 kg by default (ISO 10326-1; masses 52–55 kg and 98–103 kg allowed, as cited from ISO 7096; the whole mass on the seat).".into(),
+        "Test persons: light 55 kg and heavy 98 kg by default (ISO 10326-1; masses 52–55 kg and 98–103 kg allowed: Assumption (wbv), its reading of ISO 7096's test persons, not checked against the standard's text; the whole mass on the seat).".into(),
         format!("SEAT = seat-surface over platform {SEAT_WEIGHTING}-weighted r.m.s. acceleration (ISO 10326-1; {SEAT_WEIGHTING}, the vertical weighting of ISO 2631-1)."),
         "Time runs: seeded random-phase multisines with the class's target line amplitudes; one period measured after a fade-in and warm-up. For a linear seat every seed gives the same SEAT to rounding (the phases do not change a whole period's mean square); with end-stops the runs differ.".into(),
     ];

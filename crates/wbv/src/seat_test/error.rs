@@ -28,7 +28,7 @@ pub enum SeatTestError {
         seat: String,
     },
     /// A test person's mass outside the ranges the seat-test standards allow.
-    #[error("test person mass must lie in {light_lo}–{light_hi} kg (light person) or {heavy_lo}–{heavy_hi} kg (heavy person), the ranges of the seat-test standards (ISO 7096, ISO 10326-1), got {got_kg} kg")]
+    #[error("test person mass must lie in {light_lo}–{light_hi} kg (light person) or {heavy_lo}–{heavy_hi} kg (heavy person), wbv's reading of the test persons of ISO 7096 (see docs/seat-test.md), got {got_kg} kg")]
     PersonMass {
         /// The mass given, kg.
         got_kg: f64,

@@ -3,8 +3,9 @@
 //! **Persons.** ISO 10326-1 and the machine standards that apply it (ISO 7096, ISO 5007,
 //! EN 13490) test with a light and a heavy person: [`TestPerson::light`] (55 kg) and
 //! [`TestPerson::heavy`] (98 kg), a mass in [`LIGHT_RANGE_KG`] or [`HEAVY_RANGE_KG`]
-//! otherwise. The ranges are the ones cited from ISO 7096 in the literature (52–55 kg and
-//! 98–103 kg); the standard's own text was not available to check them.
+//! otherwise. The ranges (52–55 kg and 98–103 kg) are wbv's reading of ISO 7096's test
+//! persons, an assumption: no public source for them was read, and the standard's own text
+//! was not available to check them.
 //!
 //! **The person as a model** (an assumption, said in every result's notes):
 //! - [`Occupant::Rigid`] (the default): the person's whole mass added to the seat body, as
@@ -26,9 +27,9 @@ use crate::model::{Model, Point};
 pub const LIGHT_PERSON_KG: f64 = 55.0;
 /// Mass of the heavy test person, kg (ISO 10326-1 / ISO 7096: about 98 kg).
 pub const HEAVY_PERSON_KG: f64 = 98.0;
-/// Masses a light person may have, kg (52–55 kg, as cited from ISO 7096).
+/// Masses a light person may have, kg (52–55 kg; wbv's reading of ISO 7096, unchecked).
 pub const LIGHT_RANGE_KG: (f64, f64) = (52.0, 55.0);
-/// Masses a heavy person may have, kg (98–103 kg, as cited from ISO 7096).
+/// Masses a heavy person may have, kg (98–103 kg; wbv's reading of ISO 7096, unchecked).
 pub const HEAVY_RANGE_KG: (f64, f64) = (98.0, 103.0);
 /// The inert mass of the damping test, kg (ISO 7096: 75 kg).
 pub const DAMPING_TEST_MASS_KG: f64 = 75.0;
