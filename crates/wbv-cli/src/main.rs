@@ -47,6 +47,8 @@ enum Command {
     Road(commands::road::RoadArgs),
     /// Static equilibrium under gravity: every link's static force and deflection, every body's sag.
     Statics(commands::statics::StaticsArgs),
+    /// The laboratory seat test (ISO 10326-1): SEAT values of a seat model for an input class, the damping test; or the SEAT of a measured pair
+    SeatTest(commands::seat_test::SeatTestArgs),
 }
 
 fn main() -> ExitCode {
@@ -71,6 +73,7 @@ fn main() -> ExitCode {
         Command::Optimize(a) => commands::optimize::run(a),
         Command::Road(a) => commands::road::run(a),
         Command::Statics(a) => commands::statics::run(a),
+        Command::SeatTest(a) => commands::seat_test::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -11,6 +11,7 @@ pub mod presets;
 pub mod random;
 pub mod road;
 pub mod run;
+pub mod seat_test;
 pub mod simulate;
 pub mod statics;
 
