@@ -52,7 +52,16 @@ fn main() {
         eprintln!("usage: big_record OUT.csv [MINUTES (30)] [RATE_HZ (1000)]");
         std::process::exit(2);
     };
-    let num = |i: usize, default: f64| args.get(i).map(|s| s.parse::<f64>().unwrap_or_else(|_| { eprintln!("'{s}' is not a number"); std::process::exit(2) })).unwrap_or(default);
+    let num = |i: usize, default: f64| {
+        args.get(i)
+            .map(|s| {
+                s.parse::<f64>().unwrap_or_else(|_| {
+                    eprintln!("'{s}' is not a number");
+                    std::process::exit(2)
+                })
+            })
+            .unwrap_or(default)
+    };
     let (minutes, rate) = (num(1, 30.0), num(2, 1000.0));
     match write_record(Path::new(path), minutes, rate) {
         Ok(b) => println!("wrote {path}: {b} bytes, {minutes} min at {rate} Hz"),

@@ -132,7 +132,11 @@ fn max_linear_ms(n: u32, period: f64, tau: f64) -> f64 {
 /// g over one cycle, u = s/T.
 fn g_cycle(s: f64, period: f64) -> f64 {
     let u = s / period;
-    if u < 0.5 { 4.0 * u * u } else { 4.0 * (1.0 - u) * (1.0 - u) }
+    if u < 0.5 {
+        4.0 * u * u
+    } else {
+        4.0 * (1.0 - u) * (1.0 - u)
+    }
 }
 
 /// J(s) = ∫₀^s g(v) e^{v/τ} dv over one cycle, piece by piece with the primitive
@@ -194,7 +198,11 @@ fn sawtooth_record(f: f64, n: Option<u32>, start_s: f64, total_s: f64) -> Vec<f6
                 return 0.0;
             }
             let u = ((i.saturating_sub(i0)) as f64 * f / FS).fract();
-            if u < 0.5 { 2.0 * u } else { 2.0 * u - 2.0 }
+            if u < 0.5 {
+                2.0 * u
+            } else {
+                2.0 * u - 2.0
+            }
         })
         .collect()
 }

@@ -5,8 +5,7 @@ use std::f64::consts::TAU;
 use std::fmt::Write as _;
 use std::path::PathBuf;
 use wbv_iso2631::record::{
-    parse_mapping, CsvOptions, CsvRecord, Extreme, FindingKind, RecordFinding, RecordSource, TimeUnit, Units, WavOptions, WavRecord, CLIP_MIN_RUN,
-    G,
+    parse_mapping, CsvOptions, CsvRecord, Extreme, FindingKind, RecordFinding, RecordSource, TimeUnit, Units, WavOptions, WavRecord, CLIP_MIN_RUN, G,
 };
 use wbv_iso2631::{Axis, Iso2631Error};
 

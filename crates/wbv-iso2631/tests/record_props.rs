@@ -176,7 +176,13 @@ fn csv_options() -> impl Strategy<Value = (CsvOptions, Option<TimeUnit>)> {
 /// A valid WAV file in memory.
 fn valid_wav() -> impl Strategy<Value = Vec<u8>> {
     (0usize..5, 1u16..4, 0usize..40).prop_map(|(kind, channels, frames)| {
-        let (bits, format) = [(8, hound::SampleFormat::Int), (16, hound::SampleFormat::Int), (24, hound::SampleFormat::Int), (32, hound::SampleFormat::Int), (32, hound::SampleFormat::Float)][kind];
+        let (bits, format) = [
+            (8, hound::SampleFormat::Int),
+            (16, hound::SampleFormat::Int),
+            (24, hound::SampleFormat::Int),
+            (32, hound::SampleFormat::Int),
+            (32, hound::SampleFormat::Float),
+        ][kind];
         let spec = hound::WavSpec { channels, sample_rate: 1000, bits_per_sample: bits, sample_format: format };
         let mut cur = Cursor::new(Vec::new());
         let mut w = hound::WavWriter::new(&mut cur, spec).expect("header");
@@ -194,7 +200,8 @@ fn valid_wav() -> impl Strategy<Value = Vec<u8>> {
 
 fn wav_options() -> impl Strategy<Value = WavOptions> {
     let scale = prop_oneof![Just(1.0), Just(49.05), Just(0.0), Just(f64::NAN), Just(-2.0)];
-    let axes = prop_oneof![Just(Vec::new()), Just(vec![Axis::Z]), Just(vec![Axis::Z, Axis::Rx]), Just(vec![Axis::X, Axis::X]), Just(vec![Axis::X, Axis::Y, Axis::Z, Axis::Rx])];
+    let axes =
+        prop_oneof![Just(Vec::new()), Just(vec![Axis::Z]), Just(vec![Axis::Z, Axis::Rx]), Just(vec![Axis::X, Axis::X]), Just(vec![Axis::X, Axis::Y, Axis::Z, Axis::Rx])];
     let units = prop_oneof![Just(Units::MetresPerSecondSquared), Just(Units::G)];
     (scale, axes, units).prop_map(|(scale, channel_axes, units)| WavOptions { scale, units, channel_axes })
 }

@@ -112,7 +112,15 @@ fn digital_follows_analog_magnitude_and_phase_to_0_8_f2_from_5_f2_up() {
     // (Wj 2.5 %) and 1.2°; from 10·f2 within 0.3 % and 0.3°; far above, exact to 10⁻⁴.
     for w in Weighting::ALL {
         let f2 = w.band_limits_hz().1;
-        for (ratio, mag, ph) in [(5.0, if w == Weighting::Wj { 0.025 } else { 0.015 }, 1.2), (5.12, 0.025, 1.2), (10.0, 0.003, 0.3), (10.24, 0.003, 0.3), (20.0, 3e-4, 0.03), (40.96, 1e-4, 0.01), (480.0, 1e-4, 0.01)] {
+        for (ratio, mag, ph) in [
+            (5.0, if w == Weighting::Wj { 0.025 } else { 0.015 }, 1.2),
+            (5.12, 0.025, 1.2),
+            (10.0, 0.003, 0.3),
+            (10.24, 0.003, 0.3),
+            (20.0, 3e-4, 0.03),
+            (40.96, 1e-4, 0.01),
+            (480.0, 1e-4, 0.01),
+        ] {
             let (m, p) = worst_to_0_8_f2(w, ratio * f2);
             assert!(m < mag && p.to_degrees() < ph, "{w} at {} Hz: magnitude {:.3} %, phase {:.3}°", ratio * f2, m * 100.0, p.to_degrees());
         }

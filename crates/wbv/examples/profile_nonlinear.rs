@@ -40,5 +40,13 @@ fn main() {
     }
     times.sort_by(f64::total_cmp);
     let p = |q: f64| times[((times.len() - 1) as f64 * q).round() as usize];
-    println!("120 s at 1 kHz, 8 accelerations: min {:.2} ms, p10 {:.2}, median {:.2}, p90 {:.2} ms ({} runs; the first includes discretising each configuration: {:.2} ms)", times[0], p(0.1), p(0.5), p(0.9), runs, times.last().unwrap());
+    println!(
+        "120 s at 1 kHz, 8 accelerations: min {:.2} ms, p10 {:.2}, median {:.2}, p90 {:.2} ms ({} runs; the first includes discretising each configuration: {:.2} ms)",
+        times[0],
+        p(0.1),
+        p(0.5),
+        p(0.9),
+        runs,
+        times.last().unwrap()
+    );
 }

@@ -3,7 +3,12 @@
 /// The candidate nearest to `given` by Levenshtein distance, if it is near enough to be a
 /// misspelling: at most half the longer name's length, and at least 2 edits are always allowed.
 pub fn nearest<'a>(given: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
-    candidates.into_iter().map(|c| (strsim::levenshtein(given, c), c)).min().filter(|(d, c)| *d <= (c.chars().count().max(given.chars().count()) / 2).max(2)).map(|(_, c)| c)
+    candidates
+        .into_iter()
+        .map(|c| (strsim::levenshtein(given, c), c))
+        .min()
+        .filter(|(d, c)| *d <= (c.chars().count().max(given.chars().count()) / 2).max(2))
+        .map(|(_, c)| c)
 }
 
 /// " (did you mean 'NAME'?)" for the nearest candidate, or nothing.

@@ -69,7 +69,10 @@ fn every_occupant_preset_beside_iso5982() {
         let m = presets::load(name, &[]).unwrap();
         assert_eq!(occupant_head(&m).unwrap(), head, "{name}");
         let c = compare_with_iso5982(&m, None, 400).unwrap();
-        println!("{name:27} {head:11} {:.3}            {:+.3} ({:.2})      {:.3} ({:.2})", c.rms_difference, c.max_difference.0, c.max_difference.1, c.model_peak.1, c.model_peak.0);
+        println!(
+            "{name:27} {head:11} {:.3}            {:+.3} ({:.2})      {:.3} ({:.2})",
+            c.rms_difference, c.max_difference.0, c.max_difference.1, c.model_peak.1, c.model_peak.0
+        );
         assert!((c.iso_peak.1 - mi).abs() < 2e-3 && (c.iso_peak.0 - fi).abs() < 0.05, "{name}: ISO peak {:?}", c.iso_peak);
         if let Some((pm, pf)) = peak {
             assert!((c.model_peak.1 - pm).abs() < 0.02, "{name}: peak {:?}", c.model_peak);

@@ -94,7 +94,8 @@ fn dropped_mass_lands_bounces_and_flies_as_the_closed_form() {
         let (tc, yc, vc) = bounce(mass, k, c, v0);
         // Flight from the separation (gap yc ≤ 0, rate vc) back to gap 0.
         let tfl = (vc + (vc * vc + 2.0 * G * yc).sqrt()) / G;
-        let close = |what: &str, got: f64, want: f64, tol: f64| assert!((got - want).abs() <= tol, "c = {c}: {what} {got} s or m/s, closed form {want} (error {:e})", got - want);
+        let close =
+            |what: &str, got: f64, want: f64, tol: f64| assert!((got - want).abs() <= tol, "c = {c}: {what} {got} s or m/s, closed form {want} (error {:e})", got - want);
         close("first flight start", flights[0].start_s, 0.0, 0.0);
         close("first landing", flights[0].end_s, tf, 1e-12);
         close("contact time", flights[1].start_s - flights[0].end_s, tc, 1e-10);
@@ -266,7 +267,11 @@ fn reference(law: &SeatLaw, u: &[f64], dt: f64) -> (Vec<f64>, Vec<f64>) {
             let (d, v) = (y[0] - road(t), y[1] - r);
             std::array::from_fn::<bool, 2, _>(|s| {
                 let (gap, phi) = law.stop(s, d, v);
-                if engaged[s] { !(gap >= 0.0 || phi >= 0.0) } else { gap < 0.0 && phi < 0.0 }
+                if engaged[s] {
+                    !(gap >= 0.0 || phi >= 0.0)
+                } else {
+                    gap < 0.0 && phi < 0.0
+                }
             })
         };
         let mut t = t0;
@@ -344,7 +349,8 @@ fn seat_on_stops_matches_an_independent_integrator_with_events() {
     let v = run.response.series(1);
     let worst = q.iter().zip(&q_ref).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
     assert!(worst <= 1e-6 * stroke, "seat displacement differs by {worst:e} m");
-    let mut impacts: Vec<(f64, f64)> = run.outcome.intervals.iter().filter(|iv| sim.elements()[iv.element].kind != ElementKind::Tyre && !iv.resumed).map(|iv| (iv.start_s, iv.speed_mps)).collect();
+    let mut impacts: Vec<(f64, f64)> =
+        run.outcome.intervals.iter().filter(|iv| sim.elements()[iv.element].kind != ElementKind::Tyre && !iv.resumed).map(|iv| (iv.start_s, iv.speed_mps)).collect();
     assert_eq!(impacts.len(), run.outcome.stops.iter().map(|s| s.impacts).sum::<usize>());
     impacts.sort_by(|a, b| a.0.total_cmp(&b.0));
     assert!(impacts.len() >= 10, "expected many impacts, got {}", impacts.len());
@@ -374,7 +380,11 @@ fn half_car_over_class_e_flies_and_hits_its_stops() {
     let spec = wbv::road::RoadSpec::parse("iso8608:E,seed=5", &Default::default()).unwrap();
     let mut road = spec.road(&m, 5.0, 120.0).unwrap();
     let map = sim.output_map();
-    let rows: Vec<usize> = ["front_tyre", "rear_tyre", "seat-body"].iter().map(|n| map.row(n, OutputKind::Force).unwrap()).chain([map.row("seat-body", OutputKind::Deflection).unwrap(), map.row("seat", OutputKind::Acceleration).unwrap()]).collect();
+    let rows: Vec<usize> = ["front_tyre", "rear_tyre", "seat-body"]
+        .iter()
+        .map(|n| map.row(n, OutputKind::Force).unwrap())
+        .chain([map.row("seat-body", OutputKind::Deflection).unwrap(), map.row("seat", OutputKind::Acceleration).unwrap()])
+        .collect();
     let t = std::time::Instant::now();
     let lin = Simulator::new(&sys, 1000.0).run(&mut spec.road(&m, 5.0, 120.0).unwrap(), 120_000, &rows).unwrap();
     eprintln!("linear run: {:.2?}", t.elapsed());
@@ -392,10 +402,20 @@ fn half_car_over_class_e_flies_and_hits_its_stops() {
     let o = &run.outcome;
     eprintln!("class E, 5 m/s, 120 s: {} switches, {} configurations, {} steps redone, {took:.2?} (dev profile)", o.switches, o.configurations, o.steps_redone);
     for ty in &o.tyres {
-        eprintln!("  {}: {} flights, {:.3} s in the air ({:.2} %), longest {:.4} s", ty.link, ty.flights, ty.time_in_air_s, 100.0 * ty.fraction_in_air, ty.longest_flight_s);
+        eprintln!(
+            "  {}: {} flights, {:.3} s in the air ({:.2} %), longest {:.4} s",
+            ty.link,
+            ty.flights,
+            ty.time_in_air_s,
+            100.0 * ty.fraction_in_air,
+            ty.longest_flight_s
+        );
     }
     for st in &o.stops {
-        eprintln!("  {} {:?}: {} impacts ({:.0}/h), peak force {:.0} N, max speed {:.3} m/s", st.link, st.side, st.impacts, st.impacts_per_hour, st.peak_force_n, st.max_impact_speed_mps);
+        eprintln!(
+            "  {} {:?}: {} impacts ({:.0}/h), peak force {:.0} N, max speed {:.3} m/s",
+            st.link, st.side, st.impacts, st.impacts_per_hour, st.peak_force_n, st.max_impact_speed_mps
+        );
     }
     assert!(o.tyres.iter().any(|t| t.flights > 0), "a tyre leaves the road");
     assert!(o.stops.iter().any(|s| s.impacts > 0), "the seat hits a stop");

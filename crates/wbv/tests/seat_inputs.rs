@@ -233,7 +233,12 @@ fn every_class_generated_input_meets_its_tolerance_and_band_rms() {
                 worst = worst.max(t.deviation_of_peak(*f, *g).abs());
             }
         }
-        println!("{c}: periodogram worst deviation {:.5} of the peak, band r.m.s. {:.5} m/s² (target {target}), HVLab band filter {:.5} m/s²", worst, p.rms(f1, f2), hvlab_band_rms(&s.acceleration, s.sample_rate_hz, f1, f2, np));
+        println!(
+            "{c}: periodogram worst deviation {:.5} of the peak, band r.m.s. {:.5} m/s² (target {target}), HVLab band filter {:.5} m/s²",
+            worst,
+            p.rms(f1, f2),
+            hvlab_band_rms(&s.acceleration, s.sample_rate_hz, f1, f2, np)
+        );
         assert!(worst < 0.01, "{c}: worst deviation {worst} of the peak");
         let rms = p.rms(f1, f2);
         assert!((rms / target - 1.0).abs() < 0.01, "{c}: band r.m.s. by the spectrum {rms} vs {target}");

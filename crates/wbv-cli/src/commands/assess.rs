@@ -10,7 +10,7 @@ use serde::Serialize;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use wbv_iso2631::assessment::{Assessment, Assessor, AxisSpec, AxisTrace, DeclaredUnits, Setup, ShockRequest};
-use wbv_iso2631::record::{parse_mapping, CsvOptions, CsvRecord, RecordSource, TimeUnit, Units, WavOptions, TIME_COLUMN_NAMES, WavRecord};
+use wbv_iso2631::record::{parse_mapping, CsvOptions, CsvRecord, RecordSource, TimeUnit, Units, WavOptions, WavRecord, TIME_COLUMN_NAMES};
 use wbv_iso2631::{Axis, Position, Purpose, Weighting};
 
 /// Samples per axis read and processed at a time.

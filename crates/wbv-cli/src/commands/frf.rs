@@ -219,7 +219,13 @@ pub fn compute(args: &FrfArgs) -> Result<FrfSummary> {
         let occ = occupant_response(&model, &head, &f)?;
         outputs.push(Curve::new("seat-to-head".into(), format!("'{head}' acceleration over seat acceleration"), "1".into(), occ.seat_to_head, &f));
         let iso = f.iter().map(|&fk| iso5982_seat_to_head(fk)).collect();
-        outputs.push(Curve::new("ISO 5982 mean".into(), "ISO 5982:2001 Annex C fitted mean seat-to-head transmissibility (adults 49–93 kg, no backrest; defined 0.5–20 Hz)".into(), "1".into(), iso, &f));
+        outputs.push(Curve::new(
+            "ISO 5982 mean".into(),
+            "ISO 5982:2001 Annex C fitted mean seat-to-head transmissibility (adults 49–93 kg, no backrest; defined 0.5–20 Hz)".into(),
+            "1".into(),
+            iso,
+            &f,
+        ));
         let cmp = compare_with_iso5982(&model, Some(&head), 200)?;
         notes.push(format!(
             "ISO 5982:2001 Annex C fitted mean seat-to-head transmissibility (peak {:.2} at {:.2} Hz; drawn over the whole grid, defined over 0.5–20 Hz). This occupant against it over 0.5–20 Hz: r.m.s. difference {:.3}, largest {:+.3} at {:.2} Hz; its peak {:.2} at {:.2} Hz. ISO 5982 gives a range, not a tolerance: no pass or fail.",
@@ -280,7 +286,13 @@ pub fn write_outputs(dir: &Path, s: &FrfSummary) -> Result<()> {
         // bare "magnitude" beside a unit that is not one of a ratio.
         let mut names: Vec<&str> = members.iter().map(|c| c.name.as_str()).collect();
         names.dedup();
-        let what = if *unit == "1" { "transmissibility (ratio)".to_string() } else if names.len() == 1 { format!("{} ({unit})", names[0]) } else { format!("{} ({unit})", names.join(", ")) };
+        let what = if *unit == "1" {
+            "transmissibility (ratio)".to_string()
+        } else if names.len() == 1 {
+            format!("{} ({unit})", names[0])
+        } else {
+            format!("{} ({unit})", names.join(", "))
+        };
         let mag = Chart {
             title: &format!("{}: {what}", s.model),
             x_label: "frequency (Hz)",

@@ -634,7 +634,8 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         }
         return Ok(());
     }
-    let (outcome, written) = with_output(&args.output, || simulate(model, &args.road, &args.options, args.nonlinear), |dir, o| write_outputs(dir, o, None, args.png, true))?;
+    let (outcome, written) =
+        with_output(&args.output, || simulate(model, &args.road, &args.options, args.nonlinear), |dir, o| write_outputs(dir, o, None, args.png, true))?;
     if args.output.json {
         print_json(&outcome.summary)?;
     } else {

@@ -16,8 +16,7 @@ use std::path::Path;
 pub use super::time::TIME_JITTER_TOLERANCE_PERCENT;
 
 /// Time column names looked for when none is given (case-insensitive), in this order.
-pub const TIME_COLUMN_NAMES: [&str; 12] =
-    ["t", "time", "time_s", "t_s", "time (s)", "time [s]", "time[s]", "t_ms", "time_ms", "time (ms)", "time [ms]", "time[ms]"];
+pub const TIME_COLUMN_NAMES: [&str; 12] = ["t", "time", "time_s", "t_s", "time (s)", "time [s]", "time[s]", "t_ms", "time_ms", "time (ms)", "time [ms]", "time[ms]"];
 
 /// Data rows read ahead when the record is opened: the rate is the mean interval of these
 /// rows (checked against the whole record's at the end), their median step is the reference
@@ -194,7 +193,15 @@ impl RowPlan {
 
     /// The slow path: a row with quoted fields.
     #[cold]
-    fn parse_quoted(&self, line: &[u8], vals: &mut [f64], t: &mut f64, saw_comma: &mut bool, mut quantum: Option<&mut f64>, ranges: &mut Vec<Range<usize>>) -> Result<(), RowError> {
+    fn parse_quoted(
+        &self,
+        line: &[u8],
+        vals: &mut [f64],
+        t: &mut f64,
+        saw_comma: &mut bool,
+        mut quantum: Option<&mut f64>,
+        ranges: &mut Vec<Range<usize>>,
+    ) -> Result<(), RowError> {
         split_fields(line, self.delim, ranges);
         let mut n = ranges.len();
         while n > self.header_named && line[ranges[n - 1].clone()].trim_ascii().is_empty() {
@@ -282,7 +289,9 @@ fn read_header(file: &str, lines: &mut LineReader<File>) -> Result<CsvHeader, Is
         // A header such as "t x y z" or "t|x|y|z": name the delimiter rather than take it
         // for one column.
         let s = String::from_utf8_lossy(text);
-        let known = |n: &str| TIME_COLUMN_NAMES.iter().any(|t| t.eq_ignore_ascii_case(n)) || Axis::ALL.iter().any(|&a| default_names(a).iter().any(|d| d.eq_ignore_ascii_case(n)));
+        let known = |n: &str| {
+            TIME_COLUMN_NAMES.iter().any(|t| t.eq_ignore_ascii_case(n)) || Axis::ALL.iter().any(|&a| default_names(a).iter().any(|d| d.eq_ignore_ascii_case(n)))
+        };
         for d in ['|', ' '] {
             let parts: Vec<&str> = s.split(d).map(str::trim).filter(|p| !p.is_empty()).collect();
             if parts.len() >= 2 && (d == '|' || parts.iter().all(|p| known(p))) {
@@ -592,7 +601,13 @@ impl CsvRecord {
                 if !unit_stated && median > MS_SUSPECT_STEP && (whole || 1.0 / median < MS_SUSPECT_BELOW_HZ) {
                     let as_ms = 1000.0 / median;
                     if (MS_PLAUSIBLE_HZ.0..=MS_PLAUSIBLE_HZ.1).contains(&as_ms) {
-                        return Err(Iso2631Error::TimeLooksLikeMs { file: self.file.clone(), column: self.header[tc].clone(), step: median, rate_if_s_hz: 1.0 / median, rate_if_ms_hz: as_ms });
+                        return Err(Iso2631Error::TimeLooksLikeMs {
+                            file: self.file.clone(),
+                            column: self.header[tc].clone(),
+                            step: median,
+                            rate_if_s_hz: 1.0 / median,
+                            rate_if_ms_hz: as_ms,
+                        });
                     }
                 }
                 let f = self.time_factor;
@@ -691,9 +706,16 @@ impl CsvRecord {
             return Err(match e {
                 RowError::Cell(field) => {
                     let cell = self.plan.cell_text(text, field);
-                    Iso2631Error::NotANumber { file: self.file.clone(), line: line_no, column: self.header.get(field).cloned().unwrap_or_else(|| format!("#{}", field + 1)), cell }
+                    Iso2631Error::NotANumber {
+                        file: self.file.clone(),
+                        line: line_no,
+                        column: self.header.get(field).cloned().unwrap_or_else(|| format!("#{}", field + 1)),
+                        cell,
+                    }
                 }
-                RowError::Count(found) => Iso2631Error::FieldCount { file: self.file.clone(), line: line_no, found, expected: self.plan.header_named, delimiter: self.plan.delim as char },
+                RowError::Count(found) => {
+                    Iso2631Error::FieldCount { file: self.file.clone(), line: line_no, found, expected: self.plan.header_named, delimiter: self.plan.delim as char }
+                }
             });
         }
         if let Some(tc) = self.time_col {
@@ -746,7 +768,11 @@ impl CsvRecord {
         }
         self.finished = true;
         if self.plan.delim != b',' {
-            self.findings.push(RecordFinding { axis: None, source: None, kind: FindingKind::Delimiter { delimiter: self.plan.delim as char, decimal_comma: self.saw_comma } });
+            self.findings.push(RecordFinding {
+                axis: None,
+                source: None,
+                kind: FindingKind::Delimiter { delimiter: self.plan.delim as char, decimal_comma: self.saw_comma },
+            });
         }
         if let Some(t) = &self.time {
             let f = t.finish(self.rate, self.rate_given)?;

@@ -13,8 +13,8 @@ mod wav;
 
 pub use self::csv::{CsvHeader, CsvOptions, CsvRecord, TIME_COLUMN_NAMES, TIME_JITTER_TOLERANCE_PERCENT, WINDOW_ROWS};
 pub use self::findings::{
-    Extreme, FindingKind, RecordFinding, TimeGap, CLIP_MIN_PILE_UP, CLIP_MIN_RUN, FIRST_LISTED, GAP_FACTOR, RATE_DIFFERS_TOLERANCE,
-    RATE_REVISED_TOLERANCE, UNIT_MEAN_TOLERANCE,
+    Extreme, FindingKind, RecordFinding, TimeGap, CLIP_MIN_PILE_UP, CLIP_MIN_RUN, FIRST_LISTED, GAP_FACTOR, RATE_DIFFERS_TOLERANCE, RATE_REVISED_TOLERANCE,
+    UNIT_MEAN_TOLERANCE,
 };
 pub use self::wav::{WavOptions, WavRecord};
 

@@ -316,8 +316,7 @@ mod tests {
         let text = b"\xEF\xBB\xBFa,b\r\n1,2\n\n# c\n3,4";
         for chunk in [1, 2, 3, 5, 64] {
             let got = lines(text, chunk);
-            let want: Vec<(u64, Vec<u8>)> =
-                vec![(1, b"a,b".to_vec()), (2, b"1,2".to_vec()), (3, b"".to_vec()), (4, b"# c".to_vec()), (5, b"3,4".to_vec())];
+            let want: Vec<(u64, Vec<u8>)> = vec![(1, b"a,b".to_vec()), (2, b"1,2".to_vec()), (3, b"".to_vec()), (4, b"# c".to_vec()), (5, b"3,4".to_vec())];
             assert_eq!(got, want, "chunk {chunk}");
         }
     }
@@ -350,7 +349,9 @@ mod tests {
 
     #[test]
     fn the_decimal_fast_path_agrees_with_the_standard_library_or_declines() {
-        for text in ["0.719588", "-9.845474", "1234.567", "0", "-0", "+3.5", "17.", ".25", "0.30000000000000004", "9007199254740993", "1e3", "abc", "", "-", "1.2.3", "12 ", " 7"] {
+        for text in
+            ["0.719588", "-9.845474", "1234.567", "0", "-0", "+3.5", "17.", ".25", "0.30000000000000004", "9007199254740993", "1e3", "abc", "", "-", "1.2.3", "12 ", " 7"]
+        {
             let line = format!("{text};5");
             match scan_decimal(line.as_bytes(), 0, b';', true, &mut false) {
                 Some((v, end)) => {

@@ -61,8 +61,22 @@ struct Shape {
 
 impl Shape {
     fn of(sec: &AnalogSection) -> Shape {
-        let dc_zeros = if sec.n[0] == 0.0 { if sec.n[1] == 0.0 { 2 } else { 1 } } else { 0 };
-        let poles = if sec.d[2] != 0.0 { 2 } else if sec.d[1] != 0.0 { 1 } else { 0 };
+        let dc_zeros = if sec.n[0] == 0.0 {
+            if sec.n[1] == 0.0 {
+                2
+            } else {
+                1
+            }
+        } else {
+            0
+        };
+        let poles = if sec.d[2] != 0.0 {
+            2
+        } else if sec.d[1] != 0.0 {
+            1
+        } else {
+            0
+        };
         Shape { dc_zeros, poles }
     }
     fn n_num(&self) -> usize {
@@ -138,11 +152,7 @@ fn initial(sec: &AnalogSection, shape: Shape, fs: f64) -> Biquad {
     // (1 − z1 z⁻¹)(1 − z2 z⁻¹); the pair is real or conjugate, so the coefficients are real.
     let b = [1.0, -(zeros[0] + zeros[1]).re, (zeros[0] * zeros[1]).re];
     let unit_gain = Biquad { b, a };
-    let w_ref = if shape.dc_zeros == 0 {
-        1e-9
-    } else {
-        (10.0 * corner_rad_s(sec) * t).min(0.5 * PI)
-    };
+    let w_ref = if shape.dc_zeros == 0 { 1e-9 } else { (10.0 * corner_rad_s(sec) * t).min(0.5 * PI) };
     let ha = sec.eval(C64::new(0.0, w_ref * fs)).norm();
     let hd = unit_gain.response_at(w_ref).norm();
     let g = if hd > 0.0 && ha.is_finite() { ha / hd } else { 1.0 };
@@ -152,7 +162,15 @@ fn initial(sec: &AnalogSection, shape: Shape, fs: f64) -> Biquad {
 /// Natural frequency of the section's denominator, rad/s (or of its numerator when the
 /// denominator is constant).
 fn corner_rad_s(sec: &AnalogSection) -> f64 {
-    let w = |p: [f64; 3]| if p[2] > 0.0 { (p[0] / p[2]).sqrt() } else if p[1] > 0.0 { p[0] / p[1] } else { 0.0 };
+    let w = |p: [f64; 3]| {
+        if p[2] > 0.0 {
+            (p[0] / p[2]).sqrt()
+        } else if p[1] > 0.0 {
+            p[0] / p[1]
+        } else {
+            0.0
+        }
+    };
     let wd = w(sec.d);
     if wd > 0.0 {
         wd

@@ -91,22 +91,12 @@ pub fn check(w: Weighting, fs_hz: f64) -> ToleranceReport {
             worst_phase_rad: f64::INFINITY,
             worst_phase_at_hz: ihi,
             checked_to_hz: 0.0,
-            reason: Some(format!(
-                "at {fs_hz} Hz the Nyquist frequency, {nyq:.4} Hz, is below the upper end of the inner tolerance band, {ihi:.4} Hz"
-            )),
+            reason: Some(format!("at {fs_hz} Hz the Nyquist frequency, {nyq:.4} Hz, is below the upper end of the inner tolerance band, {ihi:.4} Hz")),
         };
     }
     let d = DigitalWeighting::design_unchecked(w, fs_hz);
     let top = ohi.min(nyq * (1.0 - 1e-6));
-    let mut rep = ToleranceReport {
-        pass: true,
-        worst_deviation: 0.0,
-        worst_at_hz: 0.0,
-        worst_phase_rad: 0.0,
-        worst_phase_at_hz: 0.0,
-        checked_to_hz: top,
-        reason: None,
-    };
+    let mut rep = ToleranceReport { pass: true, worst_deviation: 0.0, worst_at_hz: 0.0, worst_phase_rad: 0.0, worst_phase_at_hz: 0.0, checked_to_hz: top, reason: None };
     let mut first_fail: Option<String> = None;
     for f in check_grid(olo, top) {
         let q = d.complex_response(f) / w.analog_complex(f);

@@ -44,7 +44,11 @@ pub fn occupant_on_rigid_seat(model: &Model) -> Result<OccupantModel> {
     }
     let seat = model
         .seat_body()
-        .ok_or_else(|| WbvError::Option("the model names no seat (model.seat, or a body named 'seat') and is not an occupant part on one contact: the occupant cannot be found".into()))?
+        .ok_or_else(|| {
+            WbvError::Option(
+                "the model names no seat (model.seat, or a body named 'seat') and is not an occupant part on one contact: the occupant cannot be found".into(),
+            )
+        })?
         .to_string();
     if model.body_index(&seat).is_none() {
         return Err(WbvError::Option(format!("the seat '{seat}' is not a body of the model")));
@@ -178,18 +182,16 @@ impl OccupantModel {
         let mut seen: Vec<String> = Vec::new();
         let mut last = Vec::new();
         while !level.is_empty() {
-            let next: Vec<String> = self
-                .model
-                .links
-                .iter()
-                .filter(|l| level.contains(&l.lower) && !seen.contains(&l.upper) && !level.contains(&l.upper))
-                .map(|l| l.upper.clone())
-                .fold(Vec::new(), |mut v, u| {
-                    if !v.contains(&u) {
-                        v.push(u);
-                    }
-                    v
-                });
+            let next: Vec<String> =
+                self.model.links.iter().filter(|l| level.contains(&l.lower) && !seen.contains(&l.upper) && !level.contains(&l.upper)).map(|l| l.upper.clone()).fold(
+                    Vec::new(),
+                    |mut v, u| {
+                        if !v.contains(&u) {
+                            v.push(u);
+                        }
+                        v
+                    },
+                );
             seen.extend(next.iter().cloned());
             if !next.is_empty() {
                 last = next.clone();

@@ -72,8 +72,9 @@ pub fn parse_model_with(source: &ModelSource, sets: &[String], swaps: &Swaps) ->
     // Re-serialising loses spans, so schema errors are first checked on the original text
     // (where lines are meaningful) and only then on the overridden table.
     let _: Model = toml::from_str(&source.text).map_err(|e| parse_error(source, &e))?;
-    let mut model: Model =
-        toml::Value::Table(table).try_into().map_err(|e: toml::de::Error| WbvError::Parse { source_name: with_sets(&source.name, sets), message: decorate(e.message()) })?;
+    let mut model: Model = toml::Value::Table(table)
+        .try_into()
+        .map_err(|e: toml::de::Error| WbvError::Parse { source_name: with_sets(&source.name, sets), message: decorate(e.message()) })?;
     validate::validate(&model).map_err(|message| {
         // With overrides the value at fault may be one of them, not the file's line.
         let line = if sets.is_empty() { locate(&source.text, &message) } else { None };
@@ -109,8 +110,9 @@ fn record_sets(model: &mut Model, applied: Vec<String>) {
 fn finish(source: &ModelSource, composed: Model, sets: &[String]) -> Result<Model> {
     let mut table = toml::Table::try_from(&composed).map_err(|e| WbvError::Parse { source_name: source.name.clone(), message: e.to_string() })?;
     let applied = sets.iter().map(|set| overrides::apply(&mut table, set)).collect::<Result<Vec<_>>>()?;
-    let mut model: Model =
-        toml::Value::Table(table).try_into().map_err(|e: toml::de::Error| WbvError::Parse { source_name: with_sets(&source.name, sets), message: decorate(e.message()) })?;
+    let mut model: Model = toml::Value::Table(table)
+        .try_into()
+        .map_err(|e: toml::de::Error| WbvError::Parse { source_name: with_sets(&source.name, sets), message: decorate(e.message()) })?;
     validate::validate(&model).map_err(|message| WbvError::Invalid { source_name: format!("{} (composed from parts)", with_sets(&source.name, sets)), message })?;
     record_sets(&mut model, applied);
     Ok(model)

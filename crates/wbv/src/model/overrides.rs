@@ -8,7 +8,23 @@ use crate::error::{Result, WbvError};
 
 const BODY_FIELDS: &[&str] = &["mass", "pitch_inertia", "roll_inertia", "symbol", "coordinate", "note"];
 const LINK_FIELDS: &[&str] = &[
-    "k", "c", "upper", "lower", "k_symbol", "c_symbol", "note", "upper_at.x", "upper_at.y", "lower_at.x", "lower_at.y", "contact", "stops.extension", "stops.compression", "stops.k", "stops.c", "stops.from",
+    "k",
+    "c",
+    "upper",
+    "lower",
+    "k_symbol",
+    "c_symbol",
+    "note",
+    "upper_at.x",
+    "upper_at.y",
+    "lower_at.x",
+    "lower_at.y",
+    "contact",
+    "stops.extension",
+    "stops.compression",
+    "stops.k",
+    "stops.c",
+    "stops.from",
 ];
 const CONTACT_FIELDS: &[&str] = &["x", "delay", "track", "symbol"];
 

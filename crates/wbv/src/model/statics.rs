@@ -128,11 +128,8 @@ pub struct SagWarning {
 impl SagWarning {
     /// The warning for people.
     pub fn message(&self) -> String {
-        let what = if self.bound_is_stroke {
-            format!("its stroke of {:.3} m", self.bound_m)
-        } else {
-            format!("wbv's bound of {} m (links without a stroke)", self.bound_m)
-        };
+        let what =
+            if self.bound_is_stroke { format!("its stroke of {:.3} m", self.bound_m) } else { format!("wbv's bound of {} m (links without a stroke)", self.bound_m) };
         format!(
             "link '{}' deflects {:.3} m under gravity, more than {what}: check its stiffness and its unit (N/m); a real {} would sit on its stops",
             self.link,

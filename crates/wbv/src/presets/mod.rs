@@ -68,14 +68,11 @@ pub const PRESETS: &[Preset] = &[
 
 /// The preset with this name, or an error listing the known ones.
 pub fn find(name: &str) -> Result<&'static Preset> {
-    PRESETS
-        .iter()
-        .find(|p| p.name == name)
-        .ok_or_else(|| WbvError::UnknownPreset {
-            name: name.to_string(),
-            suggestion: crate::names::did_you_mean(name, PRESETS.iter().map(|p| p.name)),
-            known: PRESETS.iter().map(|p| p.name).collect::<Vec<_>>().join(", "),
-        })
+    PRESETS.iter().find(|p| p.name == name).ok_or_else(|| WbvError::UnknownPreset {
+        name: name.to_string(),
+        suggestion: crate::names::did_you_mean(name, PRESETS.iter().map(|p| p.name)),
+        known: PRESETS.iter().map(|p| p.name).collect::<Vec<_>>().join(", "),
+    })
 }
 
 /// Parses a preset with `--set` overrides applied.

@@ -306,11 +306,7 @@ fn parse_term(term: &str, defaults: &RoadDefaults, dir: Option<&Path>) -> Result
             Some((k, v)) => {
                 let k = k.trim().to_string();
                 if !known.contains(&k.as_str()) {
-                    return Err(ctx(format!(
-                        "unknown parameter '{k}'{}; {kind} takes {}",
-                        crate::names::did_you_mean(&k, known.iter().copied()),
-                        known.join(", ")
-                    )));
+                    return Err(ctx(format!("unknown parameter '{k}'{}; {kind} takes {}", crate::names::did_you_mean(&k, known.iter().copied()), known.join(", "))));
                 }
                 if kv.iter().any(|(x, _)| *x == k) {
                     return Err(ctx(format!("parameter '{k}' is given twice")));

@@ -134,8 +134,10 @@ pub struct ClassSpec {
     pub note: Option<&'static str>,
 }
 
-const EM_MACHINES: &str = "not stated: ISO 7096:2000 assigns its machines to EM1–EM9 in a table that is not public (the machines it covers: InputClass::standard().scope())";
-const IT_MACHINES: &str = "not stated: EN 13490:2001 assigns the EN 13059 truck categories to IT1–IT4 in a table that is not public (the categories it covers: InputClass::standard().scope())";
+const EM_MACHINES: &str =
+    "not stated: ISO 7096:2000 assigns its machines to EM1–EM9 in a table that is not public (the machines it covers: InputClass::standard().scope())";
+const IT_MACHINES: &str =
+    "not stated: EN 13490:2001 assigns the EN 13059 truck categories to IT1–IT4 in a table that is not public (the categories it covers: InputClass::standard().scope())";
 const EM7_NOTE: &str = "hvtestsignal.m scales EM7 to 2.36 m/s² over 0.89–11.22 Hz; hvtestspectrum.m gives EM7 exactly AG1's PSD (the same shape and scale 9.25), whose r.m.s. over that band is 2.26 m/s², 4.5 % lower. wbv follows the target r.m.s. 2.36 m/s² (the quantity the test is run to; the spectrum entry looks copied from AG1) and scales the PSD to it (scale 10.1 instead of 9.25).";
 
 const fn bw(order: u32, corner_hz: f64) -> Butterworth {

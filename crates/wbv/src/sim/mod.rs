@@ -11,10 +11,10 @@ mod stepping;
 pub mod validity;
 
 pub use discrete::Discrete;
-pub use piecewise::{simulate_nonlinear, NonlinearOutcome, NonlinearRun, PiecewiseSimulator};
 use fused::{FusedPlan, RoadSeries};
 pub use modal::{ModalStepper, Modes};
 use outputs::{History, OutputWeights};
+pub use piecewise::{simulate_nonlinear, NonlinearOutcome, NonlinearRun, PiecewiseSimulator};
 use response::Columns;
 pub use response::{peak, rms, RmsPeak, TimeResponse};
 use stepping::{step_dense, step_modal};

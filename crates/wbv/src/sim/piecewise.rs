@@ -332,15 +332,45 @@ impl PiecewiseSimulator {
         for (li, (l, lm)) in model.links.iter().zip(&sys.links).enumerate() {
             let d0 = statics.links[li].deflection_m;
             if l.contact == LinkContact::Unilateral {
-                elements.push(Element { kind: ElementKind::Tyre, link: li, name: lm.name.clone(), sign: 1.0, offset: d0, k: l.k, c: l.c, preload: l.k * d0, default_engaged: true });
+                elements.push(Element {
+                    kind: ElementKind::Tyre,
+                    link: li,
+                    name: lm.name.clone(),
+                    sign: 1.0,
+                    offset: d0,
+                    k: l.k,
+                    c: l.c,
+                    preload: l.k * d0,
+                    default_engaged: true,
+                });
             }
             if let Some(s) = &l.stops {
                 let (ext, comp) = s.from_equilibrium(d0);
                 if let Some(c) = comp {
-                    elements.push(Element { kind: ElementKind::CompressionStop, link: li, name: lm.name.clone(), sign: 1.0, offset: c, k: s.k, c: s.c, preload: 0.0, default_engaged: false });
+                    elements.push(Element {
+                        kind: ElementKind::CompressionStop,
+                        link: li,
+                        name: lm.name.clone(),
+                        sign: 1.0,
+                        offset: c,
+                        k: s.k,
+                        c: s.c,
+                        preload: 0.0,
+                        default_engaged: false,
+                    });
                 }
                 if let Some(e) = ext {
-                    elements.push(Element { kind: ElementKind::ExtensionStop, link: li, name: lm.name.clone(), sign: -1.0, offset: e, k: s.k, c: s.c, preload: 0.0, default_engaged: false });
+                    elements.push(Element {
+                        kind: ElementKind::ExtensionStop,
+                        link: li,
+                        name: lm.name.clone(),
+                        sign: -1.0,
+                        offset: e,
+                        k: s.k,
+                        c: s.c,
+                        preload: 0.0,
+                        default_engaged: false,
+                    });
                 }
             }
         }
@@ -413,7 +443,13 @@ impl PiecewiseSimulator {
     }
 
     fn describe_mask(&self, mask: u64) -> String {
-        let on: Vec<String> = self.elements.iter().enumerate().filter(|(i, e)| e.kind != ElementKind::Tyre && mask >> i & 1 == 1).map(|(_, e)| format!("the {} of '{}'", e.kind.describe(), e.name)).collect();
+        let on: Vec<String> = self
+            .elements
+            .iter()
+            .enumerate()
+            .filter(|(i, e)| e.kind != ElementKind::Tyre && mask >> i & 1 == 1)
+            .map(|(_, e)| format!("the {} of '{}'", e.kind.describe(), e.name))
+            .collect();
         if on.is_empty() {
             "every tyre on the road".into()
         } else {
@@ -590,7 +626,16 @@ impl PiecewiseSimulator {
     }
 
     #[allow(clippy::too_many_arguments)]
-    fn drive(&self, road: &mut dyn RoadInput, samples: usize, rows: &[usize], data: &mut [MaybeUninit<f64>], ld: usize, stats: &mut [RmsPeak], track: &mut Tracker) -> Result<()> {
+    fn drive(
+        &self,
+        road: &mut dyn RoadInput,
+        samples: usize,
+        rows: &[usize],
+        data: &mut [MaybeUninit<f64>],
+        ld: usize,
+        stats: &mut [RmsPeak],
+        track: &mut Tracker,
+    ) -> Result<()> {
         let (nc, nc1, n) = (self.nc, self.nc + 1, self.n);
         let mut u = vec![0.0; nc1 * (BLOCK + 1)];
         let mut ud = vec![0.0; nc1 * (BLOCK + 1)];
@@ -780,7 +825,15 @@ impl PiecewiseSimulator {
     /// Redoes the step from `t0` (state x in `cfg`, road u at its start and slope r) on the exact
     /// solution: finds each switching instant, switches, goes on to the step's end. `None` when
     /// nothing switches (the stepped state stands).
-    fn resolve_step(&self, mut cfg: Arc<Config>, mut x: DVector<f64>, u0: &[f64], r: &[f64], t0: f64, track: &mut Tracker) -> Result<Option<(Arc<Config>, DVector<f64>)>> {
+    fn resolve_step(
+        &self,
+        mut cfg: Arc<Config>,
+        mut x: DVector<f64>,
+        u0: &[f64],
+        r: &[f64],
+        t0: f64,
+        track: &mut Tracker,
+    ) -> Result<Option<(Arc<Config>, DVector<f64>)>> {
         let h = self.dt;
         let mut tau = 0.0;
         let mut switched = false;
@@ -931,7 +984,17 @@ impl PiecewiseSimulator {
 
 /// Adds a spring k and damper c along gradient `sign·a` (on contact `contact`) to the matrices.
 #[allow(clippy::too_many_arguments)]
-fn add_link(k: &mut DMatrix<f64>, c: &mut DMatrix<f64>, bk: &mut DMatrix<f64>, bc: &mut DMatrix<f64>, a: &DVector<f64>, contact: Option<usize>, kl: f64, cl: f64, _sign: f64) {
+fn add_link(
+    k: &mut DMatrix<f64>,
+    c: &mut DMatrix<f64>,
+    bk: &mut DMatrix<f64>,
+    bc: &mut DMatrix<f64>,
+    a: &DVector<f64>,
+    contact: Option<usize>,
+    kl: f64,
+    cl: f64,
+    _sign: f64,
+) {
     // sign² = 1: the same matrices whichever way the gap is measured.
     let n = a.len();
     let aat = a * a.transpose();
@@ -1004,7 +1067,11 @@ fn sign_after(p: &[f64], t: f64, tol: f64) -> f64 {
             return dv.signum();
         }
     }
-    if v == 0.0 { 1.0 } else { v.signum() }
+    if v == 0.0 {
+        1.0
+    } else {
+        v.signum()
+    }
 }
 
 /// The first τ in (a, b] where polynomial f changes sign (past its tolerance), by bracketing
@@ -1215,7 +1282,14 @@ struct Tracker {
 
 impl Tracker {
     fn new(elements: &[Element]) -> Tracker {
-        Tracker { open: vec![None; elements.len()], intervals: Vec::new(), peak_force: vec![0.0; elements.len()], switches: 0, redone: 0, default: elements.iter().map(|e| e.default_engaged).collect() }
+        Tracker {
+            open: vec![None; elements.len()],
+            intervals: Vec::new(),
+            peak_force: vec![0.0; elements.len()],
+            switches: 0,
+            redone: 0,
+            default: elements.iter().map(|e| e.default_engaged).collect(),
+        }
     }
 
     /// Element `i` became `engaged` at `t` with gap rate `speed`, its gap `closed` or not.

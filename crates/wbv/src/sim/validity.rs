@@ -125,7 +125,11 @@ impl ValidityWarning {
     pub fn message(&self) -> String {
         match self {
             ValidityWarning::LiftOff { link, fraction, min_load_n, basis, unilateral } => {
-                let advice = if *unilateral { "simulate with --nonlinear".to_string() } else { format!("the linear model lets it pull; declare contact = \"unilateral\" on '{link}' and simulate with --nonlinear") };
+                let advice = if *unilateral {
+                    "simulate with --nonlinear".to_string()
+                } else {
+                    format!("the linear model lets it pull; declare contact = \"unilateral\" on '{link}' and simulate with --nonlinear")
+                };
                 let load = match basis {
                     Basis::Random => String::new(),
                     _ => format!(" (its total load falls to {min_load_n:.0} N)"),
@@ -201,7 +205,13 @@ impl LinearValidity {
                     min = min.min(load);
                     neg += (load < 0.0) as usize;
                 }
-                Some(TyreCheck { link: st.name.clone(), static_load_n: static_load, min_load_n: min, lift_off_fraction: neg as f64 / samples, unilateral: l.contact == crate::model::LinkContact::Unilateral })
+                Some(TyreCheck {
+                    link: st.name.clone(),
+                    static_load_n: static_load,
+                    min_load_n: min,
+                    lift_off_fraction: neg as f64 / samples,
+                    unilateral: l.contact == crate::model::LinkContact::Unilateral,
+                })
             })
             .collect();
         let travel = stop_links(model, statics)
@@ -213,7 +223,14 @@ impl LinearValidity {
                     down = down.max(-x);
                     beyond += (ext.is_some_and(|e| x > e) || comp.is_some_and(|c| -x > c)) as usize;
                 }
-                Some(TravelCheck { link: st.name.clone(), extension_m: ext, compression_m: comp, max_extension_m: up, max_compression_m: down, beyond_fraction: beyond as f64 / samples })
+                Some(TravelCheck {
+                    link: st.name.clone(),
+                    extension_m: ext,
+                    compression_m: comp,
+                    max_extension_m: up,
+                    max_compression_m: down,
+                    beyond_fraction: beyond as f64 / samples,
+                })
             })
             .collect();
         finish(Basis::TimeRun, tyres, travel, statics)
@@ -228,7 +245,13 @@ impl LinearValidity {
             .filter_map(|(l, st)| {
                 let a = amplitude(&st.name, OutputKind::Force)?;
                 let static_load = -st.force_n;
-                Some(TyreCheck { link: st.name.clone(), static_load_n: static_load, min_load_n: static_load - a, lift_off_fraction: above(static_load, a), unilateral: l.contact == crate::model::LinkContact::Unilateral })
+                Some(TyreCheck {
+                    link: st.name.clone(),
+                    static_load_n: static_load,
+                    min_load_n: static_load - a,
+                    lift_off_fraction: above(static_load, a),
+                    unilateral: l.contact == crate::model::LinkContact::Unilateral,
+                })
             })
             .collect();
         let travel = stop_links(model, statics)
@@ -248,14 +271,27 @@ impl LinearValidity {
             .filter_map(|(l, st)| {
                 let s = rms(&st.name, OutputKind::Force)?;
                 let static_load = -st.force_n;
-                Some(TyreCheck { link: st.name.clone(), static_load_n: static_load, min_load_n: static_load - 3.0 * s, lift_off_fraction: normal_tail(static_load, s), unilateral: l.contact == crate::model::LinkContact::Unilateral })
+                Some(TyreCheck {
+                    link: st.name.clone(),
+                    static_load_n: static_load,
+                    min_load_n: static_load - 3.0 * s,
+                    lift_off_fraction: normal_tail(static_load, s),
+                    unilateral: l.contact == crate::model::LinkContact::Unilateral,
+                })
             })
             .collect();
         let travel = stop_links(model, statics)
             .filter_map(|(ext, comp, st)| {
                 let s = rms(&st.name, OutputKind::Deflection)?;
                 let beyond = ext.map_or(0.0, |e| normal_tail(e, s)) + comp.map_or(0.0, |c| normal_tail(c, s));
-                Some(TravelCheck { link: st.name.clone(), extension_m: ext, compression_m: comp, max_extension_m: 3.0 * s, max_compression_m: 3.0 * s, beyond_fraction: beyond })
+                Some(TravelCheck {
+                    link: st.name.clone(),
+                    extension_m: ext,
+                    compression_m: comp,
+                    max_extension_m: 3.0 * s,
+                    max_compression_m: 3.0 * s,
+                    beyond_fraction: beyond,
+                })
             })
             .collect();
         finish(Basis::Random, tyres, travel, statics)
@@ -292,10 +328,12 @@ fn tyres<'a>(model: &'a Model, statics: &'a Statics) -> impl Iterator<Item = (&'
 
 /// The links with stops: (extension travel, compression travel) from the equilibrium, m.
 fn stop_links<'a>(model: &'a Model, statics: &'a Statics) -> impl Iterator<Item = (Option<f64>, Option<f64>, &'a crate::model::statics::LinkStatic)> {
-    model.links.iter().zip(&statics.links).filter_map(|(l, st)| l.stops.map(|s| {
-        let (e, c) = s.from_equilibrium(st.deflection_m);
-        (e, c, st)
-    }))
+    model.links.iter().zip(&statics.links).filter_map(|(l, st)| {
+        l.stops.map(|s| {
+            let (e, c) = s.from_equilibrium(st.deflection_m);
+            (e, c, st)
+        })
+    })
 }
 
 fn finish(basis: Basis, tyres: Vec<TyreCheck>, travel: Vec<TravelCheck>, statics: &Statics) -> LinearValidity {
@@ -382,7 +420,16 @@ mod tests {
     /// erfc against tabulated values (Abramowitz & Stegun 7.1; erfc 3 and 5 from the series).
     #[test]
     fn erfc_matches_tabulated_values() {
-        for (x, want) in [(0.0, 1.0), (0.5, 0.4795001221869535), (1.0, 0.15729920705028513), (2.0, 4.677734981047266e-3), (2.5, 4.069520174449590e-4), (3.0, 2.209049699858544e-5), (5.0, 1.537459794428035e-12), (-1.0, 1.8427007929497148)] {
+        for (x, want) in [
+            (0.0, 1.0),
+            (0.5, 0.4795001221869535),
+            (1.0, 0.15729920705028513),
+            (2.0, 4.677734981047266e-3),
+            (2.5, 4.069520174449590e-4),
+            (3.0, 2.209049699858544e-5),
+            (5.0, 1.537459794428035e-12),
+            (-1.0, 1.8427007929497148),
+        ] {
             let got = erfc(x);
             assert!((got - want).abs() <= 1e-12 * want, "erfc({x}) = {got:e}, want {want:e}");
         }
