@@ -6,7 +6,7 @@ mod support;
 
 use support::{model, Step};
 use wbv::assembly::OutputKind;
-use wbv::model::{parse_model, ModelSource, Statics, STANDARD_GRAVITY};
+use wbv::model::{Statics, STANDARD_GRAVITY};
 use wbv::road::{RoadInput, SineRoad, SineSpec};
 use wbv::sim::piecewise::{ElementKind, PiecewiseSimulator};
 use wbv::sim::Simulator;
@@ -200,8 +200,8 @@ impl SeatLaw {
     }
     fn accel(&self, d: f64, v: f64, engaged: [bool; 2]) -> f64 {
         let mut f = -(self.k * d + self.c * v);
-        for side in 0..2 {
-            if engaged[side] {
+        for (side, &on) in engaged.iter().enumerate() {
+            if on {
                 let (_, phi) = self.stop(side, d, v);
                 // φ acts against the gap's direction: +φ pushes up for compression, down for extension.
                 f += if side == 0 { -phi } else { phi };
@@ -386,7 +386,7 @@ fn half_car_over_class_e_flies_and_hits_its_stops() {
         .chain([map.row("seat-body", OutputKind::Deflection).unwrap(), map.row("seat", OutputKind::Acceleration).unwrap()])
         .collect();
     let t = std::time::Instant::now();
-    let lin = Simulator::new(&sys, 1000.0).run(&mut spec.road(&m, 5.0, 120.0).unwrap(), 120_000, &rows).unwrap();
+    let _linear = Simulator::new(&sys, 1000.0).run(&mut spec.road(&m, 5.0, 120.0).unwrap(), 120_000, &rows).unwrap();
     eprintln!("linear run: {:.2?}", t.elapsed());
     let t = std::time::Instant::now();
     let run = sim.run(&mut road, 120_000, &rows).unwrap();

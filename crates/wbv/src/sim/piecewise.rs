@@ -44,12 +44,16 @@ use crate::assembly::{LinearSystem, OutputKind, OutputMap, StateSpace};
 use crate::error::{Result, WbvError};
 use crate::model::{LinkContact, Model, Statics};
 use crate::road::RoadInput;
+
 use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
 use std::collections::HashMap;
 use std::mem::MaybeUninit;
 use std::sync::{Arc, Mutex};
 use thiserror::Error;
+
+/// How a configuration's output weights are formed from its output matrix (modal or dense).
+type WeightsOf = Box<dyn Fn(&DMatrix<f64>) -> DMatrix<f64>>;
 
 /// Why a piecewise-linear run cannot go on.
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -516,7 +520,7 @@ impl PiecewiseSimulator {
         }
         let aug = StateSpace { a: ss.a.clone(), b: b.clone() };
         let d = Discrete::new(&aug, self.dt);
-        let (stepper, width, weights_of): (Stepper, usize, Box<dyn Fn(&DMatrix<f64>) -> DMatrix<f64>>) = match Modes::new(&ss.a) {
+        let (stepper, width, weights_of): (Stepper, usize, WeightsOf) = match Modes::new(&ss.a) {
             Some(modes) => {
                 let m = ModalStepper::new(modes, &d);
                 let width = m.width();
@@ -665,9 +669,9 @@ impl PiecewiseSimulator {
                 let u0: Vec<f64> = (0..nc).map(|j| u[j * stride]).collect();
                 let r0: Vec<f64> = (0..nc).map(|j| slope[j * len]).collect();
                 let mut x = DVector::zeros(2 * n);
-                for j in 0..nc {
+                for (j, &uj) in u0.iter().enumerate() {
                     for i in 0..n {
-                        x[n + i] -= cfg.bc[(i, j)] * u0[j];
+                        x[n + i] -= cfg.bc[(i, j)] * uj;
                     }
                 }
                 let (c, x) = self.settle(cfg, x, &u0, &r0, 0.0, track)?;
@@ -884,9 +888,9 @@ impl PiecewiseSimulator {
     #[allow(clippy::too_many_arguments)]
     fn switch(&self, from: &Config, to: &Config, x: &mut DVector<f64>, u: &[f64], p: &Taylor, at: f64, t: f64, track: &mut Tracker) {
         let n = self.n;
-        for j in 0..self.nc {
+        for (j, &uj) in u.iter().enumerate().take(self.nc) {
             for i in 0..n {
-                x[n + i] += (from.bc[(i, j)] - to.bc[(i, j)]) * u[j];
+                x[n + i] += (from.bc[(i, j)] - to.bc[(i, j)]) * uj;
             }
         }
         let changed = from.mask ^ to.mask;
