@@ -265,8 +265,14 @@ fn steady_response_agrees_with_a_long_time_run() {
     assert!(relative_eq!(a, b, max_relative = 0.015), "seat a_w: steady {a} vs time {b}");
     let crest = steady["iso2631"]["axes"][0]["crest_factor"].as_f64().unwrap();
     assert_abs_diff_eq!(crest, 2f64.sqrt(), epsilon = 1e-12);
-    // --steady with a random road or an output folder is a usage error.
-    assert_eq!(wbv(&["simulate", "saravanan-half-car", "--steady", "--road", "iso8608:D"], d.path()).status.code(), Some(2));
+    // A one-term sine --road is the same sine as the options: the same steady answer.
+    let by_road = json(&["--steady", "--road", "sine:amplitude=0.025,wavelength=1"]);
+    assert_eq!(by_road["dofs"], steady["dofs"]);
+    // --steady with a random road is refused, naming what it takes; with a folder it is a usage error.
+    let o = wbv(&["simulate", "saravanan-half-car", "--steady", "--road", "iso8608:D"], d.path());
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("--steady takes a sine road of one term"), "{}", stderr(&o));
+    assert_eq!(wbv(&["simulate", "saravanan-half-car", "--steady", "--out", "x"], d.path()).status.code(), Some(2));
 }
 
 /// Ctrl-C in a verb that writes a folder (here a 600 s simulation, whose time series take

@@ -154,8 +154,9 @@ pub struct SimulateArgs {
     #[command(flatten)]
     pub options: RunOptions,
     /// The exact steady sinusoidal response from the frequency domain instead of a time run:
-    /// no transient; ISO figures of the seat by the sine identities. Sine roads only.
-    #[arg(long, conflicts_with_all = ["out", "road"])]
+    /// no transient; ISO figures of the seat by the sine identities. Sine roads only: the
+    /// default sine, or `--road sine:…` of one term.
+    #[arg(long, conflicts_with = "out")]
     pub steady: bool,
     /// Run the full nonlinear behaviour instead of the linearisation about static equilibrium:
     /// unilateral tyres leave the road, seats hit their end-stops (exact piecewise-linear
@@ -576,7 +577,13 @@ pub fn steady_summary(model: &Model, road_args: &RoadArgs, opts: &RunOptions) ->
     let sys = LinearSystem::assemble(model)?;
     super::check_hours(opts.hours)?;
     let (_, mut road_summary) = road_args.build(model, opts.duration)?;
-    let road = SineRoad::new(model, road_args.spec())?;
+    let sine = match &road_args.road {
+        None => road_args.spec(),
+        Some(text) => RoadSpec::parse(text, &road_args.defaults()?)?
+            .single_sine(road_args.speed)
+            .with_context(|| format!("--steady takes a sine road of one term (e.g. --road sine:amplitude=0.01,wavelength=2); '{text}' is not one"))?,
+    };
+    let road = SineRoad::new(model, sine)?;
     let map = sys.outputs();
     let rms_all = wbv::freq::steady::steady_rms(&sys, &road)?;
     let rms_of = |name: &str, kind| map.row(name, kind).map_or(0.0, |r| rms_all[r]);

@@ -144,6 +144,12 @@ pub struct SineProfile {
 }
 
 impl SineProfile {
+    /// This profile driven at `speed_mps` in the paper's sine form: the right track's phase
+    /// relative to the left (the left track's own phase only moves the time origin).
+    pub fn at_speed(&self, speed_mps: f64) -> SineSpec {
+        SineSpec { amplitude_m: self.amplitude_m, wavelength_m: self.wavelength_m, speed_mps, right_phase_rad: self.right_phase_rad - self.left_phase_rad }
+    }
+
     /// Checks the numbers, naming the one at fault.
     pub fn check(&self) -> Result<()> {
         if !(self.amplitude_m.is_finite() && self.amplitude_m >= 0.0) {

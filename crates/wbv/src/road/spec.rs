@@ -141,6 +141,17 @@ pub struct RoadSpec {
     pub terms: Vec<Term>,
 }
 
+impl RoadSpec {
+    /// The road as one sinusoid at `speed_mps` when it is exactly one sine term (what the
+    /// steady response and the paper's sine form take), else `None`.
+    pub fn single_sine(&self, speed_mps: f64) -> Option<super::SineSpec> {
+        match self.terms.as_slice() {
+            [Term::Sine(p)] => Some(p.at_speed(speed_mps)),
+            _ => None,
+        }
+    }
+}
+
 const KINDS: &str = "sine, chirp, iso8608, bump, pothole, step, csv";
 
 impl RoadSpec {
