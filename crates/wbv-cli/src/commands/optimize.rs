@@ -65,8 +65,10 @@ pub struct FigureRow {
     pub optimum: f64,
     /// (optimum − baseline)/baseline, %.
     pub change_percent: f64,
-    /// Constraints only: the limit.
+    /// Constraints only: the upper limit (`max = …`), `null` for a lower limit.
     pub max: Option<f64>,
+    /// Constraints only: the lower limit (`min = …`), `null` for an upper limit.
+    pub min: Option<f64>,
     /// Constraints only: whether baseline and optimum meet it.
     pub baseline_ok: Option<bool>,
     pub optimum_ok: Option<bool>,
@@ -193,6 +195,7 @@ pub fn summarise(spec: &Spec, out: &Outcome) -> Summary {
                 optimum: x,
                 change_percent: change(b, x),
                 max: None,
+                min: None,
                 baseline_ok: None,
                 optimum_ok: None,
             }
@@ -212,7 +215,8 @@ pub fn summarise(spec: &Spec, out: &Outcome) -> Summary {
                 baseline: b,
                 optimum: x,
                 change_percent: change(b, x),
-                max: Some(c.max),
+                max: c.bound.max(),
+                min: c.bound.min(),
                 baseline_ok: Some(c.violation(b) == 0.0),
                 optimum_ok: Some(c.violation(x) == 0.0),
             }

@@ -9,15 +9,16 @@
 //!   ([`crate::freq::random::SpectralEvaluator`], the ISO band spectrum, exact delays).
 //! - anything else, or VDV / peaks on a random road: time simulation from rest.
 
-use super::objective::{Metric, ScenarioMetrics};
+use super::objective::{Metric, ScenarioMetrics, METRIC_COUNT};
 use super::spec::{Method, Scenario, Spec};
 use crate::assembly::{LinearSystem, OutputKind, OutputMap};
 use crate::error::{Result, WbvError};
 use crate::freq::frf::FrfEvaluator;
 use crate::freq::random::{DelayModel, FrequencyGrid, RandomRoad, RoadGeometry, RoadSpectrum, SpectralEvaluator, SpectralPlan, TrackCorrelation};
 use crate::freq::C64;
-use crate::model::Model;
+use crate::model::{Model, Statics, STANDARD_GRAVITY};
 use crate::road::{RoadInput, SineRoad, Term};
+use crate::sim::validity::LinearValidity;
 use crate::sim::{peak, rms, Simulator};
 use std::f64::consts::PI;
 use std::sync::Arc;
@@ -120,8 +121,9 @@ struct Rows {
     seat_acc: usize,
     head_acc: Option<usize>,
     travel: usize,
-    /// Force row of each tyre (a link ending on a road contact) and its static load, N.
-    tyres: Vec<(usize, f64)>,
+    /// Force row of each tyre (a link ending on a road contact), its static load, N, and its
+    /// link's name.
+    tyres: Vec<(usize, f64, String)>,
     /// All of them, for the evaluators.
     all: Vec<usize>,
 }
@@ -137,7 +139,7 @@ pub struct Evaluator {
     scenarios: Vec<Scenario>,
     /// Which metrics to compute (by [`Metric::index`]); the others are left NaN, which saves
     /// output rows in the inner loop of a search.
-    wanted: [bool; 6],
+    wanted: [bool; METRIC_COUNT],
     /// Per scenario, the frequency-integral plan of a random road for the base model's contact
     /// geometry: shared by every candidate with that geometry (all, unless the design moves
     /// the contacts), so the road PSD, weighting and delay factors are computed once.
@@ -149,7 +151,7 @@ impl Evaluator {
     /// constraints use.
     pub fn new(spec: &Spec) -> Result<Evaluator> {
         let mut e = Evaluator::full(spec)?;
-        e.wanted = [false; 6];
+        e.wanted = [false; METRIC_COUNT];
         for m in spec.objectives.iter().map(|o| o.metric).chain(spec.constraints.iter().map(|c| c.metric)) {
             e.wanted[m.index()] = true;
         }
@@ -184,7 +186,7 @@ impl Evaluator {
             seat_link: spec.seat_link.clone(),
             head: spec.head.clone(),
             scenarios: spec.scenarios.clone(),
-            wanted: [true; 6],
+            wanted: [true; METRIC_COUNT],
             plans,
         })
     }
@@ -210,13 +212,13 @@ impl Evaluator {
         let want = |m: Metric| self.wanted[m.index()];
         let head_acc = if want(Metric::HeadRms) { self.head.as_ref().and_then(|h| map.row(h, OutputKind::Acceleration)) } else { None };
         let travel = map.row(&self.seat_link, OutputKind::Deflection).ok_or_else(|| missing("the seat travel"))?;
-        let tyres: Vec<(usize, f64)> = if want(Metric::TyreLoadRms) {
+        let tyres: Vec<(usize, f64, String)> = if want(Metric::TyreLoadRms) || want(Metric::TyreLiftOffFraction) {
             let statics = crate::model::static_link_deflections(sys, crate::model::STANDARD_GRAVITY)?;
             sys.links
                 .iter()
                 .zip(&statics)
                 .filter(|(l, _)| l.contact.is_some())
-                .filter_map(|(l, (_, d))| map.row(&l.name, OutputKind::Force).map(|r| (r, l.k * d.abs())))
+                .filter_map(|(l, (_, d))| map.row(&l.name, OutputKind::Force).map(|r| (r, l.k * d.abs(), l.name.clone())))
                 .collect()
         } else {
             Vec::new()
@@ -237,7 +239,38 @@ impl Evaluator {
         let sys = LinearSystem::assemble(model)?;
         let map = sys.outputs();
         let rows = self.rows(&sys, &map)?;
-        self.scenarios.iter().zip(&self.plans).map(|(s, plan)| self.scenario_metrics(model, &sys, &map, &rows, s, plan.as_ref())).collect()
+        let want = |m: Metric| self.wanted[m.index()];
+        // The static equilibrium, for the metrics of the design at rest and the tyres' preloads.
+        let statics = if want(Metric::SeatStaticSag) || want(Metric::SeatNaturalFrequency) || want(Metric::TyreLiftOffFraction) {
+            Some(Statics::new(model, &sys, STANDARD_GRAVITY)?)
+        } else {
+            None
+        };
+        let at_rest = statics.as_ref().map(|st| self.static_metrics(model, st)).transpose()?;
+        self.scenarios
+            .iter()
+            .zip(&self.plans)
+            .map(|(s, plan)| {
+                let mut m = self.scenario_metrics(model, &sys, &map, &rows, statics.as_ref(), s, plan.as_ref())?;
+                if let Some((sag, f)) = at_rest {
+                    m.0[Metric::SeatStaticSag.index()] = sag;
+                    m.0[Metric::SeatNaturalFrequency.index()] = f;
+                }
+                Ok(m)
+            })
+            .collect()
+    }
+
+    /// The seat link's static sag, m, and the natural frequency of what it carries, Hz:
+    /// √(k/m)/(2π) with m = |F_static|/g, i.e. √(g/δ)/(2π).
+    fn static_metrics(&self, model: &Model, statics: &Statics) -> Result<(f64, f64)> {
+        let missing = || WbvError::Option(format!("the candidate model has no seat link '{}'", self.seat_link));
+        let st = statics.link(&self.seat_link).ok_or_else(missing)?;
+        let link = model.links.iter().find(|l| l.name() == self.seat_link).ok_or_else(missing)?;
+        let sag = st.deflection_m.abs();
+        let carried_kg = st.force_n.abs() / statics.g;
+        let f = if carried_kg > 0.0 { (link.k / carried_kg).sqrt() / (2.0 * PI) } else { f64::INFINITY };
+        Ok((sag, f))
     }
 
     fn scenario_metrics(
@@ -246,16 +279,18 @@ impl Evaluator {
         sys: &LinearSystem,
         map: &OutputMap,
         rows: &Rows,
+        statics: Option<&Statics>,
         s: &Scenario,
         plan: Option<&Arc<SpectralPlan>>,
     ) -> Result<ScenarioMetrics> {
-        let mut m = [f64::NAN; 6];
+        let mut m = [f64::NAN; METRIC_COUNT];
+        let lift_off = self.wanted[Metric::TyreLiftOffFraction.index()];
         // The position of a row in `rows.all`.
         let at = |r: usize| rows.all.iter().position(|&x| x == r);
         let has_travel = at(rows.travel).is_some();
         let has_tyres = !rows.tyres.is_empty();
         let tyre_ratio =
-            |rms_of: &dyn Fn(usize) -> f64| rows.tyres.iter().map(|&(r, load)| if load > 0.0 { rms_of(r) / load } else { f64::INFINITY }).fold(0.0, f64::max);
+            |rms_of: &dyn Fn(usize) -> f64| rows.tyres.iter().map(|&(r, load, _)| if load > 0.0 { rms_of(r) / load } else { f64::INFINITY }).fold(0.0, f64::max);
         match &s.method {
             Method::Steady(spec) => {
                 let road = SineRoad::new(model, *spec)?;
@@ -274,6 +309,10 @@ impl Evaluator {
                 if has_tyres {
                     m[Metric::TyreLoadRms.index()] = tyre_ratio(&|r| amp(r) / 2f64.sqrt());
                 }
+                if let (true, Some(st)) = (lift_off, statics) {
+                    let v = LinearValidity::from_steady(model, st, |name, kind| tyre_row(rows, name, kind).map(amp));
+                    m[Metric::TyreLiftOffFraction.index()] = v.lift_off_fraction();
+                }
             }
             Method::Random { .. } => {
                 let (road, geometry, grid) = random_setup(model, sys, s)?;
@@ -290,6 +329,10 @@ impl Evaluator {
                 m[Metric::SeatTravelRms.index()] = sd(rows.travel);
                 if has_tyres {
                     m[Metric::TyreLoadRms.index()] = tyre_ratio(&sd);
+                }
+                if let (true, Some(st)) = (lift_off, statics) {
+                    let v = LinearValidity::from_rms(model, st, |name, kind| tyre_row(rows, name, kind).map(sd));
+                    m[Metric::TyreLiftOffFraction.index()] = v.lift_off_fraction();
                 }
             }
             Method::Time => {
@@ -310,10 +353,25 @@ impl Evaluator {
                 if has_tyres {
                     m[Metric::TyreLoadRms.index()] = tyre_ratio(&|row| rms(series(row)));
                 }
+                if lift_off {
+                    // As LinearValidity::from_time_run: the fraction of samples in which the
+                    // total load, static minus the force (tension positive), is negative.
+                    let fraction = |&(row, load, _): &(usize, f64, String)| {
+                        let f = series(row);
+                        f.iter().filter(|&&x| load - x < 0.0).count() as f64 / f.len().max(1) as f64
+                    };
+                    m[Metric::TyreLiftOffFraction.index()] = rows.tyres.iter().map(fraction).fold(0.0, f64::max);
+                }
             }
         }
         Ok(ScenarioMetrics(m))
     }
+}
+
+/// The output row of tyre link `name`'s force, for the validity checks (which ask for every
+/// tyre's force and every stop link's deflection by name).
+fn tyre_row(rows: &Rows, name: &str, kind: OutputKind) -> Option<usize> {
+    (kind == OutputKind::Force).then(|| rows.tyres.iter().find(|t| t.2 == name).map(|t| t.0)).flatten()
 }
 
 /// The random road of scenario `s` (whose method is random), the contact geometry of `model`

@@ -23,7 +23,7 @@ pub mod search;
 pub mod spec;
 
 pub use evaluate::Evaluator;
-pub use objective::{Constraint, Metric, Objective, ScenarioMetrics};
+pub use objective::{Bound, Constraint, Metric, Objective, ScenarioMetrics, METRIC_COUNT};
 pub use search::{Fitness, GenerationInfo, Individual, Settings};
 pub use spec::{load_spec, load_spec_with, parse_spec, parse_spec_with, Algorithm, Method, Scenario, Spec, Variable};
 

@@ -23,11 +23,42 @@ pub enum Metric {
     SeatTravelPeak,
     /// r.m.s. dynamic tyre force over the static tyre load, of the worst tyre (dimensionless).
     TyreLoadRms,
+    /// Static deflection of the seat suspension link under standard gravity, m (its absolute
+    /// value, from the static equilibrium of [`crate::model::Statics`]): how far the seat
+    /// settles from the spring's unloaded length under its occupant. The same in every
+    /// scenario.
+    SeatStaticSag,
+    /// Natural frequency of the seat with its occupant on the seat suspension link, Hz:
+    /// f = √(k_s/m)/(2π) with k_s the seat link's stiffness and m the mass it carries at rest
+    /// (its static force over g: seat plus occupant). Equivalently f = √(g/δ)/(2π) with δ the
+    /// static sag, so a bound on one is a bound on the other. It treats seat and occupant as
+    /// one rigid mass on the seat spring over a fixed floor (the occupant's own compliance and
+    /// the cab's motion, which lower the coupled frequency somewhat, are left out). The same in
+    /// every scenario.
+    SeatNaturalFrequency,
+    /// Fraction of the time the worst tyre's total load (static plus dynamic) would be
+    /// negative, 0–1: the linear validity of [`crate::sim::validity`] (random road: the
+    /// Gaussian P(load < 0) = Φ(−L₀/σ_F); sine: arccos(L₀/F̂)/π; time run: the fraction of
+    /// samples).
+    TyreLiftOffFraction,
 }
+
+/// Number of metrics, the length of [`Metric::ALL`].
+pub const METRIC_COUNT: usize = 9;
 
 impl Metric {
     /// Every metric, in the order of [`Metric::index`].
-    pub const ALL: [Metric; 6] = [Metric::SeatAw, Metric::HeadRms, Metric::SeatVdv, Metric::SeatTravelRms, Metric::SeatTravelPeak, Metric::TyreLoadRms];
+    pub const ALL: [Metric; METRIC_COUNT] = [
+        Metric::SeatAw,
+        Metric::HeadRms,
+        Metric::SeatVdv,
+        Metric::SeatTravelRms,
+        Metric::SeatTravelPeak,
+        Metric::TyreLoadRms,
+        Metric::SeatStaticSag,
+        Metric::SeatNaturalFrequency,
+        Metric::TyreLiftOffFraction,
+    ];
 
     /// The name written in a spec.
     pub fn name(self) -> &'static str {
@@ -38,6 +69,9 @@ impl Metric {
             Metric::SeatTravelRms => "seat_travel_rms",
             Metric::SeatTravelPeak => "seat_travel_peak",
             Metric::TyreLoadRms => "tyre_load_rms",
+            Metric::SeatStaticSag => "seat_static_sag",
+            Metric::SeatNaturalFrequency => "seat_natural_frequency",
+            Metric::TyreLiftOffFraction => "tyre_lift_off_fraction",
         }
     }
 
@@ -46,8 +80,9 @@ impl Metric {
         match self {
             Metric::SeatAw | Metric::HeadRms => "m/s²",
             Metric::SeatVdv => "m/s^1.75",
-            Metric::SeatTravelRms | Metric::SeatTravelPeak => "m",
-            Metric::TyreLoadRms => "1",
+            Metric::SeatTravelRms | Metric::SeatTravelPeak | Metric::SeatStaticSag => "m",
+            Metric::SeatNaturalFrequency => "Hz",
+            Metric::TyreLoadRms | Metric::TyreLiftOffFraction => "1",
         }
     }
 
@@ -60,6 +95,9 @@ impl Metric {
             Metric::SeatTravelRms => "seat travel r.m.s. (seat link deflection)",
             Metric::SeatTravelPeak => "seat travel peak (seat link deflection)",
             Metric::TyreLoadRms => "dynamic tyre load r.m.s. / static load (worst tyre)",
+            Metric::SeatStaticSag => "static sag of the seat link under gravity",
+            Metric::SeatNaturalFrequency => "seat natural frequency √(k_s/m)/2π, m the mass the seat link carries",
+            Metric::TyreLiftOffFraction => "fraction of the time a tyre would pull (worst tyre)",
         }
     }
 
@@ -71,6 +109,11 @@ impl Metric {
     /// Whether a random response (a spectrum) cannot give it: it needs a time series.
     pub fn needs_series(self) -> bool {
         matches!(self, Metric::SeatVdv | Metric::SeatTravelPeak)
+    }
+
+    /// Whether it is a property of the design at rest, the same in every scenario.
+    pub fn is_static(self) -> bool {
+        matches!(self, Metric::SeatStaticSag | Metric::SeatNaturalFrequency)
     }
 
     /// Parses a spec name, listing the valid ones when it is unknown.
@@ -87,7 +130,7 @@ impl Metric {
 
 /// Values of every metric in one scenario (NaN where the scenario's method does not give it).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ScenarioMetrics(pub [f64; 6]);
+pub struct ScenarioMetrics(pub [f64; METRIC_COUNT]);
 
 impl ScenarioMetrics {
     /// The value of `m`, in its unit.
@@ -128,37 +171,86 @@ impl Objective {
     }
 }
 
-/// An upper limit on a metric.
+/// Which side of a constraint's limit is allowed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Bound {
+    /// value ≤ limit, in the metric's unit (positive).
+    AtMost(f64),
+    /// value ≥ limit, in the metric's unit (positive).
+    AtLeast(f64),
+}
+
+impl Bound {
+    /// The limit, in the metric's unit.
+    pub fn limit(self) -> f64 {
+        match self {
+            Bound::AtMost(x) | Bound::AtLeast(x) => x,
+        }
+    }
+
+    /// The upper limit, when it is one.
+    pub fn max(self) -> Option<f64> {
+        match self {
+            Bound::AtMost(x) => Some(x),
+            Bound::AtLeast(_) => None,
+        }
+    }
+
+    /// The lower limit, when it is one.
+    pub fn min(self) -> Option<f64> {
+        match self {
+            Bound::AtLeast(x) => Some(x),
+            Bound::AtMost(_) => None,
+        }
+    }
+}
+
+/// A limit on a metric: an upper (`max`) or a lower (`min`) one.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Constraint {
     /// What is limited.
     pub metric: Metric,
     /// Index of the one scenario it applies to; `None`: every scenario.
     pub scenario: Option<usize>,
-    /// Largest allowed value, in the metric's unit (positive).
-    pub max: f64,
+    /// The allowed side of the limit, in the metric's unit.
+    pub bound: Bound,
 }
 
 impl Constraint {
-    /// Its value: the metric in its scenario, or the worst over all, in the metric's unit.
+    /// Its value: the metric in its scenario, or the worst over all (the largest for an upper
+    /// limit, the smallest for a lower one), in the metric's unit; NaN when any is NaN.
     pub fn value(&self, metrics: &[ScenarioMetrics]) -> f64 {
         match self.scenario {
             Some(s) => metrics[s].get(self.metric),
-            None => metrics.iter().map(|m| m.get(self.metric)).fold(f64::NEG_INFINITY, |a, b| if b.is_nan() || a.is_nan() { f64::NAN } else { a.max(b) }),
+            None => {
+                let values = metrics.iter().map(|m| m.get(self.metric));
+                match self.bound {
+                    Bound::AtMost(_) => values.fold(f64::NEG_INFINITY, |a, b| if b.is_nan() || a.is_nan() { f64::NAN } else { a.max(b) }),
+                    Bound::AtLeast(_) => values.fold(f64::INFINITY, |a, b| if b.is_nan() || a.is_nan() { f64::NAN } else { a.min(b) }),
+                }
+            }
         }
     }
 
-    /// Relative excess over the limit, (value − max)/max, or 0 when it holds; ∞ for NaN.
+    /// Relative excess beyond the limit, (value − max)/max or (min − value)/min, or 0 when it
+    /// holds; ∞ for NaN.
     pub fn violation(&self, value: f64) -> f64 {
         if value.is_nan() {
             return f64::INFINITY;
         }
-        ((value - self.max) / self.max).max(0.0)
+        match self.bound {
+            Bound::AtMost(max) => ((value - max) / max).max(0.0),
+            Bound::AtLeast(min) => ((min - value) / min).max(0.0),
+        }
     }
 
-    /// A label, e.g. `seat_travel_rms ≤ 0.025 m`.
+    /// A label, e.g. `seat_travel_rms ≤ 0.025 m` or `seat_natural_frequency ≥ 1.5 Hz`.
     pub fn label(&self, scenario_names: &[String]) -> String {
         let at = self.scenario.map(|s| format!("@{}", scenario_names[s])).unwrap_or_default();
-        format!("{}{at} ≤ {} {}", self.metric.name(), self.max, self.metric.unit())
+        let op = match self.bound {
+            Bound::AtMost(_) => "≤",
+            Bound::AtLeast(_) => "≥",
+        };
+        format!("{}{at} {op} {} {}", self.metric.name(), self.bound.limit(), self.metric.unit())
     }
 }

@@ -21,11 +21,12 @@
 //!
 //! [[objective]]
 //! metric = "seat_aw"                   # seat_aw, head_rms, seat_vdv, seat_travel_rms,
-//!                                      # seat_travel_peak, tyre_load_rms
+//!                                      # seat_travel_peak, tyre_load_rms, seat_static_sag,
+//!                                      # seat_natural_frequency, tyre_lift_off_fraction
 //!
 //! [[constraint]]
 //! metric = "seat_travel_rms"
-//! max = 0.025                          # in the metric's SI unit
+//! max = 0.025                          # in the metric's SI unit (or min = … for a floor)
 //!
 //! [algorithm]
 //! kind = "ga"                          # ga (one objective, or several with weights) or nsga2
@@ -34,7 +35,7 @@
 //! seed = 1
 //! ```
 
-use super::objective::{Constraint, Metric, Objective};
+use super::objective::{Bound, Constraint, Metric, Objective};
 use super::operators::Variation;
 use super::search::{Settings, MIN_GENERATIONS, MIN_POPULATION};
 use crate::error::{Result, WbvError};
@@ -117,7 +118,10 @@ struct ConstraintFile {
     metric: String,
     #[serde(default)]
     scenario: Option<String>,
-    max: f64,
+    #[serde(default)]
+    max: Option<f64>,
+    #[serde(default)]
+    min: Option<f64>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -357,10 +361,19 @@ pub fn parse_spec_with(source: &str, text: &str, dir: Option<&Path>, swaps: &Swa
     for (i, c) in file.constraints.iter().enumerate() {
         let what = format!("constraint {}", i + 1);
         let metric = Metric::parse(&c.metric).map_err(|e| err(&format!("\"{}\"", c.metric), format!("{what}: {e}")))?;
-        if !(c.max.is_finite() && c.max > 0.0) {
-            return Err(err("max", format!("{what}: max must be positive and finite, got {} {}", c.max, metric.unit())));
+        let (field, bound) = match (c.max, c.min) {
+            (Some(x), None) => ("max", Bound::AtMost(x)),
+            (None, Some(x)) => ("min", Bound::AtLeast(x)),
+            (Some(_), Some(_)) => return Err(err("min", format!("{what}: give max or min, not both (write two [[constraint]]s for a range)"))),
+            (None, None) => {
+                return Err(err(&format!("\"{}\"", c.metric), format!("{what}: give max = … (an upper limit) or min = … (a lower limit), in {}", metric.unit())))
+            }
+        };
+        let limit = bound.limit();
+        if !(limit.is_finite() && limit > 0.0) {
+            return Err(err(field, format!("{what}: {field} must be positive and finite, got {limit} {}", metric.unit())));
         }
-        constraints.push(Constraint { metric, scenario: scenario_ref(&c.scenario, &what)?, max: c.max });
+        constraints.push(Constraint { metric, scenario: scenario_ref(&c.scenario, &what)?, bound });
     }
     let needs_series = |s: usize| {
         objectives
