@@ -219,3 +219,87 @@ fn the_search_grid_of_the_frequency_integral_is_converged() {
         }
     }
 }
+
+/// The mass the half car's seat link carries: the seat and the occupant above it, kg (from the
+/// model's bodies).
+fn seated_mass(model: &wbv::Model) -> f64 {
+    ["head", "upper_torso", "viscera", "lower_torso", "seat"].iter().map(|b| model.bodies[model.body_index(b).unwrap()].mass).sum()
+}
+
+#[test]
+fn seat_sag_and_natural_frequency_match_the_hand_calculation() {
+    let spec = parse_spec("seat.toml", SEAT_SPEC, None).unwrap();
+    let ev = optimize::Evaluator::full(&spec).unwrap();
+    let g = wbv::model::STANDARD_GRAVITY;
+    for k in [1000.0, 2943.0, 12000.0, 30000.0] {
+        let model = ev.model_at(&[k, 500.0]);
+        let m = seated_mass(&model);
+        let got = ev.metrics(&model).unwrap();
+        let sag = got[0].get(optimize::Metric::SeatStaticSag);
+        let f = got[0].get(optimize::Metric::SeatNaturalFrequency);
+        let (sag_hand, f_hand) = (m * g / k, (k / m).sqrt() / (2.0 * std::f64::consts::PI));
+        assert!((sag - sag_hand).abs() <= 1e-9 * sag_hand, "k = {k}: sag {sag} vs m·g/k = {sag_hand}");
+        assert!((f - f_hand).abs() <= 1e-9 * f_hand, "k = {k}: f {f} vs √(k/m)/2π = {f_hand}");
+    }
+}
+
+#[test]
+fn seat_optimum_under_a_sag_bound_respects_it_and_matches_the_grid() {
+    // The unconstrained optimum sags more than the bound, so the bound binds.
+    let free = parse_spec("seat.toml", SEAT_SPEC, None).unwrap();
+    let unconstrained = optimize::optimize(&free, &no_stop(), &mut |_| {}).unwrap();
+    let sag = unconstrained.optimum.metrics[0].get(optimize::Metric::SeatStaticSag);
+    let limit = 0.05;
+    assert!(sag > limit, "the free optimum sags {sag} m");
+    let text = format!("{SEAT_SPEC}\n[[constraint]]\nmetric = \"seat_static_sag\"\nmax = {limit}\n");
+    let spec = parse_spec("seat.toml", &text, None).unwrap();
+    let out = optimize::optimize(&spec, &no_stop(), &mut |_| {}).unwrap();
+    assert!(out.feasible && out.optimum.feasible());
+    let got = out.optimum.metrics[0].get(optimize::Metric::SeatStaticSag);
+    assert!(got <= limit * (1.0 + 1e-9), "sag {got} > {limit}");
+    let k_min = seated_mass(&spec.base) * wbv::model::STANDARD_GRAVITY / limit;
+    assert!(out.optimum.values[0] >= k_min * (1.0 - 1e-6), "k_s {} below m·g/δ = {k_min}", out.optimum.values[0]);
+    let (grid, _) = grid_best(&spec, 81);
+    assert!(out.optimum.objectives[0] <= grid * 1.01, "GA {} vs grid {grid}", out.optimum.objectives[0]);
+    assert!(out.optimum.objectives[0] > unconstrained.optimum.objectives[0], "the bound binds");
+}
+
+#[test]
+fn a_natural_frequency_floor_is_a_lower_limit() {
+    let f_min = 1.5;
+    let text = format!("{SEAT_SPEC}\n[[constraint]]\nmetric = \"seat_natural_frequency\"\nmin = {f_min}\n");
+    let spec = parse_spec("seat.toml", &text, None).unwrap();
+    assert_eq!(spec.constraints[0].bound, optimize::Bound::AtLeast(f_min));
+    assert!(spec.constraints[0].label(&spec.scenario_names()).contains("≥ 1.5 Hz"));
+    let out = optimize::optimize(&spec, &no_stop(), &mut |_| {}).unwrap();
+    assert!(out.optimum.feasible());
+    assert!(out.optimum.constraints[0] >= f_min * (1.0 - 1e-9), "f {} < {f_min}", out.optimum.constraints[0]);
+    let k_min = seated_mass(&spec.base) * (2.0 * std::f64::consts::PI * f_min).powi(2);
+    assert!(out.optimum.values[0] >= k_min * (1.0 - 1e-6), "k_s {} below m·(2πf)² = {k_min}", out.optimum.values[0]);
+    // Below the floor the violation is the relative shortfall.
+    let c = &spec.constraints[0];
+    assert!((c.violation(0.75 * f_min) - 0.25).abs() < 1e-12 && c.violation(2.0 * f_min) == 0.0);
+}
+
+#[test]
+fn a_constraint_needs_exactly_one_of_max_and_min() {
+    for (extra, says) in [("max = 0.05\nmin = 0.01\n", "not both"), ("", "max = …"), ("min = -1.0\n", "positive")] {
+        let text = format!("{SEAT_SPEC}\n[[constraint]]\nmetric = \"seat_static_sag\"\n{extra}");
+        let e = parse_spec("seat.toml", &text, None).unwrap_err().to_string();
+        assert!(e.contains(says), "{extra:?}: {e}");
+    }
+}
+
+#[test]
+fn tyre_lift_off_on_a_random_road_is_the_gaussian_tail_of_the_tyre_force() {
+    // P(load < 0) = Φ(−L₀/σ) of the worst tyre, which is also the one with the largest σ/L₀.
+    let text = SEAT_SPEC.replace("road = \"sine\"", "road = \"iso8608:E\"\nspeed = 5.0");
+    let spec = parse_spec("seat.toml", &text, None).unwrap();
+    let ev = optimize::Evaluator::full(&spec).unwrap();
+    let m = ev.metrics(&spec.base).unwrap();
+    let ratio = m[0].get(optimize::Metric::TyreLoadRms);
+    let p = m[0].get(optimize::Metric::TyreLiftOffFraction);
+    let want = wbv::sim::validity::normal_tail(1.0, ratio);
+    assert!(p > 1e-6 && p < 0.5, "class E at 5 m/s should lift a tyre now and then: {p}");
+    assert!((p - want).abs() <= 1e-9 * want, "lift-off {p} vs Φ(−L₀/σ) = {want}");
+}
