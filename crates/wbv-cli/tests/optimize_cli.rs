@@ -208,3 +208,30 @@ fn ctrl_c_writes_the_best_so_far_and_exits_130() {
     assert!(j["generations_run"].as_u64().unwrap() < 100000);
     assert!(out.join("optimised-model.toml").exists() && out.join("report.html").exists());
 }
+
+#[test]
+fn a_lower_limit_is_reported_as_min() {
+    let text = format!("{BASE}\n[[constraint]]\nmetric = \"seat_natural_frequency\"\nmin = 1.5\n");
+    let o = run_spec(&text, &["--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let j: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let c = &j["constraints"][0];
+    assert_eq!(c["min"].as_f64(), Some(1.5));
+    assert!(c["max"].is_null());
+    assert!(c["label"].as_str().unwrap().contains("≥ 1.5 Hz"), "{c}");
+    assert!(c["optimum"].as_f64().unwrap() >= 1.5 && c["optimum_ok"] == true);
+}
+
+#[test]
+fn the_paper_seat_example_finds_a_seat_within_its_sag_bound() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples");
+    let p = root.join("optimize-paper-seat.toml");
+    let o = wbv(&["optimize", p.to_str().unwrap(), "--json", "--quiet"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let j: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(j["feasible"], true);
+    let sag = j["constraints"].as_array().unwrap().iter().find(|c| c["metric"] == "seat_static_sag").expect("the example bounds the sag");
+    let limit = sag["max"].as_f64().unwrap();
+    assert!(sag["optimum"].as_f64().unwrap() <= limit * (1.0 + 1e-9), "{sag}");
+    assert!(sag["baseline_ok"] == false, "the paper's seat sags beyond the bound: {sag}");
+}
