@@ -126,6 +126,9 @@ struct Rows {
     tyres: Vec<(usize, f64, String)>,
     /// All of them, for the evaluators.
     all: Vec<usize>,
+    /// The static equilibrium, when a metric needs it (the seat's sag and frequency, the
+    /// tyres' lift-off).
+    statics: Option<Statics>,
 }
 
 /// Evaluates candidates of a spec.
@@ -231,27 +234,27 @@ impl Evaluator {
         }
         all.extend(head_acc);
         all.extend(tyres.iter().map(|t| t.0));
-        Ok(Rows { seat_acc, head_acc, travel, tyres, all })
+        Ok(Rows { seat_acc, head_acc, travel, tyres, all, statics: None })
     }
 
     /// Every metric of `model` in every scenario.
     pub fn metrics(&self, model: &Model) -> Result<Vec<ScenarioMetrics>> {
         let sys = LinearSystem::assemble(model)?;
         let map = sys.outputs();
-        let rows = self.rows(&sys, &map)?;
+        let mut rows = self.rows(&sys, &map)?;
         let want = |m: Metric| self.wanted[m.index()];
         // The static equilibrium, for the metrics of the design at rest and the tyres' preloads.
-        let statics = if want(Metric::SeatStaticSag) || want(Metric::SeatNaturalFrequency) || want(Metric::TyreLiftOffFraction) {
+        rows.statics = if want(Metric::SeatStaticSag) || want(Metric::SeatNaturalFrequency) || want(Metric::TyreLiftOffFraction) {
             Some(Statics::new(model, &sys, STANDARD_GRAVITY)?)
         } else {
             None
         };
-        let at_rest = statics.as_ref().map(|st| self.static_metrics(model, st)).transpose()?;
+        let at_rest = rows.statics.as_ref().map(|st| self.static_metrics(model, st)).transpose()?;
         self.scenarios
             .iter()
             .zip(&self.plans)
             .map(|(s, plan)| {
-                let mut m = self.scenario_metrics(model, &sys, &map, &rows, statics.as_ref(), s, plan.as_ref())?;
+                let mut m = self.scenario_metrics(model, &sys, &map, &rows, s, plan.as_ref())?;
                 if let Some((sag, f)) = at_rest {
                     m.0[Metric::SeatStaticSag.index()] = sag;
                     m.0[Metric::SeatNaturalFrequency.index()] = f;
@@ -279,12 +282,12 @@ impl Evaluator {
         sys: &LinearSystem,
         map: &OutputMap,
         rows: &Rows,
-        statics: Option<&Statics>,
         s: &Scenario,
         plan: Option<&Arc<SpectralPlan>>,
     ) -> Result<ScenarioMetrics> {
         let mut m = [f64::NAN; METRIC_COUNT];
         let lift_off = self.wanted[Metric::TyreLiftOffFraction.index()];
+        let statics = rows.statics.as_ref();
         // The position of a row in `rows.all`.
         let at = |r: usize| rows.all.iter().position(|&x| x == r);
         let has_travel = at(rows.travel).is_some();
