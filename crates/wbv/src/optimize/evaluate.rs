@@ -397,15 +397,7 @@ fn random_setup(model: &Model, sys: &LinearSystem, s: &Scenario) -> Result<(Rand
 /// else the profile under the contacts.
 pub fn time_road(model: &Model, s: &Scenario) -> Result<Box<dyn RoadInput>> {
     Ok(match s.road.terms.as_slice() {
-        [Term::Sine(p)] => Box::new(SineRoad::new(
-            model,
-            crate::road::SineSpec {
-                amplitude_m: p.amplitude_m,
-                wavelength_m: p.wavelength_m,
-                speed_mps: s.speed_mps,
-                right_phase_rad: p.right_phase_rad - p.left_phase_rad,
-            },
-        )?),
+        [Term::Sine(p)] => Box::new(SineRoad::new(model, p.at_speed(s.speed_mps))?),
         _ => Box::new(s.road.road(model, s.speed_mps, s.duration_s)?),
     })
 }

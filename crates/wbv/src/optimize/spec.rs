@@ -427,9 +427,7 @@ pub fn parse_spec_with(source: &str, text: &str, dir: Option<&Path>, swaps: &Swa
         };
         let method = match road.terms.as_slice() {
             _ if forced_time => Method::Time,
-            [Term::Sine(p)] => {
-                Method::Steady(SineSpec { amplitude_m: p.amplitude_m, wavelength_m: p.wavelength_m, speed_mps, right_phase_rad: p.right_phase_rad - p.left_phase_rad })
-            }
+            [Term::Sine(p)] => Method::Steady(p.at_speed(speed_mps)),
             [Term::Iso8608 { psd, tracks, .. }] if !needs_series(i) => match tracks {
                 crate::road::TrackRelation::Identical => Method::Random { psd: *psd, independent: false, points_per_decade: ppd },
                 crate::road::TrackRelation::Independent => Method::Random { psd: *psd, independent: true, points_per_decade: ppd },
