@@ -227,3 +227,13 @@ mod tests {
         }
     }
 }
+
+/// Each link's stiffness symbol as the equations print it (each link its own, no minus signs),
+/// in the model's link order; a link's own name where the assembly does not list it.
+pub fn link_symbols(model: &crate::Model, sys: &LinearSystem) -> Vec<String> {
+    if sys.links.len() == model.links.len() {
+        sys.links.iter().map(|l| l.k_symbol.clone()).collect()
+    } else {
+        model.links.iter().map(|l| l.k_symbol.clone().unwrap_or_else(|| l.name())).collect()
+    }
+}

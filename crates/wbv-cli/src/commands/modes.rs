@@ -2,11 +2,12 @@
 //! undamped natural frequencies.
 
 use crate::output::print_json;
+use crate::render::modes::energy_text;
 use crate::table::Table;
 use anyhow::Result;
 use clap::Args;
 use serde::Serialize;
-use wbv::freq::modes::{modal_analysis, mode_name, top_energy, ShapeEntry};
+use wbv::freq::modes::{modal_analysis, mode_name, ShapeEntry};
 use wbv::LinearSystem;
 
 /// List a model's modes: natural frequency, damping ratio and shape of each.
@@ -82,18 +83,6 @@ fn maps(shape: &[ShapeEntry]) -> (JsonMap, JsonMap, JsonMap) {
         e.insert(s.dof.clone(), s.energy_fraction.into());
     }
     (a, p, e)
-}
-
-/// The DOFs holding the most kinetic energy: "body 80 %, lower_torso 11 %" (those ≥ 10 %, at
-/// least one, at most three).
-pub fn energy_text(shape: &[ShapeEntry]) -> String {
-    let top = top_energy(shape, 3);
-    top.iter()
-        .enumerate()
-        .filter(|(i, s)| *i == 0 || s.energy_fraction >= 0.1)
-        .map(|(_, s)| format!("{} {:.0} %", s.dof, 100.0 * s.energy_fraction))
-        .collect::<Vec<_>>()
-        .join(", ")
 }
 
 fn energy_cell(s: &ShapeEntry) -> String {

@@ -256,6 +256,8 @@ pub struct Summary {
 pub struct Outcome {
     /// The model as simulated (after --set).
     pub model: Model,
+    /// What the report shows of the model: its equations, symbols and modes.
+    pub facts: crate::report::simulation::ModelFacts,
     pub response: TimeResponse,
     pub summary: Summary,
 }
@@ -341,7 +343,8 @@ pub fn simulate(model: Model, road_args: &RoadArgs, opts: &RunOptions, nonlinear
         linear_validity,
         notes,
     };
-    Ok(Outcome { model, response, summary })
+    let facts = crate::report::simulation::ModelFacts::of(&model, &sys, summary.road.speed_mps)?;
+    Ok(Outcome { model, facts, response, summary })
 }
 
 /// The seat's ISO 2631 assessment from its vertical acceleration `acc` (m/s² at `opts.rate`),

@@ -1,3 +1,4 @@
 //! Text for people, shared by the verbs.
 
 pub mod assessment;
+pub mod modes;

@@ -21,7 +21,7 @@ struct Place {
 }
 
 /// The schematic as an SVG document.
-pub fn schematic_svg(model: &Model) -> String {
+pub fn schematic_svg(model: &Model, link_symbols: &[String]) -> String {
     let nb = model.bodies.len();
     let nc = model.contacts.len();
     // Levels: contacts 0, a body one above the highest thing it rests on.
@@ -109,11 +109,8 @@ pub fn schematic_svg(model: &Model) -> String {
         })
         .collect();
     let halves: Vec<f64> = places.iter().zip(&labels).map(|(p, label)| block_half_width(p.half_width / (hi - lo) * (W - 180.0), label)).collect();
-    // The printed equations' symbols (each link its own, no minus signs), when the model assembles.
-    let symbols: Vec<String> = match wbv::LinearSystem::assemble(model) {
-        Ok(sys) if sys.links.len() == model.links.len() => sys.links.iter().map(|l| l.k_symbol.clone()).collect(),
-        _ => model.links.iter().map(|l| l.k_symbol.clone().unwrap_or_else(|| l.name())).collect(),
-    };
+    // The printed equations' symbols (each link its own, no minus signs), as given.
+    let symbols = link_symbols;
     // Links first, under the blocks. A link that skips a level (Wan & Schimmels' upper–lower
     // torso spring past the viscera) and would run behind a block in between is routed around
     // the side of those blocks.
@@ -262,7 +259,7 @@ mod tests {
     #[test]
     fn a_link_that_skips_a_body_is_drawn_around_the_block_between() {
         let m = wbv::presets::load("saravanan-half-car", &[]).unwrap();
-        let svg = schematic_svg(&m);
+        let svg = schematic_svg(&m, &symbols_of(&m));
         assert_eq!(svg.matches("<polyline class=\"detour\"").count(), 2, "one link detoured, two leads");
         // Every spring's label is drawn: one per link, the half car's k_u among them.
         for l in &m.links {
@@ -282,7 +279,7 @@ mod tests {
     fn labels_fit_inside_their_blocks() {
         for p in ["saravanan-half-car", "saravanan-full-car", "full-car-boileau-rakheja", "quarter-car"] {
             let m = wbv::presets::load(p, &[]).unwrap();
-            let svg = schematic_svg(&m);
+            let svg = schematic_svg(&m, &symbols_of(&m));
             for (b, (_, _, w, _)) in rects(&svg).iter().enumerate() {
                 let body = &m.bodies[b];
                 let mut label = format!("{} {} kg", body.name, body.mass);
@@ -299,8 +296,12 @@ mod tests {
     #[test]
     fn link_labels_are_the_equations_own_symbols() {
         let m = wbv::model::parts::resolve("saravanan-half-car", &[], &wbv::model::Swaps { vehicle: Some("quarter-car".into()), ..Default::default() }).unwrap();
-        let svg = schematic_svg(&m);
+        let svg = schematic_svg(&m, &symbols_of(&m));
         assert!(svg.contains(">k_{s,body_wheel}</text>") && svg.contains(">k_{s,seat_body}</text>"), "{svg}");
         assert!(!svg.contains(">k_s</text>"));
+    }
+
+    fn symbols_of(m: &Model) -> Vec<String> {
+        wbv::equations::link_symbols(m, &wbv::LinearSystem::assemble(m).unwrap())
     }
 }

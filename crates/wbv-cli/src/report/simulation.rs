@@ -11,6 +11,65 @@ use wbv::equations::equations;
 use wbv::freq::C64 as Complex;
 use wbv::LinearSystem;
 
+/// What the report shows of the model itself, found by the command that ran it: the report
+/// derives nothing (no assembly, no modal analysis of its own).
+pub struct ModelFacts {
+    /// Degrees of freedom.
+    pub dofs: usize,
+    /// The equations of motion, one line each.
+    pub equations: Vec<String>,
+    /// Each link's stiffness symbol as the equations print it, in the model's link order.
+    pub link_symbols: Vec<String>,
+    /// The modal analysis with each damped mode's character, or why it could not be made.
+    pub modes: std::result::Result<(wbv::freq::modes::ModalAnalysis, Vec<String>), String>,
+    /// Frequencies of the responses below, Hz.
+    pub frequencies_hz: Vec<f64>,
+    /// |displacement / road displacement| of every heave DOF, every contact moved with its delay.
+    pub transmissibility: Vec<(String, Vec<f64>)>,
+    /// |head / seat acceleration| of the occupant on a rigid seat, when the model has a head,
+    /// or why it could not be computed.
+    pub seat_to_head: Option<std::result::Result<Vec<f64>, String>>,
+}
+
+impl ModelFacts {
+    /// The facts of `model`, assembled as `sys`, driven at `speed_mps` for the road's delays.
+    pub fn of(model: &wbv::Model, sys: &LinearSystem, speed_mps: f64) -> Result<ModelFacts> {
+        let freqs = wbv::freq::frf::log_grid(0.2, 50.0, 300)?;
+        let delays = wbv::road::contact_delays(model, speed_mps)?;
+        let map = sys.outputs();
+        let mut mags: Vec<Vec<f64>> = vec![Vec::new(); sys.n()];
+        for &f in &freqs {
+            let w = 2.0 * std::f64::consts::PI * f;
+            let u: Vec<Complex> = delays.iter().map(|tau| Complex::from_polar(1.0, -w * tau)).collect();
+            if let Some(y) = wbv::freq::output_amplitudes(sys, &map, w, &u) {
+                for (i, d) in sys.dofs.iter().enumerate() {
+                    let row = map.row(&d.name, OutputKind::Displacement).unwrap_or(i);
+                    mags[i].push(y[row].norm());
+                }
+            }
+        }
+        let transmissibility = mags.into_iter().zip(&sys.dofs).filter(|(m, d)| d.unit() == "m" && m.len() == freqs.len()).map(|(m, d)| (d.name.clone(), m)).collect();
+        let seat_to_head = model
+            .body_index("head")
+            .is_some()
+            .then(|| wbv::freq::occupant::occupant_response(model, "head", &freqs).map(|o| o.seat_to_head.iter().map(|z| z.norm()).collect()).map_err(|e| e.to_string()));
+        Ok(ModelFacts {
+            dofs: sys.n(),
+            equations: equations(sys).iter().map(|e| e.to_text()).collect(),
+            link_symbols: wbv::equations::link_symbols(model, sys),
+            modes: wbv::freq::modes::modal_analysis(sys)
+                .map(|m| {
+                    let names = m.modes.iter().map(|d| wbv::freq::modes::mode_name(model, sys, &d.shape)).collect();
+                    (m, names)
+                })
+                .map_err(|e| e.to_string()),
+            frequencies_hz: freqs,
+            transmissibility,
+            seat_to_head,
+        })
+    }
+}
+
 /// Optional comparison with the paper's Table 2: (DOF, r.m.s. acceleration m/s²) and the
 /// explanation of why they differ.
 pub struct PaperTable<'a> {
@@ -23,7 +82,7 @@ pub fn simulation_report(outcome: &Outcome, paper: Option<PaperTable>, png_dir: 
     let model = &outcome.model;
     let sum = &outcome.summary;
     let r = &outcome.response;
-    let sys = LinearSystem::assemble(model)?;
+    let facts = &outcome.facts;
     let mut rep = Report::new(&format!("wbv: {} — {} s over {}", sum.model, sum.duration_s, sum.road.kind));
     let mut figures = Figures { list: Vec::new(), png_dir };
 
@@ -36,7 +95,7 @@ pub fn simulation_report(outcome: &Outcome, paper: Option<PaperTable>, png_dir: 
     let mut body = format!(
         "<p>Model <b>{}</b>, {} degrees of freedom; {} s at {} Hz, {} exact discretisation (matrix exponential, first-order hold on the road).</p><p>Road: {}</p>",
         esc(&sum.model),
-        sys.n(),
+        facts.dofs,
         sum.duration_s,
         sum.rate_hz,
         sum.stepper,
@@ -52,29 +111,23 @@ pub fn simulation_report(outcome: &Outcome, paper: Option<PaperTable>, png_dir: 
     body.push_str("</ul>");
     rep.section("scenario", "Scenario and assumptions", body);
 
-    rep.section("schematic", "Model schematic", format!("<figure>{}<figcaption>Drawn from the model's topology: blocks are masses, zigzags springs, pistons dampers; road contacts at the bottom.</figcaption></figure>", inline_svg(&schematic_svg(model))));
+    rep.section("schematic", "Model schematic", format!("<figure>{}<figcaption>Drawn from the model's topology: blocks are masses, zigzags springs, pistons dampers; road contacts at the bottom.</figcaption></figure>", inline_svg(&schematic_svg(model, &facts.link_symbols))));
 
     let mut eq = String::from("<pre>");
-    for e in equations(&sys) {
-        let _ = writeln!(eq, "{}", esc(&e.to_text()));
+    for e in &facts.equations {
+        let _ = writeln!(eq, "{}", esc(e));
     }
     eq.push_str("</pre>");
     rep.section("equations", "Equations of motion", eq + "<p>Derived from the links, never typed by hand; coordinates from static equilibrium.</p>");
 
     // Modes.
-    match wbv::freq::modes::modal_analysis(&sys) {
-        Ok(m) => {
+    match &facts.modes {
+        Ok((m, names)) => {
             let rows: Vec<Vec<String>> = m
                 .modes
                 .iter()
-                .map(|d| {
-                    vec![
-                        format!("{:.3}", d.frequency_hz),
-                        format!("{:.3}", d.damping_ratio),
-                        wbv::freq::modes::mode_name(model, &sys, &d.shape),
-                        crate::commands::modes::energy_text(&d.shape),
-                    ]
-                })
+                .zip(names)
+                .map(|(d, name)| vec![format!("{:.3}", d.frequency_hz), format!("{:.3}", d.damping_ratio), name.clone(), crate::render::modes::energy_text(&d.shape)])
                 .collect();
             let mut b = table(&["natural frequency (Hz)", "damping ratio", "character", "most kinetic energy"], &rows);
             if !m.overdamped.is_empty() {
@@ -85,7 +138,7 @@ pub fn simulation_report(outcome: &Outcome, paper: Option<PaperTable>, png_dir: 
             let _ = write!(b, "<p>Undamped natural frequencies (Hz): {}.</p>", esc(&und.join(", ")));
             rep.section("modes", "Modes", b);
         }
-        Err(e) => rep.section("modes", "Modes", format!("<p>Not computed: {}</p>", esc(&e.to_string()))),
+        Err(e) => rep.section("modes", "Modes", format!("<p>Not computed: {}</p>", esc(e))),
     }
 
     // Accelerations against time, the paper's figures.
@@ -155,22 +208,8 @@ pub fn simulation_report(outcome: &Outcome, paper: Option<PaperTable>, png_dir: 
     }
 
     // Frequency responses: road to every mass, and seat to head.
-    let freqs = wbv::freq::frf::log_grid(0.2, 50.0, 300)?;
-    let delays = wbv::road::contact_delays(model, sum.road.speed_mps)?;
-    let map = sys.outputs();
-    let mut mags: Vec<Vec<f64>> = vec![Vec::new(); sys.n()];
-    for &f in &freqs {
-        let w = 2.0 * std::f64::consts::PI * f;
-        let u: Vec<Complex> = delays.iter().map(|tau| Complex::from_polar(1.0, -w * tau)).collect();
-        if let Some(y) = wbv::freq::output_amplitudes(&sys, &map, w, &u) {
-            for (i, d) in sys.dofs.iter().enumerate() {
-                let row = map.row(&d.name, OutputKind::Displacement).unwrap_or(i);
-                mags[i].push(y[row].norm());
-            }
-        }
-    }
-    let heave: Vec<usize> = (0..sys.n()).filter(|&i| sys.dofs[i].unit() == "m").collect();
-    let series: Vec<Series> = heave.iter().filter(|&&i| mags[i].len() == freqs.len()).map(|&i| Series { label: &sys.dofs[i].name, x: &freqs, y: &mags[i] }).collect();
+    let freqs = &facts.frequencies_hz;
+    let series: Vec<Series> = facts.transmissibility.iter().map(|(name, m)| Series { label: name, x: freqs, y: m }).collect();
     let chart = Chart {
         title: "Transmissibility from the road (all contacts, with their delays)",
         x_label: "frequency (Hz)",
@@ -183,10 +222,9 @@ pub fn simulation_report(outcome: &Outcome, paper: Option<PaperTable>, png_dir: 
     };
     let road_svg = figures.add(&chart, "transmissibility_road", 900, 450)?;
     let mut b = format!("<p>Road moving every contact with its delay at {} m/s.</p><figure>{road_svg}</figure>", sum.road.speed_mps);
-    if model.body_index("head").is_some() {
-        match wbv::freq::occupant::occupant_response(model, "head", &freqs) {
-            Ok(o) => {
-                let m: Vec<f64> = o.seat_to_head.iter().map(|z| z.norm()).collect();
+    if let Some(response) = &facts.seat_to_head {
+        match response {
+            Ok(m) => {
                 let (ipk, pk) = m.iter().cloned().enumerate().fold((0, 0.0), |a, (i, v)| if v > a.1 { (i, v) } else { a });
                 let chart = Chart {
                     title: "Seat-to-head transmissibility (occupant on a rigid seat)",
@@ -194,7 +232,7 @@ pub fn simulation_report(outcome: &Outcome, paper: Option<PaperTable>, png_dir: 
                     y_label: "|head / seat acceleration| (–)",
                     x_scale: Scale::Log10,
                     y_scale: Scale::Linear,
-                    series: vec![Series { label: "seat to head", x: &freqs, y: &m }],
+                    series: vec![Series { label: "seat to head", x: freqs, y: m }],
                     x_range: None,
                     y_range: None,
                 };
@@ -202,7 +240,7 @@ pub fn simulation_report(outcome: &Outcome, paper: Option<PaperTable>, png_dir: 
                 let _ = write!(b, "<p>Seat-to-head transmissibility peaks at {pk:.2} near {:.2} Hz.</p><figure>{s}</figure>", freqs[ipk]);
             }
             Err(e) => {
-                let _ = write!(b, "<p>Seat-to-head transmissibility not computed: {}</p>", esc(&e.to_string()));
+                let _ = write!(b, "<p>Seat-to-head transmissibility not computed: {}</p>", esc(e));
             }
         }
     }
