@@ -188,6 +188,16 @@ pub fn matrix_text(title: &str, unit: &str, rows: &[String], cols: &[String], m:
     out
 }
 
+/// Each link's stiffness symbol as the equations print it (each link its own, no minus signs),
+/// in the model's link order; a link's own name where the assembly does not list it.
+pub fn link_symbols(model: &crate::Model, sys: &LinearSystem) -> Vec<String> {
+    if sys.links.len() == model.links.len() {
+        sys.links.iter().map(|l| l.k_symbol.clone()).collect()
+    } else {
+        model.links.iter().map(|l| l.k_symbol.clone().unwrap_or_else(|| l.name())).collect()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -225,15 +235,5 @@ mod tests {
         for (eq, expected) in eqs.iter().zip(CORRECTED) {
             assert_eq!(terms(&eq.to_text()), terms(expected), "\n got: {}\nwant: {expected}", eq.to_text());
         }
-    }
-}
-
-/// Each link's stiffness symbol as the equations print it (each link its own, no minus signs),
-/// in the model's link order; a link's own name where the assembly does not list it.
-pub fn link_symbols(model: &crate::Model, sys: &LinearSystem) -> Vec<String> {
-    if sys.links.len() == model.links.len() {
-        sys.links.iter().map(|l| l.k_symbol.clone()).collect()
-    } else {
-        model.links.iter().map(|l| l.k_symbol.clone().unwrap_or_else(|| l.name())).collect()
     }
 }
