@@ -256,8 +256,6 @@ pub struct Summary {
 pub struct Outcome {
     /// The model as simulated (after --set).
     pub model: Model,
-    /// What the report shows of the model: its equations, symbols and modes.
-    pub facts: crate::report::simulation::ModelFacts,
     pub response: TimeResponse,
     pub summary: Summary,
 }
@@ -343,8 +341,7 @@ pub fn simulate(model: Model, road_args: &RoadArgs, opts: &RunOptions, nonlinear
         linear_validity,
         notes,
     };
-    let facts = crate::report::simulation::ModelFacts::of(&model, &sys, summary.road.speed_mps)?;
-    Ok(Outcome { model, facts, response, summary })
+    Ok(Outcome { model, response, summary })
 }
 
 /// The seat's ISO 2631 assessment from its vertical acceleration `acc` (m/s² at `opts.rate`),
@@ -461,7 +458,10 @@ pub fn write_outputs(dir: &Path, outcome: &Outcome, paper: Option<PaperTable>, p
         write_timeseries(dir, &outcome.response)?;
     }
     write_json(dir, "summary.json", &outcome.summary)?;
-    let (report, figures) = simulation_report(outcome, paper, png.then_some(dir))?;
+    // What the report shows of the model itself, found here: the report derives nothing.
+    let sys = LinearSystem::assemble(&outcome.model)?;
+    let facts = crate::report::simulation::ModelFacts::of(&outcome.model, &sys, outcome.summary.road.speed_mps)?;
+    let (report, figures) = simulation_report(outcome, &facts, paper, png.then_some(dir))?;
     for f in &figures {
         std::fs::write(dir.join(format!("{}.svg", f.file_stem)), &f.svg)?;
     }

@@ -78,11 +78,10 @@ pub struct PaperTable<'a> {
 }
 
 /// Builds the page and the figures it contains.
-pub fn simulation_report(outcome: &Outcome, paper: Option<PaperTable>, png_dir: Option<&std::path::Path>) -> Result<(Report, Vec<Figure>)> {
+pub fn simulation_report(outcome: &Outcome, facts: &ModelFacts, paper: Option<PaperTable>, png_dir: Option<&std::path::Path>) -> Result<(Report, Vec<Figure>)> {
     let model = &outcome.model;
     let sum = &outcome.summary;
     let r = &outcome.response;
-    let facts = &outcome.facts;
     let mut rep = Report::new(&format!("wbv: {} — {} s over {}", sum.model, sum.duration_s, sum.road.kind));
     let mut figures = Figures { list: Vec::new(), png_dir };
 
