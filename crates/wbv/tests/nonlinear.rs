@@ -425,3 +425,185 @@ fn half_car_over_class_e_flies_and_hits_its_stops() {
         assert!(min >= -1e-6 * load0, "{name}: total load {min} N");
     }
 }
+
+/// A base sine sampled on the grid, with u̇ at each sample the slope of the step that starts
+/// there: the first-order hold the simulator steps on is then the base motion itself (u linear
+/// within each step, u̇ = r_k), so the recorded link forces are the ones acting just after each
+/// sample.
+struct HeldSine {
+    amplitude: f64,
+    omega: f64,
+}
+
+impl HeldSine {
+    fn u(&self, k: usize, dt: f64) -> f64 {
+        self.amplitude * (self.omega * k as f64 * dt).sin()
+    }
+}
+
+impl RoadInput for HeldSine {
+    fn contacts(&self) -> usize {
+        1
+    }
+    fn fill(&mut self, k0: usize, dt: f64, len: usize, u: &mut [f64], udot: &mut [f64]) {
+        for i in 0..len {
+            u[i] = self.u(k0 + i, dt);
+            udot[i] = (self.u(k0 + i + 1, dt) - u[i]) / dt;
+        }
+    }
+    fn describe(&self) -> String {
+        "held sine".into()
+    }
+}
+
+/// ∫ f dt over a run of steps in which f is smooth but for jumps at the instants `switches`
+/// (sorted): `left[k]` and `right[k]` are f at the start and the end of step k in the
+/// configuration of that end. Switch-free steps by the trapezoid; a step holding a switch at t*
+/// as its two pieces, each the straight line through its end value with the slope of the
+/// neighbouring step on its side (that step must itself hold no switch), so the jump is
+/// integrated exactly and the pieces to O(dt³).
+fn integrate_across(dt: f64, left: &[f64], right: &[f64], switches: &[f64]) -> f64 {
+    let steps = left.len();
+    let mut at: Vec<Option<f64>> = vec![None; steps];
+    for &t in switches {
+        let k = (t / dt).floor() as usize;
+        assert!(k >= 1 && k + 2 < steps, "a switch at {t} s too near the run's ends");
+        assert!(at[k].is_none() && at[k - 1].is_none() && at[k + 1].is_none(), "two switches within two steps near {t} s");
+        at[k] = Some(t);
+    }
+    let mut sum = 0.0;
+    for k in 0..steps {
+        sum += match at[k] {
+            None => 0.5 * dt * (left[k] + right[k]),
+            Some(t) => {
+                let (a, b) = (t - k as f64 * dt, (k + 1) as f64 * dt - t);
+                let slope_l = (right[k - 1] - left[k - 1]) / dt;
+                let slope_r = (right[k + 1] - left[k + 1]) / dt;
+                a * (left[k] + 0.5 * slope_l * a) + b * (right[k] - 0.5 * slope_r * b)
+            }
+        };
+    }
+    sum
+}
+
+/// Energy balance across switches: a seat on its stops driven by a large base sine (50 mm at
+/// 2 Hz on a ±30 mm stroke), recorded at 20 kHz for 4 s. The work the base does, −∫F·u̇ dt with
+/// F the suspension's recorded force (static + dynamic, bumper included) and u̇ the held slope,
+/// equals the change of the seat's energy (kinetic, gravity, the suspension spring, the
+/// bumpers' springs while engaged) plus what is lost: the main damper's ∫c·δ̇² dt, the bumpers'
+/// ∫c_b·ṡ² dt while engaged, and the energy ½k_b·s² a damped bumper still holds when its force
+/// turns round and it lets go (the contact law drops it; taken back when a bumper is taken up
+/// again while compressed). Each term from the recorded series; the switch instants from the
+/// outcome. The quadrature is second order away from the switches and integrates the jumps at
+/// them exactly, so the residual is the trapezoid's O(dt²) error: a tolerance of 1e-6 of the
+/// input work, and the residual at 10 kHz about four times the one at 20 kHz (were a jump
+/// mishandled, it would fall only as dt).
+#[test]
+fn energy_balances_across_the_switches_of_a_seat_on_its_stops() {
+    let m = seat_model();
+    let (mass, k, c, kb, cb) = (80.0, 6000.0, 300.0, 2.0e5, 500.0);
+    let balance = |rate: f64| -> (f64, f64, usize) {
+        let (sys, sim) = prepared(&m, rate);
+        let statics = Statics::new(&m, &sys, G).unwrap();
+        let d0 = statics.link("suspension").unwrap().deflection_m;
+        let f0 = k * d0;
+        assert!((f0 + mass * G).abs() < 1e-9 * mass * G, "static force {f0} N");
+        let dt = 1.0 / rate;
+        let samples = (4.0 * rate) as usize + 1;
+        let map = sim.output_map();
+        let rows = [
+            map.row("seat", OutputKind::Displacement).unwrap(),
+            map.row("seat", OutputKind::Velocity).unwrap(),
+            map.row("suspension", OutputKind::Deflection).unwrap(),
+            map.row("suspension", OutputKind::Force).unwrap(),
+        ];
+        let mut base = HeldSine { amplitude: 0.05, omega: 2.0 * std::f64::consts::PI * 2.0 };
+        let run = sim.run(&mut base, samples, &rows).unwrap();
+        let (q, v, d, f) = (run.response.series(0), run.response.series(1), run.response.series(2), run.response.series(3));
+        let u: Vec<f64> = (0..samples).map(|i| base.u(i, dt)).collect();
+        let r: Vec<f64> = (0..samples).map(|i| (base.u(i + 1, dt) - u[i]) / dt).collect();
+        // The stops' elements and their stays.
+        let stops: Vec<(usize, f64, f64)> = sim.elements().iter().enumerate().filter(|(_, e)| e.kind != ElementKind::Tyre).map(|(i, e)| (i, e.sign, e.offset)).collect();
+        let end = (samples - 1) as f64 * dt;
+        let stays: Vec<_> = run.outcome.intervals.iter().filter(|iv| stops.iter().any(|s| s.0 == iv.element)).collect();
+        let impacts = stays.iter().filter(|iv| !iv.resumed).count();
+        assert!(impacts > 10, "only {impacts} impacts");
+        let mut switches: Vec<f64> = stays.iter().flat_map(|iv| [iv.start_s, iv.end_s]).filter(|&t| t > 0.0 && t < end).collect();
+        switches.sort_by(f64::total_cmp);
+        // The engaged stop (sign, offset) at t in the configuration of the step ending there
+        // (`end_side`) or starting there.
+        let engaged = |t: f64, end_side: bool| -> Option<(f64, f64)> {
+            stays.iter().find(|iv| if end_side { iv.start_s < t && t <= iv.end_s } else { iv.start_s <= t && t < iv.end_s }).map(|iv| {
+                let s = stops.iter().find(|s| s.0 == iv.element).unwrap();
+                (s.1, s.2)
+            })
+        };
+        // δ = q − u, and the recorded force is the law's, bumper included.
+        for i in 0..samples {
+            assert!((d[i] - (q[i] - u[i])).abs() < 1e-12, "sample {i}: deflection");
+            let t = i as f64 * dt;
+            let rate_d = v[i] - r[i];
+            let mut want = k * d[i] + c * rate_d;
+            if let Some((sign, off)) = engaged(t, false) {
+                want += sign * (kb * (sign * d[i] + off) + cb * sign * rate_d);
+            }
+            assert!((f[i] - want).abs() < 1e-9 * (1.0 + want.abs()), "sample {i}: force {} N, law {want} N", f[i]);
+        }
+        // Each integrand at both ends of every step, in the step's configuration (δ̇ = q̇ − r_k
+        // within step k; the force at its end with that slope).
+        let steps = samples - 1;
+        let (mut w_l, mut w_r, mut dm_l, mut dm_r, mut db_l, mut db_r) =
+            (vec![0.0; steps], vec![0.0; steps], vec![0.0; steps], vec![0.0; steps], vec![0.0; steps], vec![0.0; steps]);
+        for i in 0..steps {
+            let (ta, tb) = (i as f64 * dt, (i + 1) as f64 * dt);
+            let (ra, rb) = (v[i] - r[i], v[i + 1] - r[i]);
+            let ce_b = c + engaged(tb, true).map_or(0.0, |_| cb);
+            w_l[i] = -(f0 + f[i]) * r[i];
+            w_r[i] = -(f0 + f[i + 1] + ce_b * (r[i + 1] - r[i])) * r[i];
+            dm_l[i] = c * ra * ra;
+            dm_r[i] = c * rb * rb;
+            db_l[i] = engaged(ta, false).map_or(0.0, |_| cb * ra * ra);
+            db_r[i] = engaged(tb, true).map_or(0.0, |_| cb * rb * rb);
+        }
+        let work = integrate_across(dt, &w_l, &w_r, &switches);
+        let damper = integrate_across(dt, &dm_l, &dm_r, &switches);
+        let bumpers = integrate_across(dt, &db_l, &db_r, &switches);
+        // A bumper's gap where it let go (or was taken up again), from the cubic through the
+        // step's deflections and rates.
+        let gap_at = |t: f64, sign: f64, off: f64| -> f64 {
+            let i = (t / dt).floor() as usize;
+            let h = (t - i as f64 * dt) / dt;
+            let (h00, h10, h01, h11) = (2.0 * h.powi(3) - 3.0 * h * h + 1.0, h.powi(3) - 2.0 * h * h + h, -2.0 * h.powi(3) + 3.0 * h * h, h.powi(3) - h * h);
+            let delta = h00 * d[i] + h10 * dt * (v[i] - r[i]) + h01 * d[i + 1] + h11 * dt * (v[i + 1] - r[i]);
+            sign * delta + off
+        };
+        let mut dropped = 0.0;
+        for iv in &stays {
+            let s = stops.iter().find(|s| s.0 == iv.element).unwrap();
+            if iv.end_s < end {
+                dropped += 0.5 * kb * gap_at(iv.end_s, s.1, s.2).powi(2);
+            }
+            if iv.resumed {
+                dropped -= 0.5 * kb * gap_at(iv.start_s, s.1, s.2).powi(2);
+            }
+        }
+        let energy = |i: usize| {
+            let t = i as f64 * dt;
+            let bump = engaged(t, i > 0).map_or(0.0, |(sign, off)| 0.5 * kb * (sign * d[i] + off).powi(2));
+            0.5 * mass * v[i] * v[i] + mass * G * q[i] + 0.5 * k * (d0 + d[i]).powi(2) + bump
+        };
+        let de = energy(samples - 1) - energy(0);
+        let residual = work - (de + damper + bumpers + dropped);
+        eprintln!(
+            "{rate} Hz: work in {work:.6} J = ΔE {de:.6} + damper {damper:.6} + bumpers {bumpers:.6} + let go {dropped:.3e} J; residual {residual:.3e} J ({:.2e} of the work), {impacts} impacts, {} switches",
+            residual / work,
+            switches.len()
+        );
+        (work, residual, impacts)
+    };
+    let (work, residual, _) = balance(20_000.0);
+    assert!(residual.abs() <= 1e-6 * work, "residual {residual:e} J of {work} J");
+    let (_, coarse, _) = balance(10_000.0);
+    let ratio = coarse / residual;
+    assert!((3.0..5.0).contains(&ratio), "residual falls by {ratio} when dt halves, not by four");
+}
