@@ -1,6 +1,9 @@
 //! Tyres that leave the ground and seats that hit their stops (issue 14): the piecewise-linear
 //! simulation against closed forms, an independent integrator with event location, the energy
-//! balance across switches and the linear run; and every bad input of the format.
+//! balance across switches (driven and free) and the linear run. The format's bad inputs (stops
+//! with zero or negative travel, a unilateral link between bodies, an equilibrium already on a
+//! stop, a body with no path to ground) are tested through the CLI, in
+//! `crates/wbv-cli/tests/nonlinear_cli.rs` (`bad_nonlinear_input_is_refused_clearly`).
 
 mod support;
 
@@ -606,4 +609,95 @@ fn energy_balances_across_the_switches_of_a_seat_on_its_stops() {
     let (_, coarse, _) = balance(10_000.0);
     let ratio = coarse / residual;
     assert!((3.0..5.0).contains(&ratio), "residual falls by {ratio} when dt halves, not by four");
+}
+
+/// The unforced case: the mass dropped on a damped unilateral spring (40 mm, c = 400 N·s/m),
+/// recorded at 20 kHz for 1.5 s. Its energy (kinetic, gravity, the tyre's spring while on the
+/// road) never grows from sample to sample; in each flight it is constant; and from one flight
+/// to the next it falls by exactly what the contact between them dissipated: the damper's
+/// ∫c·ẏ² dt from the landing to the lift-off, plus the ½k·s² the spring still held when the
+/// force k·s + c·ṡ reached zero (s = −c·ṡ/k, ṡ the lift-off speed the outcome gives), which
+/// the contact law drops. The dissipation is integrated by the trapezoid corrected with the
+/// recorded accelerations (error O(dt⁴)), its end pieces (under a step) the same way from the
+/// instants of the outcome, the free fall on their flight side and the law's acceleration at
+/// the instant: a tolerance of 1e-9 of each bounce's loss, far above that error and the
+/// rounding (1e-16 of the energy's parts), far below what a switch mislocated by 1e-9 s or a
+/// dropped ½k·s² (1e-2 of the loss) would leave.
+#[test]
+fn dropped_mass_loses_at_each_bounce_what_the_contact_dissipates() {
+    let (mass, k, c) = (100.0, 1.0e5, 400.0);
+    let m = drop_model(c);
+    let rate = 20_000.0;
+    let dt = 1.0 / rate;
+    let (sys, sim) = prepared(&m, rate);
+    let d0 = Statics::new(&m, &sys, G).unwrap().link("tyre").unwrap().deflection_m;
+    let map = sim.output_map();
+    let rows = [
+        map.row("mass", OutputKind::Displacement).unwrap(),
+        map.row("mass", OutputKind::Velocity).unwrap(),
+        map.row("mass", OutputKind::Acceleration).unwrap(),
+        map.row("tyre", OutputKind::Deflection).unwrap(),
+    ];
+    let samples = 30_001;
+    let run = sim.run(&mut Step(-0.05, 1), samples, &rows).unwrap();
+    let (q, v, a, d) = (run.response.series(0), run.response.series(1), run.response.series(2), run.response.series(3));
+    let flights: Vec<_> = run.outcome.intervals.iter().filter(|iv| iv.element == 0).collect();
+    let end = (samples - 1) as f64 * dt;
+    assert!(flights.len() >= 4, "flights {flights:?}");
+    let flying = |i: usize| {
+        let t = i as f64 * dt;
+        flights.iter().any(|iv| iv.start_s <= t && t < iv.end_s)
+    };
+    let energy: Vec<f64> = (0..samples).map(|i| 0.5 * mass * v[i] * v[i] + mass * G * q[i] + if flying(i) { 0.0 } else { 0.5 * k * (d0 + d[i]).powi(2) }).collect();
+    let e0 = energy[0] - energy[samples - 1];
+    // Rounding of the states (~1e-16 of the energy's parts, a few joules) is all it may gain.
+    let rounding = 1e-12 * (mass * G * 0.05);
+    let worst_gain = energy.windows(2).map(|w| w[1] - w[0]).fold(f64::NEG_INFINITY, f64::max);
+    assert!(worst_gain <= rounding, "the energy grows by {worst_gain:e} J in a step");
+    let mut worst_flight: f64 = 0.0;
+    for iv in &flights {
+        let (i0, i1) = ((iv.start_s / dt).ceil() as usize, ((iv.end_s / dt).ceil() as usize).min(samples));
+        let (lo, hi) = energy[i0..i1].iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), e| (l.min(*e), h.max(*e)));
+        worst_flight = worst_flight.max(hi - lo);
+    }
+    assert!(worst_flight <= rounding, "energy not constant in flight: spread {worst_flight:e} J");
+    let mut worst: f64 = 0.0;
+    for pair in flights.windows(2) {
+        let (landing, lift_off) = (pair[0].end_s, pair[1].start_s);
+        if lift_off >= end {
+            break;
+        }
+        let flight_energy = |iv: &wbv::sim::piecewise::Interval| {
+            let i = ((iv.start_s / dt).ceil() as usize).min(samples - 1);
+            energy[i]
+        };
+        let (e_before, e_after) = (flight_energy(pair[0]), flight_energy(pair[1]));
+        let (ia, ib) = ((landing / dt).floor() as usize, (lift_off / dt).floor() as usize);
+        assert!(ib > ia + 1, "a contact shorter than a step");
+        let f = |i: usize| c * v[i] * v[i];
+        let fd = |i: usize| 2.0 * c * v[i] * a[i];
+        // Velocities at the switch instants from the flight side: free fall is exact.
+        let v_land = v[ia] - G * (landing - ia as f64 * dt);
+        let v_lift = v[ib + 1] + G * ((ib + 1) as f64 * dt - lift_off);
+        // The end pieces by the same corrected trapezoid, the acceleration at the instants from
+        // the law: at the landing the spring is unloaded and the damper pushes, −g − c·ẏ/m; at
+        // the lift-off the force is zero, −g.
+        let piece = |h: f64, f0: f64, fd0: f64, f1: f64, fd1: f64| 0.5 * h * (f0 + f1) + h * h / 12.0 * (fd0 - fd1);
+        let mut dissipated = piece((ia + 1) as f64 * dt - landing, c * v_land * v_land, 2.0 * c * v_land * (-G - c * v_land / mass), f(ia + 1), fd(ia + 1))
+            + piece(lift_off - ib as f64 * dt, f(ib), fd(ib), c * v_lift * v_lift, -2.0 * c * v_lift * G);
+        for i in ia + 1..ib {
+            dissipated += 0.5 * dt * (f(i) + f(i + 1)) + dt * dt / 12.0 * (fd(i) - fd(i + 1));
+        }
+        let s = -c * pair[1].speed_mps / k;
+        assert!((v_lift - pair[1].speed_mps).abs() < 1e-9, "lift-off speed {v_lift} vs {}", pair[1].speed_mps);
+        let held = 0.5 * k * s * s;
+        let loss = e_before - e_after;
+        let err = loss - (dissipated + held);
+        worst = worst.max((err / loss).abs());
+        eprintln!(
+            "bounce at {landing:.6}–{lift_off:.6} s: energy {e_before:.6} → {e_after:.6} J, damper {dissipated:.6} J + spring let go {held:.6} J, residual {err:.2e} J"
+        );
+        assert!(err.abs() <= 1e-9 * loss, "bounce at {landing} s: lost {loss} J, dissipated {} J", dissipated + held);
+    }
+    eprintln!("drop: {} flights, energy lost {e0:.6} J, worst gain in a step {worst_gain:.1e} J, in-flight spread {worst_flight:.1e} J, worst bounce residual {worst:.1e} of its loss", flights.len());
 }
