@@ -307,3 +307,31 @@ fn ctrl_c_leaves_no_folder_behind() {
     assert_eq!(temps(), 0, "a temporary folder was left behind");
     assert!(!out.exists(), "a half-written output folder appeared");
 }
+
+/// Without --out the series no output needs are streamed through their r.m.s. and peak, not
+/// kept: the summary is the one of the run that keeps them all.
+#[test]
+fn a_run_without_a_folder_streams_and_reports_the_same_numbers() {
+    let d = tempfile::tempdir().unwrap();
+    let run = |extra: &[&str]| {
+        let mut args = vec!["simulate", "saravanan-full-car", "--road", "iso8608:D", "--speed", "3", "--duration", "20", "--json"];
+        args.extend_from_slice(extra);
+        let o = wbv(&args, d.path());
+        assert!(o.status.success(), "{}", stderr(&o));
+        serde_json::from_slice::<serde_json::Value>(&o.stdout).unwrap()
+    };
+    let (streamed, kept) = (run(&[]), run(&["--out", "kept"]));
+    for part in ["dofs", "links"] {
+        let (a, b) = (streamed[part].as_array().unwrap(), kept[part].as_array().unwrap());
+        assert_eq!(a.len(), b.len());
+        for (x, y) in a.iter().zip(b) {
+            for (k, v) in x.as_object().unwrap() {
+                if let (Some(p), Some(q)) = (v.as_f64(), y[k].as_f64()) {
+                    assert!(relative_eq!(p, q, max_relative = 1e-12, epsilon = 1e-300), "{part} {} {k}: {p} vs {q}", x["name"]);
+                }
+            }
+        }
+    }
+    assert_eq!(streamed["iso2631"]["axes"], kept["iso2631"]["axes"]);
+    assert_eq!(streamed["linear_validity"], kept["linear_validity"]);
+}

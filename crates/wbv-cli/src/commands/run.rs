@@ -61,7 +61,7 @@ pub fn run(args: &RunArgs) -> Result<()> {
         ));
     }
     let compute = || {
-        let mut outcome = simulate(model, &args.road, &options, false)?;
+        let mut outcome = simulate(model, &args.road, &options, false, true)?;
         outcome.summary.notes.push(WHY_DIFFERENT.into());
         outcome.summary.notes.extend(settle_note.clone());
         Ok(outcome)

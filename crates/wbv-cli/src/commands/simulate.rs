@@ -263,7 +263,11 @@ pub struct Outcome {
 /// Validates, simulates and summarises: the part shared by `wbv simulate` and `wbv run`. With
 /// `nonlinear` the model's unilateral tyres and end-stops act (the piecewise-linear run);
 /// without, the linear run says where its answer stops holding, as findings of the assessment.
-pub fn simulate(model: Model, road_args: &RoadArgs, opts: &RunOptions, nonlinear: bool) -> Result<Outcome> {
+///
+/// With `keep_all` every output's series is kept (for the time series, the plots and the report);
+/// without, only the series the assessment and the validity check read, every other output
+/// streamed through its r.m.s. and peak.
+pub fn simulate(model: Model, road_args: &RoadArgs, opts: &RunOptions, nonlinear: bool, keep_all: bool) -> Result<Outcome> {
     let sys = LinearSystem::assemble(&model)?;
     let sim_opts = SimOptions { duration_s: opts.duration, rate_hz: opts.rate };
     wbv::sim::check_options(&sys, &sim_opts)?;
@@ -275,6 +279,7 @@ pub fn simulate(model: Model, road_args: &RoadArgs, opts: &RunOptions, nonlinear
     let (mut road, road_summary) = road_args.build(&model, opts.duration)?;
     let samples = (opts.duration * opts.rate).round() as usize;
     let mut model_findings = Vec::new();
+    let mut streamed = None;
     let (response, stepper, nonlinear, linear_validity) = if nonlinear {
         let statics = statics.with_context(|| format!("model '{}': no static equilibrium to start the nonlinear run from", model.model.name))?;
         let (response, s) = super::nonlinear::run(&model, &sys, &statics, road.as_mut(), samples, opts.rate)?;
@@ -282,8 +287,20 @@ pub fn simulate(model: Model, road_args: &RoadArgs, opts: &RunOptions, nonlinear
         (response, "piecewise-linear", Some(s), None)
     } else {
         let sim = wbv::sim::Simulator::new(&sys, opts.rate);
-        let rows: Vec<usize> = (0..sim.output_map().names.len()).collect();
-        let response = sim.run(road.as_mut(), samples, &rows)?;
+        let map = sim.output_map();
+        let rows: Vec<usize> = (0..map.names.len()).collect();
+        let (response, all) = if keep_all {
+            (sim.run(road.as_mut(), samples, &rows)?, None)
+        } else {
+            let mut wanted: Vec<(String, OutputKind)> = model.seat_body().map(|s| (s.to_string(), OutputKind::Acceleration)).into_iter().collect();
+            if let Ok(st) = &statics {
+                wanted.extend(LinearValidity::time_run_outputs(&model, st));
+            }
+            let keep: Vec<usize> = wanted.iter().filter_map(|(n, k)| map.row(n, *k)).collect();
+            let (response, stats) = sim.run_keeping(road.as_mut(), samples, &rows, &keep)?;
+            (response, Some(stats))
+        };
+        streamed = all.map(|s| (map.clone(), s));
         let validity = match &statics {
             Ok(st) => {
                 let v = LinearValidity::from_time_run(&model, st, &response);
@@ -298,7 +315,10 @@ pub fn simulate(model: Model, road_args: &RoadArgs, opts: &RunOptions, nonlinear
         (response, if sim.is_modal() { "modal" } else { "dense" }, None, validity)
     };
     // Gathered by the run as it wrote each block: no pass over the series here.
-    let stats = |name: &str, kind| response.index(name, kind).map_or((0.0, 0.0), |i| (response.stats(i).rms(), response.stats(i).peak()));
+    let stats = |name: &str, kind| match &streamed {
+        Some((map, all)) => map.row(name, kind).map_or((0.0, 0.0), |i| (all[i].rms(), all[i].peak())),
+        None => response.index(name, kind).map_or((0.0, 0.0), |i| (response.stats(i).rms(), response.stats(i).peak())),
+    };
     let (dofs, links) = summaries(&sys, stats);
     let mut notes = model_notes(&model, road_args, &road.describe());
     notes.push(road_summary.start_note.clone());
@@ -644,8 +664,11 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         }
         return Ok(());
     }
-    let (outcome, written) =
-        with_output(&args.output, || simulate(model, &args.road, &args.options, args.nonlinear), |dir, o| write_outputs(dir, o, None, args.png, true))?;
+    let (outcome, written) = with_output(
+        &args.output,
+        || simulate(model, &args.road, &args.options, args.nonlinear, args.output.out.is_some()),
+        |dir, o| write_outputs(dir, o, None, args.png, true),
+    )?;
     if args.output.json {
         print_json(&outcome.summary)?;
     } else {

@@ -190,6 +190,46 @@ impl Simulator {
         ))
     }
 
+    /// Runs `samples` steps from rest, gathers the r.m.s. and peak of every output in `rows`
+    /// and keeps the series of `keep` only (indices into [`Simulator::output_map`], each also in
+    /// `rows`): what a run that writes no time series needs, without the memory of the rest.
+    /// Returns the kept series (their stats included) and the stats of `rows`, in its order.
+    pub fn run_keeping(&self, road: &mut dyn RoadInput, samples: usize, rows: &[usize], keep: &[usize]) -> Result<(TimeResponse, Vec<RmsPeak>)> {
+        let slot: Vec<usize> =
+            keep.iter().map(|k| rows.iter().position(|r| r == k).ok_or_else(|| WbvError::Option(format!("output {k} is kept but not run")))).collect::<Result<_>>()?;
+        let mut stats = vec![RmsPeak::default(); rows.len()];
+        let mut kept: Vec<Vec<f64>> = keep.iter().map(|_| Vec::with_capacity(samples)).collect();
+        self.run_blocks(road, samples, rows, &mut |_, len, block| {
+            for (r, s) in stats.iter_mut().enumerate() {
+                s.add(&block[r * BLOCK_LEN..r * BLOCK_LEN + len]);
+            }
+            for (series, &r) in kept.iter_mut().zip(&slot) {
+                series.extend_from_slice(&block[r * BLOCK_LEN..r * BLOCK_LEN + len]);
+            }
+        })?;
+        // SAFETY: every sample of every kept series is copied in below.
+        let data = unsafe {
+            Columns::build(keep.len(), samples, |buf, ld| {
+                for (r, series) in kept.iter().enumerate() {
+                    for (dst, &v) in buf[r * ld..r * ld + samples].iter_mut().zip(series) {
+                        *dst = MaybeUninit::new(v);
+                    }
+                }
+                Ok::<(), WbvError>(())
+            })
+        }?;
+        let response = TimeResponse::new(
+            self.dt,
+            samples,
+            keep.iter().map(|&r| self.map.names[r].clone()).collect(),
+            keep.iter().map(|&r| self.map.kinds[r]).collect(),
+            keep.iter().map(|&r| self.map.units[r]).collect(),
+            data,
+            slot.iter().map(|&s| stats[s]).collect(),
+        );
+        Ok((response, stats))
+    }
+
     /// Runs `samples` steps from rest and hands the outputs in `rows` to `sink` block by block:
     /// `sink(k0, len, block)` gets samples k0..k0+len, output r at `block[r·BLOCK_LEN + i]`.
     /// Memory stays constant whatever the duration (hours of simulated time stream through).

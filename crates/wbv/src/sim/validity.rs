@@ -191,8 +191,17 @@ impl LinearValidity {
         self.tyres.iter().map(|t| t.lift_off_fraction).fold(0.0, f64::max)
     }
 
+    /// The series [`LinearValidity::from_time_run`] reads: every tyre's force and the
+    /// deflection of every link with stops, as (link name, kind).
+    pub fn time_run_outputs(model: &Model, statics: &Statics) -> Vec<(String, OutputKind)> {
+        tyres(model, statics)
+            .map(|(_, st)| (st.name.clone(), OutputKind::Force))
+            .chain(stop_links(model, statics).map(|(_, _, st)| (st.name.clone(), OutputKind::Deflection)))
+            .collect()
+    }
+
     /// From a linear time run holding the force of every tyre and the deflection of every link
-    /// with stops (as `wbv simulate` records every output).
+    /// with stops ([`LinearValidity::time_run_outputs`]).
     pub fn from_time_run(model: &Model, statics: &Statics, response: &TimeResponse) -> LinearValidity {
         let samples = response.samples.max(1) as f64;
         let tyres = tyres(model, statics)
