@@ -8,6 +8,10 @@
 //! - ISO 8608 road: the random response by the frequency integral of the output PSDs
 //!   ([`crate::freq::random::SpectralEvaluator`], the ISO band spectrum, exact delays).
 //! - anything else, or VDV / peaks on a random road: time simulation from rest.
+//!
+//! The seat test's metrics (`seat_factor`, `damping_transmissibility`) are properties of the
+//! design, not of a scenario: the seat part of the candidate ([`seat_part`]) on the seat-test
+//! rig of [`crate::seat_test`], computed once per candidate.
 
 use super::objective::{Metric, ScenarioMetrics, METRIC_COUNT};
 use super::spec::{Method, Scenario, Spec};
@@ -18,6 +22,8 @@ use crate::freq::random::{DelayModel, FrequencyGrid, RandomRoad, RoadGeometry, R
 use crate::freq::C64;
 use crate::model::{Model, Statics, STANDARD_GRAVITY};
 use crate::road::{RoadInput, SineRoad, Term};
+use crate::seat_test::run::FrequencyPlan;
+use crate::seat_test::{Occupant, TestPerson, TestRig};
 use crate::sim::validity::LinearValidity;
 use crate::sim::{peak, rms, Simulator};
 use std::f64::consts::PI;
@@ -147,6 +153,8 @@ pub struct Evaluator {
     /// geometry: shared by every candidate with that geometry (all, unless the design moves
     /// the contacts), so the road PSD, weighting and delay factors are computed once.
     plans: Vec<Option<Arc<SpectralPlan>>>,
+    /// The frequency-domain SEAT weights of the spec's seat class, when it has one.
+    seat_plan: Option<Arc<FrequencyPlan>>,
 }
 
 impl Evaluator {
@@ -191,6 +199,7 @@ impl Evaluator {
             scenarios: spec.scenarios.clone(),
             wanted: [true; METRIC_COUNT],
             plans,
+            seat_plan: spec.seat_class.map(|c| Arc::new(FrequencyPlan::new(c))),
         })
     }
 
@@ -250,6 +259,7 @@ impl Evaluator {
             None
         };
         let at_rest = rows.statics.as_ref().map(|st| self.static_metrics(model, st)).transpose()?;
+        let seat_test = self.seat_test_metrics(model)?;
         self.scenarios
             .iter()
             .zip(&self.plans)
@@ -259,9 +269,33 @@ impl Evaluator {
                     m.0[Metric::SeatStaticSag.index()] = sag;
                     m.0[Metric::SeatNaturalFrequency.index()] = f;
                 }
+                for (metric, v) in &seat_test {
+                    m.0[metric.index()] = *v;
+                }
                 Ok(m)
             })
             .collect()
+    }
+
+    /// The seat test's metrics of `model` that are wanted (and computable: `seat_factor`
+    /// needs the spec's class), with their values (dimensionless).
+    fn seat_test_metrics(&self, model: &Model) -> Result<Vec<(Metric, f64)>> {
+        let want_seat = self.wanted[Metric::SeatFactor.index()] && self.seat_plan.is_some();
+        let want_damping = self.wanted[Metric::DampingTransmissibility.index()];
+        let mut out = Vec::new();
+        if !(want_seat || want_damping) {
+            return Ok(out);
+        }
+        let part = seat_part(model)?;
+        if let (true, Some(plan)) = (want_seat, &self.seat_plan) {
+            out.push((Metric::SeatFactor, seat_factor(&part, plan)?));
+        }
+        if want_damping {
+            let name = part.model.name.clone();
+            let (_, t) = crate::seat_test::damping::linear_damping_peak(&part, &name).map_err(seat_err)?;
+            out.push((Metric::DampingTransmissibility, t));
+        }
+        Ok(out)
     }
 
     /// The seat link's static sag, m, and the natural frequency of what it carries, Hz:
@@ -369,6 +403,35 @@ impl Evaluator {
         }
         Ok(ScenarioMetrics(m))
     }
+}
+
+/// A seat-test error as the optimiser's.
+fn seat_err(e: crate::seat_test::SeatTestError) -> WbvError {
+    WbvError::Option(format!("seat test of the candidate's seat part: {e}"))
+}
+
+/// The seat part of `model` for the seat test: `model` itself when it is one (one base
+/// contact and a seat body), else the seat split from the vehicle and occupant by
+/// [`crate::model::parts::split`] (its seat body and the links it stands on, over a base).
+pub fn seat_part(model: &Model) -> Result<Model> {
+    let name = model.model.name.clone();
+    let part = if model.contacts.len() == 1 && model.seat_body().is_some() { model.clone() } else { crate::model::parts::split(model)?.1 };
+    crate::seat_test::rig::check_seat(&part, &name).map_err(seat_err)?;
+    Ok(part)
+}
+
+/// The `seat_factor` metric of the seat part `part` for `plan`'s class: the mean of the
+/// frequency-domain SEAT values (dimensionless) of the light and the heavy test person, each a
+/// rigid mass on the seat body ([`crate::seat_test::TestRig`]).
+pub fn seat_factor(part: &Model, plan: &FrequencyPlan) -> Result<f64> {
+    let name = part.model.name.clone();
+    let mut sum = 0.0;
+    let persons = [TestPerson::light(), TestPerson::heavy()];
+    for p in &persons {
+        let rig = TestRig::new(part, &name, p.mass_kg, &Occupant::Rigid).map_err(seat_err)?;
+        sum += plan.seat(&rig).map_err(seat_err)?.seat;
+    }
+    Ok(sum / persons.len() as f64)
 }
 
 /// The output row of tyre link `name`'s force, for the validity checks (which ask for every

@@ -41,10 +41,25 @@ pub enum Metric {
     /// Gaussian P(load < 0) = Φ(−L₀/σ_F); sine: arccos(L₀/F̂)/π; time run: the fraction of
     /// samples).
     TyreLiftOffFraction,
+    /// SEAT value of the seat part for the spec's input class (`seat_class = "AG2"`), the
+    /// ratio of seat-surface over platform Wk-weighted r.m.s. (dimensionless, ISO 10326-1):
+    /// the frequency-domain SEAT of [`crate::seat_test::seat_by_frequency`], the mean of the
+    /// light (55 kg) and the heavy (98 kg) test person, each a rigid mass on the seat body (the
+    /// seat test's default), end-stops ignored. The seat part is the candidate model itself
+    /// when it is one (one base contact and a seat), else the seat split from it
+    /// ([`crate::model::parts::split`]); the model's own occupant is not used. The same in
+    /// every scenario.
+    SeatFactor,
+    /// Transmissibility at resonance of the damping test (dimensionless): the seat part
+    /// loaded by the 75 kg inert mass, the peak of its linear FRF (seat over platform
+    /// acceleration) from half to twice its lowest natural frequency, as
+    /// [`crate::seat_test::damping::linear_damping_peak`] (for a linear seat the damping
+    /// test's value; end-stops ignored). The same in every scenario.
+    DampingTransmissibility,
 }
 
 /// Number of metrics, the length of [`Metric::ALL`].
-pub const METRIC_COUNT: usize = 9;
+pub const METRIC_COUNT: usize = 11;
 
 impl Metric {
     /// Every metric, in the order of [`Metric::index`].
@@ -58,6 +73,8 @@ impl Metric {
         Metric::SeatStaticSag,
         Metric::SeatNaturalFrequency,
         Metric::TyreLiftOffFraction,
+        Metric::SeatFactor,
+        Metric::DampingTransmissibility,
     ];
 
     /// The name written in a spec.
@@ -72,6 +89,8 @@ impl Metric {
             Metric::SeatStaticSag => "seat_static_sag",
             Metric::SeatNaturalFrequency => "seat_natural_frequency",
             Metric::TyreLiftOffFraction => "tyre_lift_off_fraction",
+            Metric::SeatFactor => "seat_factor",
+            Metric::DampingTransmissibility => "damping_transmissibility",
         }
     }
 
@@ -82,7 +101,7 @@ impl Metric {
             Metric::SeatVdv => "m/s^1.75",
             Metric::SeatTravelRms | Metric::SeatTravelPeak | Metric::SeatStaticSag => "m",
             Metric::SeatNaturalFrequency => "Hz",
-            Metric::TyreLoadRms | Metric::TyreLiftOffFraction => "1",
+            Metric::TyreLoadRms | Metric::TyreLiftOffFraction | Metric::SeatFactor | Metric::DampingTransmissibility => "1",
         }
     }
 
@@ -98,6 +117,8 @@ impl Metric {
             Metric::SeatStaticSag => "static sag of the seat link under gravity",
             Metric::SeatNaturalFrequency => "seat natural frequency √(k_s/m)/2π, m the mass the seat link carries",
             Metric::TyreLiftOffFraction => "fraction of the time a tyre would pull (worst tyre)",
+            Metric::SeatFactor => "SEAT value of the seat part for seat_class (frequency domain, mean of the light and heavy person)",
+            Metric::DampingTransmissibility => "damping-test transmissibility at resonance (75 kg inert mass, linear seat)",
         }
     }
 
@@ -113,7 +134,12 @@ impl Metric {
 
     /// Whether it is a property of the design at rest, the same in every scenario.
     pub fn is_static(self) -> bool {
-        matches!(self, Metric::SeatStaticSag | Metric::SeatNaturalFrequency)
+        matches!(self, Metric::SeatStaticSag | Metric::SeatNaturalFrequency | Metric::SeatFactor | Metric::DampingTransmissibility)
+    }
+
+    /// Whether it is a figure of the seat test of the seat part ([`crate::seat_test`]).
+    pub fn is_seat_test(self) -> bool {
+        matches!(self, Metric::SeatFactor | Metric::DampingTransmissibility)
     }
 
     /// Parses a spec name, listing the valid ones when it is unknown.

@@ -5,6 +5,8 @@
 //! model = "saravanan-half-car"        # a preset, or a model file (relative to the spec)
 //! set = ["seat.mass=5"]                # optional --set overrides of the base model
 //! hours = 8                            # hours of such driving a day, for A(8) (default 8)
+//! seat_class = "AG2"                   # seat-test input class of seat_factor (EM1–EM9,
+//!                                      # AG1–AG3, IT1–IT4); needed by seat_factor only
 //!
 //! [[scenario]]
 //! name = "field"
@@ -22,7 +24,8 @@
 //! [[objective]]
 //! metric = "seat_aw"                   # seat_aw, head_rms, seat_vdv, seat_travel_rms,
 //!                                      # seat_travel_peak, tyre_load_rms, seat_static_sag,
-//!                                      # seat_natural_frequency, tyre_lift_off_fraction
+//!                                      # seat_natural_frequency, tyre_lift_off_fraction,
+//!                                      # seat_factor, damping_transmissibility
 //!
 //! [[constraint]]
 //! metric = "seat_travel_rms"
@@ -41,6 +44,7 @@ use super::search::{Settings, MIN_GENERATIONS, MIN_POPULATION};
 use crate::error::{Result, WbvError};
 use crate::model::{parse_model_with, Model, Swaps};
 use crate::road::{RoadDefaults, RoadSpec, SineSpec, Term};
+use crate::seat_test::InputClass;
 use serde::Deserialize;
 use std::path::Path;
 
@@ -60,6 +64,8 @@ struct SpecFile {
     seat_link: Option<String>,
     #[serde(default)]
     head: Option<String>,
+    #[serde(default)]
+    seat_class: Option<String>,
     #[serde(default, rename = "scenario")]
     scenarios: Vec<ScenarioFile>,
     #[serde(default, rename = "variable")]
@@ -240,6 +246,8 @@ pub struct Spec {
     pub seat_link: String,
     /// Name of the head body, when there is one.
     pub head: Option<String>,
+    /// Seat-test input class of the `seat_factor` metric (`seat_class = "AG2"`), when given.
+    pub seat_class: Option<InputClass>,
     /// Road conditions.
     pub scenarios: Vec<Scenario>,
     /// Design variables.
@@ -394,6 +402,23 @@ pub fn parse_spec_with(source: &str, text: &str, dir: Option<&Path>, swaps: &Swa
         }
     }
 
+    // The seat test's metrics: the class, and a seat part to test.
+    let seat_class = match &file.seat_class {
+        None => None,
+        Some(c) => Some(c.parse::<InputClass>().map_err(|e| err("seat_class", format!("seat_class = \"{c}\": {e}")))?),
+    };
+    for m in objectives.iter().map(|o| o.metric).chain(constraints.iter().map(|c| c.metric)) {
+        if m == Metric::SeatFactor && seat_class.is_none() {
+            return Err(err(
+                "\"seat_factor\"",
+                format!("seat_factor needs the seat-test input class: add seat_class = \"…\" at the top of the spec (one of {})", InputClass::names()),
+            ));
+        }
+        if m.is_seat_test() {
+            super::evaluate::seat_part(&base).map_err(|e| err(&format!("\"{}\"", m.name()), format!("{}: {e}", m.name())))?;
+        }
+    }
+
     // Scenarios.
     if file.scenarios.is_empty() {
         return Err(err("", "no scenario: add a [[scenario]] with road = \"sine\" (the paper's default) or e.g. \"iso8608:C\"".into()));
@@ -528,6 +553,7 @@ pub fn parse_spec_with(source: &str, text: &str, dir: Option<&Path>, swaps: &Swa
         seat,
         seat_link,
         head,
+        seat_class,
         scenarios,
         variables,
         objectives,

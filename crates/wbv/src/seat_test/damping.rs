@@ -140,13 +140,9 @@ pub fn damping_test(seat: &Model, seat_name: &str, opts: &DampingOptions) -> Res
     let (lo, hi) = match opts.range_hz {
         Some(r) => r,
         None => {
-            let modes = crate::freq::modes::modal_analysis(&rig.sys)?;
-            let fn0 = modes.undamped_hz.iter().cloned().filter(|f| *f > 0.0).fold(f64::INFINITY, f64::min);
-            if !fn0.is_finite() {
-                return Err(SeatTestError::Option("the loaded seat has no natural frequency to sweep about".into()));
-            }
+            let (range, fn0) = default_range(&rig)?;
             notes.push(format!("Assumption (wbv): swept from half to twice the lowest undamped natural frequency of the loaded seat ({fn0:.3} Hz)."));
-            (0.5 * fn0, 2.0 * fn0)
+            range
         }
     };
     if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && hi > lo * 1.01 && hi <= 100.0) {
@@ -234,6 +230,27 @@ pub fn damping_test(seat: &Model, seat_name: &str, opts: &DampingOptions) -> Res
         rate_hz: rate,
         notes,
     })
+}
+
+/// The default sweep range of the damping test on `rig`: half to twice its lowest undamped
+/// natural frequency, ((Hz, Hz), that frequency in Hz).
+pub fn default_range(rig: &TestRig) -> Result<((f64, f64), f64), SeatTestError> {
+    let modes = crate::freq::modes::modal_analysis(&rig.sys)?;
+    let fn0 = modes.undamped_hz.iter().cloned().filter(|f| *f > 0.0).fold(f64::INFINITY, f64::min);
+    if !fn0.is_finite() {
+        return Err(SeatTestError::Option("the loaded seat has no natural frequency to sweep about".into()));
+    }
+    Ok(((0.5 * fn0, 2.0 * fn0), fn0))
+}
+
+/// The damping test of the linear seat (end-stops ignored) without the time sweep: the FRF
+/// peak of `seat` (a seat part named `seat_name`) under the 75 kg inert mass in the default
+/// sweep range, which is what [`damping_test`] reports as `frf_peak` and what its
+/// transmissibility at resonance equals for a linear seat. (Hz, transmissibility).
+pub fn linear_damping_peak(seat: &Model, seat_name: &str) -> Result<(f64, f64), SeatTestError> {
+    let rig = TestRig::new(seat, seat_name, DAMPING_TEST_MASS_KG, &Occupant::Rigid)?;
+    let ((lo, hi), _) = default_range(&rig)?;
+    frf_peak(&rig, lo, hi)
 }
 
 /// The largest |H| of the rig's linear seat in [lo, hi] Hz: a 2000-point log grid, then a
