@@ -291,9 +291,7 @@ impl Evaluator {
             out.push((Metric::SeatFactor, seat_factor(&part, plan)?));
         }
         if want_damping {
-            let name = part.model.name.clone();
-            let (_, t) = crate::seat_test::damping::linear_damping_peak(&part, &name).map_err(seat_err)?;
-            out.push((Metric::DampingTransmissibility, t));
+            out.push((Metric::DampingTransmissibility, damping_transmissibility(&part)?));
         }
         Ok(out)
     }
@@ -432,6 +430,21 @@ pub fn seat_factor(part: &Model, plan: &FrequencyPlan) -> Result<f64> {
         sum += plan.seat(&rig).map_err(seat_err)?.seat;
     }
     Ok(sum / persons.len() as f64)
+}
+
+/// The `damping_transmissibility` metric of the seat part `part` (dimensionless): the
+/// transmissibility at resonance of [`crate::seat_test::damping_test`] with its defaults (75 kg
+/// inert mass, half to twice the loaded seat's lowest natural frequency). For a seat with
+/// end-stops that is the library's piecewise-linear time sweep, where the stops matter; for a
+/// linear seat it is the FRF peak the sweep converges to
+/// ([`crate::seat_test::damping::linear_damping_peak`]), computed without the sweep.
+pub fn damping_transmissibility(part: &Model) -> Result<f64> {
+    let name = part.model.name.clone();
+    if part.is_nonlinear() {
+        Ok(crate::seat_test::damping_test(part, &name, &crate::seat_test::DampingOptions::default()).map_err(seat_err)?.transmissibility)
+    } else {
+        Ok(crate::seat_test::damping::linear_damping_peak(part, &name).map_err(seat_err)?.1)
+    }
 }
 
 /// The output row of tyre link `name`'s force, for the validity checks (which ask for every

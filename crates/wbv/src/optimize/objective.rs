@@ -50,11 +50,11 @@ pub enum Metric {
     /// ([`crate::model::parts::split`]); the model's own occupant is not used. The same in
     /// every scenario.
     SeatFactor,
-    /// Transmissibility at resonance of the damping test (dimensionless): the seat part
-    /// loaded by the 75 kg inert mass, the peak of its linear FRF (seat over platform
-    /// acceleration) from half to twice its lowest natural frequency, as
-    /// [`crate::seat_test::damping::linear_damping_peak`] (for a linear seat the damping
-    /// test's value; end-stops ignored). The same in every scenario.
+    /// Transmissibility at resonance of the damping test (dimensionless, seat over platform
+    /// acceleration): the seat part loaded by the 75 kg inert mass, swept from half to twice
+    /// its lowest natural frequency, as [`crate::seat_test::damping_test`]: for a seat with
+    /// end-stops its piecewise-linear time sweep, for a linear seat the FRF peak the sweep
+    /// equals ([`crate::seat_test::damping::linear_damping_peak`]). The same in every scenario.
     DampingTransmissibility,
 }
 
@@ -118,7 +118,7 @@ impl Metric {
             Metric::SeatNaturalFrequency => "seat natural frequency √(k_s/m)/2π, m the mass the seat link carries",
             Metric::TyreLiftOffFraction => "fraction of the time a tyre would pull (worst tyre)",
             Metric::SeatFactor => "SEAT value of the seat part for seat_class (frequency domain, mean of the light and heavy person)",
-            Metric::DampingTransmissibility => "damping-test transmissibility at resonance (75 kg inert mass, linear seat)",
+            Metric::DampingTransmissibility => "damping-test transmissibility at resonance (75 kg inert mass; time sweep with end-stops, FRF peak without)",
         }
     }
 
