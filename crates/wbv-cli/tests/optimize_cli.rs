@@ -120,6 +120,15 @@ fn an_unknown_variable_or_metric_lists_the_valid_ones() {
 }
 
 #[test]
+fn seat_factor_without_or_with_an_unknown_class_is_refused_with_its_line() {
+    let seat = BASE.replace("metric = \"seat_aw\"", "metric = \"seat_factor\"");
+    let o = run_spec(&seat, &[]);
+    refused(&o, 1, &["spec.toml, line 19", "seat_factor needs the seat-test input class", "seat_class", "AG2"]);
+    let o = run_spec(&seat.replacen("\n", "\nseat_class = \"AG7\"\n", 1), &[]);
+    refused(&o, 1, &["spec.toml, line 2", "unknown seat-test input class 'AG7'", "EM1", "IT4"]);
+}
+
+#[test]
 fn no_objective_is_refused() {
     let o = run_spec(&BASE.replace("[[objective]]\nmetric = \"seat_aw\"\n", ""), &[]);
     refused(&o, 1, &["no objective", "seat_aw"]);
