@@ -144,8 +144,10 @@ fn same_seed_same_answer_with_one_and_two_threads() {
     };
     for kind in ["ga", "nsga2"] {
         let (a, b) = (run(1, kind), run(2, kind));
-        assert_eq!(a.optimum, b.optimum, "{kind}");
-        assert_eq!(a.front, b.front, "{kind}");
+        // Compared by their exact (round-trip) text, so that a metric the spec does not give
+        // (NaN: the seat test's without a class) compares equal to itself.
+        assert_eq!(format!("{:?}", a.optimum), format!("{:?}", b.optimum), "{kind}");
+        assert_eq!(format!("{:?}", a.front), format!("{:?}", b.front), "{kind}");
         assert_eq!(a.history, b.history, "{kind}");
     }
 }

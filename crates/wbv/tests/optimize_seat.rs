@@ -117,9 +117,10 @@ fn a_seat_optimisation_respects_the_damping_bound() {
     // The bound is set below the damping transmissibility of the unconstrained optimum, so it
     // binds.
     let free = parse_spec("seat.toml", &spec_text("saravanan-seat", "seat_class = \"AG2\"", ""), None).unwrap();
-    let ev = optimize::Evaluator::full(&free).unwrap();
+    let ev = optimize::Evaluator::new(&free).unwrap();
     let unconstrained = optimize::optimize(&free, &no_stop(), &mut |_| {}).unwrap();
-    let t_free = optimize::evaluate(&free, &ev, &unconstrained.optimum.values).unwrap().metrics[0].get(Metric::DampingTransmissibility);
+    let part = optimize::evaluate::seat_part(&ev.model_at(&unconstrained.optimum.values)).unwrap();
+    let t_free = optimize::evaluate::damping_transmissibility(&part).unwrap();
     let limit = 0.8 * t_free;
     let text = spec_text("saravanan-seat", "seat_class = \"AG2\"", &format!("[[constraint]]\nmetric = \"damping_transmissibility\"\nmax = {limit}"));
     let spec = parse_spec("seat.toml", &text, None).unwrap();

@@ -169,7 +169,10 @@ impl Evaluator {
         Ok(e)
     }
 
-    /// As [`Evaluator::new`], computing every metric (for reports).
+    /// As [`Evaluator::new`], computing every metric (for reports), except the seat test's
+    /// (`seat_factor`, `damping_transmissibility`), which are computed only when the spec's
+    /// objectives or constraints use them (NaN otherwise): they need a seat part the model
+    /// may not split into, and the damping test of a seat with end-stops is a time sweep.
     pub fn full(spec: &Spec) -> Result<Evaluator> {
         let targets = spec
             .variables
@@ -197,7 +200,10 @@ impl Evaluator {
             seat_link: spec.seat_link.clone(),
             head: spec.head.clone(),
             scenarios: spec.scenarios.clone(),
-            wanted: [true; METRIC_COUNT],
+            wanted: std::array::from_fn(|i| {
+                let m = Metric::ALL[i];
+                !m.is_seat_test() || spec.objectives.iter().map(|o| o.metric).chain(spec.constraints.iter().map(|c| c.metric)).any(|x| x == m)
+            }),
             plans,
             seat_plan: spec.seat_class.map(|c| Arc::new(FrequencyPlan::new(c))),
         })
