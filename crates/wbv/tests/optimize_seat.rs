@@ -138,3 +138,40 @@ fn a_missing_or_unknown_class_is_refused_with_its_line() {
     let unknown = parse_spec("seat.toml", &spec_text("saravanan-seat", "seat_class = \"AG9\"", ""), None).unwrap_err().to_string();
     assert!(unknown.contains("AG9") && unknown.contains("line 3") && unknown.contains("EM1"), "{unknown}");
 }
+
+/// The stroke is a design variable: `LINK.stops.extension` and `.compression` set the free
+/// travel of the candidate's stops, and the damping metric of a candidate equals the library's
+/// damping test of the seat with that stroke set by `--set`. The damping test drives the
+/// platform at an amplitude proportional to the stroke (docs/seat-test.md), and a seat whose
+/// only nonlinearity is its stops is homogeneous (scale every travel and the input by the same
+/// factor and the response scales with them), so its transmissibility does not depend on the
+/// stroke: a check of the sweep as much as of the variable.
+#[test]
+fn the_stroke_is_a_design_variable() {
+    let base = spec_text("saravanan-seat", "seat_class = \"AG2\"", "[[constraint]]\nmetric = \"damping_transmissibility\"\nmax = 5.0");
+    let text = base.replace(
+        "[[objective]]",
+        "[[variable]]\npath = \"seat-body.stops.extension\"\nmin = 0.02\nmax = 0.08\n[[variable]]\npath = \"seat-body.stops.compression\"\nmin = 0.02\nmax = 0.08\n[[objective]]",
+    );
+    let spec = parse_spec("seat.toml", &text, None).unwrap();
+    let ev = optimize::Evaluator::new(&spec).unwrap();
+    let mut seen = Vec::new();
+    for stroke in [0.03, 0.06] {
+        let e = optimize::evaluate(&spec, &ev, &[2943.0, 184.8, stroke, stroke]).unwrap();
+        let sets = [
+            "seat-body.k=2943".to_string(),
+            "seat-body.c=184.8".to_string(),
+            format!("seat-body.stops.extension={stroke}"),
+            format!("seat-body.stops.compression={stroke}"),
+        ];
+        let (_, _, sweep) = library_values("saravanan-seat", &sets, InputClass::Ag2);
+        let got = e.metrics[0].get(Metric::DampingTransmissibility);
+        assert!((got - sweep).abs() <= 1e-9 * sweep, "stroke {stroke} m: metric {got} vs library {sweep}");
+        seen.push(got);
+    }
+    // Homogeneity: the same transmissibility at both strokes, to the sweep's resolution.
+    assert!((seen[0] - seen[1]).abs() <= 1e-6 * seen[1], "{seen:?}");
+    // A link without stops has no stroke to vary: the path is not a number.
+    let no_stops = text.replace("seat-body.stops.extension", "seat-body.stops.k_typo");
+    assert!(parse_spec("seat.toml", &no_stops, None).is_err());
+}

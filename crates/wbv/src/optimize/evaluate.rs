@@ -49,6 +49,23 @@ pub enum Target {
     ContactX(usize),
     /// Contact delay, s.
     ContactDelay(usize),
+    /// A link's end-stops: (link, which) — the free travel in extension or compression from
+    /// its origin, m, or the bumpers' stiffness (N/m) or damping (N·s/m). The stroke a seat
+    /// designer chooses.
+    Stop(usize, StopField),
+}
+
+/// Which number of a link's end-stops a [`Target::Stop`] sets.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StopField {
+    /// Free travel in extension, m.
+    Extension,
+    /// Free travel in compression, m.
+    Compression,
+    /// Bumper stiffness, N/m.
+    K,
+    /// Bumper damping, N·s/m.
+    C,
 }
 
 impl Target {
@@ -72,6 +89,11 @@ impl Target {
                 "upper_at.y" => Some(Target::At(l, true, false)),
                 "lower_at.x" => Some(Target::At(l, false, true)),
                 "lower_at.y" => Some(Target::At(l, false, false)),
+                // Only a link that declares stops has their numbers to vary.
+                "stops.extension" if model.links[l].stops.is_some() => Some(Target::Stop(l, StopField::Extension)),
+                "stops.compression" if model.links[l].stops.is_some() => Some(Target::Stop(l, StopField::Compression)),
+                "stops.k" if model.links[l].stops.is_some() => Some(Target::Stop(l, StopField::K)),
+                "stops.c" if model.links[l].stops.is_some() => Some(Target::Stop(l, StopField::C)),
                 _ => None,
             };
         }
@@ -101,6 +123,16 @@ impl Target {
             }
             Target::ContactX(c) => model.contacts[c].x = Some(v),
             Target::ContactDelay(c) => model.contacts[c].delay = Some(v),
+            Target::Stop(l, f) => {
+                if let Some(s) = model.links[l].stops.as_mut() {
+                    match f {
+                        StopField::Extension => s.extension = Some(v),
+                        StopField::Compression => s.compression = Some(v),
+                        StopField::K => s.k = v,
+                        StopField::C => s.c = v,
+                    }
+                }
+            }
         }
     }
 
@@ -118,6 +150,12 @@ impl Target {
             }
             Target::ContactX(c) => model.contacts[c].x,
             Target::ContactDelay(c) => model.contacts[c].delay,
+            Target::Stop(l, f) => model.links[l].stops.and_then(|s| match f {
+                StopField::Extension => s.extension,
+                StopField::Compression => s.compression,
+                StopField::K => Some(s.k),
+                StopField::C => Some(s.c),
+            }),
         }
     }
 }
