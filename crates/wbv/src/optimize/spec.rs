@@ -16,7 +16,9 @@
 //! duration = 120                       # s: VDV, time simulation and the final table (default 120)
 //!
 //! [[variable]]
-//! path = "seat-body.k"                 # any number of the model, as for --set
+//! path = "seat-body.k"                 # a number of the model, as for --set: a body's mass or
+//!                                      # inertias, a link's k, c, attachment points or stops
+//!                                      # (stops.extension, .compression, .k, .c), a contact's x or delay
 //! min = 1000.0
 //! max = 20000.0
 //! log = true                           # search in log scale (needs min > 0)
