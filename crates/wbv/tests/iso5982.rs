@@ -54,7 +54,7 @@ fn iso5982_fitted_mean_is_stable_and_rolls_off_as_k_over_f_squared() {
 
 #[test]
 fn every_occupant_preset_beside_iso5982() {
-    // (preset, head found, its peak from PRESETS.md §3 when listed there: magnitude, Hz)
+    // (preset, head found, its peak from docs/models.md §4.4 when listed there, rounded: magnitude, Hz)
     #[allow(clippy::type_complexity)]
     let cases: [(&str, &str, Option<(f64, f64)>); 5] = [
         ("wan-schimmels-4dof", "head", Some((1.37, 4.0))),
