@@ -349,21 +349,27 @@ fn write(dir: &Path, o: &SeatTestOutcome) -> Result<()> {
     std::fs::write(dir.join("report.html"), page.render()).context("cannot write report.html")
 }
 
+impl InputSummary {
+    /// The input in one sentence: its filters, target r.m.s. and band, PSD tolerance.
+    pub fn shape_text(&self) -> String {
+        format!(
+            "{}-pole high-pass {} Hz, {}-pole low-pass {} Hz, {} m/s² r.m.s. over {}–{} Hz, PSD tolerance ±{:.0} % of its peak",
+            self.high_pass.0,
+            self.high_pass.1,
+            self.low_pass.0,
+            self.low_pass.1,
+            self.target_rms_m_s2,
+            self.band_hz.0,
+            self.band_hz.1,
+            100.0 * self.tolerance_of_peak
+        )
+    }
+}
+
 fn print_text(s: &SeatTestSummary) {
     let i = &s.input;
     println!("Seat test of '{}' — input class {} ({})", s.seat, i.class, i.standard);
-    println!(
-        "Input: {}-pole high-pass {} Hz, {}-pole low-pass {} Hz, {} m/s² r.m.s. over {}–{} Hz (PSD ±{:.0} % of its peak); both accelerations weighted {}",
-        i.high_pass.0,
-        i.high_pass.1,
-        i.low_pass.0,
-        i.low_pass.1,
-        i.target_rms_m_s2,
-        i.band_hz.0,
-        i.band_hz.1,
-        i.tolerance_of_peak * 100.0,
-        i.weighting
-    );
+    println!("Input: {}; both accelerations weighted {}", i.shape_text(), i.weighting);
     let who: Vec<String> = s.persons.iter().map(|p| format!("{} {} kg", p.label, p.mass_kg)).collect();
     println!("Persons: {}; each {}\n", who.join(", "), s.occupant);
     let mut t = Table::new(vec!["person", "SEAT (frequency domain)", "SEAT (time runs, mean)", "runs", "spread", "within ±5 %", "stop impacts"]);

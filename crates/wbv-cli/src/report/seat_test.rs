@@ -40,17 +40,10 @@ pub fn seat_test_report(o: &SeatTestOutcome) -> Result<Report> {
     // The input and the persons.
     let i = &s.input;
     let mut b = format!(
-        "<p>Class <b>{}</b> ({}): {}-pole high-pass {} Hz, {}-pole low-pass {} Hz, {} m/s² r.m.s. over {}–{} Hz, PSD tolerance ±{:.0} % of its peak. Machines: {}.</p><p>Both accelerations weighted {}. Persons: {}.</p>",
+        "<p>Class <b>{}</b> ({}): {}. Machines: {}.</p><p>Both accelerations weighted {}. Persons: {}.</p>",
         esc(&i.class),
         esc(&i.standard),
-        i.high_pass.0,
-        i.high_pass.1,
-        i.low_pass.0,
-        i.low_pass.1,
-        i.target_rms_m_s2,
-        i.band_hz.0,
-        i.band_hz.1,
-        100.0 * i.tolerance_of_peak,
+        esc(&i.shape_text()),
         esc(&i.machines),
         esc(&i.weighting),
         esc(&s.occupant)

@@ -179,15 +179,7 @@ impl Simulator {
                 self.drive(road, samples, rows, Destination::Whole(buf, ld, &mut stats))
             })
         }?;
-        Ok(TimeResponse::new(
-            self.dt,
-            samples,
-            rows.iter().map(|&r| self.map.names[r].clone()).collect(),
-            rows.iter().map(|&r| self.map.kinds[r]).collect(),
-            rows.iter().map(|&r| self.map.units[r]).collect(),
-            data,
-            stats,
-        ))
+        Ok(TimeResponse::of_rows(&self.map, rows, self.dt, samples, data, stats))
     }
 
     /// Runs `samples` steps from rest, gathers the r.m.s. and peak of every output in `rows`
@@ -218,15 +210,7 @@ impl Simulator {
                 Ok::<(), WbvError>(())
             })
         }?;
-        let response = TimeResponse::new(
-            self.dt,
-            samples,
-            keep.iter().map(|&r| self.map.names[r].clone()).collect(),
-            keep.iter().map(|&r| self.map.kinds[r]).collect(),
-            keep.iter().map(|&r| self.map.units[r]).collect(),
-            data,
-            slot.iter().map(|&s| stats[s]).collect(),
-        );
+        let response = TimeResponse::of_rows(&self.map, keep, self.dt, samples, data, slot.iter().map(|&s| stats[s]).collect());
         Ok((response, stats))
     }
 

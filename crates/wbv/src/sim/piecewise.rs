@@ -615,15 +615,7 @@ impl PiecewiseSimulator {
         // SAFETY: `drive` returns Ok only after writing every sample of every output: each
         // segment's outputs are written for all its accepted samples, and segments tile the run.
         let data = unsafe { Columns::build(rows.len(), samples, |buf, ld| self.drive(road, samples, rows, buf, ld, &mut stats, &mut track)) }?;
-        let response = TimeResponse::new(
-            self.dt,
-            samples,
-            rows.iter().map(|&r| self.map.names[r].clone()).collect(),
-            rows.iter().map(|&r| self.map.kinds[r]).collect(),
-            rows.iter().map(|&r| self.map.units[r]).collect(),
-            data,
-            stats,
-        );
+        let response = TimeResponse::of_rows(&self.map, rows, self.dt, samples, data, stats);
         let end = (samples.max(1) - 1) as f64 * self.dt;
         let outcome = track.finish(&self.elements, end, self.configurations_built());
         Ok(NonlinearRun { response, outcome })

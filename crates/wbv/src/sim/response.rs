@@ -73,8 +73,18 @@ pub struct TimeResponse {
 }
 
 impl TimeResponse {
-    pub(crate) fn new(dt: f64, samples: usize, names: Vec<String>, kinds: Vec<OutputKind>, units: Vec<&'static str>, data: Columns, stats: Vec<RmsPeak>) -> Self {
-        TimeResponse { dt, samples, names, kinds, units, data, stats }
+    /// The series `data` of the outputs `rows` of `map` (their names, kinds and units taken from
+    /// it), with their `stats`.
+    pub(crate) fn of_rows(map: &crate::assembly::OutputMap, rows: &[usize], dt: f64, samples: usize, data: Columns, stats: Vec<RmsPeak>) -> Self {
+        TimeResponse {
+            dt,
+            samples,
+            names: rows.iter().map(|&r| map.names[r].clone()).collect(),
+            kinds: rows.iter().map(|&r| map.kinds[r]).collect(),
+            units: rows.iter().map(|&r| map.units[r]).collect(),
+            data,
+            stats,
+        }
     }
 
     /// r.m.s. and peak of series `i` (its unit), gathered block by block as the run was
