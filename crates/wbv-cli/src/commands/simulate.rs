@@ -440,21 +440,23 @@ fn model_notes(model: &Model, road_args: &RoadArgs, road: &str) -> Vec<String> {
 /// `wbv run` puts the paper's Table 2 beside wbv's figures.
 pub type ExtraColumn<'a> = (&'a str, &'a dyn Fn(&str) -> Option<String>);
 
+/// The columns of a DOF's row, for the terminal and the report.
+pub const DOF_COLUMNS: [&str; 5] = ["DOF", "r.m.s. acceleration", "peak acceleration", "unit", "r.m.s. displacement (m or rad)"];
+
+/// A DOF's row under [`DOF_COLUMNS`]: one formatting for the terminal and the report.
+pub fn dof_cells(d: &DofSummary) -> Vec<String> {
+    vec![d.name.clone(), format!("{:.4}", d.rms_acceleration), format!("{:.4}", d.peak_acceleration), d.acceleration_unit.to_string(), format!("{:.3e}", d.rms_displacement)]
+}
+
 /// The per-DOF table (the paper's Table 2 form), with an optional extra column.
 pub fn dof_table(summary: &Summary, extra: Option<ExtraColumn>) -> String {
-    let mut header = vec!["DOF".to_string(), "r.m.s. accel.".into(), "peak accel.".into(), "unit".into(), "r.m.s. displ. (m or rad)".into()];
+    let mut header: Vec<String> = DOF_COLUMNS.iter().map(|c| c.to_string()).collect();
     if let Some((h, _)) = extra {
         header.push(h.to_string());
     }
     let mut t = Table::new(header);
     for d in &summary.dofs {
-        let mut row = vec![
-            d.name.clone(),
-            format!("{:.4}", d.rms_acceleration),
-            format!("{:.4}", d.peak_acceleration),
-            d.acceleration_unit.to_string(),
-            format!("{:.3e}", d.rms_displacement),
-        ];
+        let mut row = dof_cells(d);
         if let Some((_, f)) = extra {
             row.push(f(&d.name).unwrap_or_else(|| "–".into()));
         }

@@ -166,7 +166,7 @@ pub fn simulation_report(outcome: &Outcome, facts: &ModelFacts, paper: Option<Pa
     rep.section("time-histories", "Acceleration against time", b);
 
     // r.m.s. table, beside Table 2 for the paper's presets.
-    let mut header = vec!["DOF", "r.m.s. acceleration", "peak acceleration", "unit", "r.m.s. displacement (m or rad)"];
+    let mut header = crate::commands::simulate::DOF_COLUMNS.to_vec();
     if paper.is_some() {
         header.push("paper Table 2 r.m.s. (m/s²)");
     }
@@ -174,13 +174,7 @@ pub fn simulation_report(outcome: &Outcome, facts: &ModelFacts, paper: Option<Pa
         .dofs
         .iter()
         .map(|d| {
-            let mut row = vec![
-                d.name.clone(),
-                format!("{:.4}", d.rms_acceleration),
-                format!("{:.4}", d.peak_acceleration),
-                d.acceleration_unit.to_string(),
-                format!("{:.3e}", d.rms_displacement),
-            ];
+            let mut row = crate::commands::simulate::dof_cells(d);
             if let Some(p) = &paper {
                 row.push(p.rows.iter().find(|(n, _)| *n == d.name).map(|(_, a)| format!("{a:.2}")).unwrap_or_else(|| "–".into()));
             }

@@ -121,7 +121,9 @@ pub fn from_record(found: &[RecordFinding]) -> (Vec<Finding>, Vec<String>) {
         if f.is_warning() {
             findings.push(Finding { kind, axis: f.axis, message });
         } else {
-            notes.push(format!("{}{}.", message[..1].to_uppercase(), &message[1..]));
+            let mut chars = message.chars();
+            let first: String = chars.next().map(|c| c.to_uppercase().collect()).unwrap_or_default();
+            notes.push(format!("{first}{}.", chars.as_str()));
         }
     }
     (findings, notes)
