@@ -445,7 +445,13 @@ pub const DOF_COLUMNS: [&str; 5] = ["DOF", "r.m.s. acceleration", "peak accelera
 
 /// A DOF's row under [`DOF_COLUMNS`]: one formatting for the terminal and the report.
 pub fn dof_cells(d: &DofSummary) -> Vec<String> {
-    vec![d.name.clone(), format!("{:.4}", d.rms_acceleration), format!("{:.4}", d.peak_acceleration), d.acceleration_unit.to_string(), format!("{:.3e}", d.rms_displacement)]
+    vec![
+        d.name.clone(),
+        format!("{:.4}", d.rms_acceleration),
+        format!("{:.4}", d.peak_acceleration),
+        d.acceleration_unit.to_string(),
+        format!("{:.3e}", d.rms_displacement),
+    ]
 }
 
 /// The per-DOF table (the paper's Table 2 form), with an optional extra column.
