@@ -1,16 +1,24 @@
 //! From topology to matrices: M q̈ + C q̇ + K q = B_k u(t) + B_c u̇(t).
 //!
 //! Each link contributes through its deflection δ = a·q − e·u, where a maps the DOFs to the
-//! relative displacement of its two attachment points (z − x·θ + y·φ on each body) and e selects
-//! the road contact under its lower end. Then K = Σ k a aᵀ, C = Σ c a aᵀ, B_k = Σ k a eᵀ,
-//! B_c = Σ c a eᵀ: symmetric by construction, never typed by hand.
+//! relative displacement of its two attachment points along the link's axis, and e selects the
+//! road contact under its lower end (for a vertical link: the road moves contacts vertically).
+//! A point r = (x, y, z) of a body with translation t and small rotation ω = (φ, θ, ψ) (roll,
+//! pitch, yaw) moves by t + ω × r:
+//!
+//! ```text
+//! along x:  X + z·θ − y·ψ      along y:  Y − z·φ + x·ψ      along z:  Z − x·θ + y·φ
+//! ```
+//!
+//! Then K = Σ k a aᵀ, C = Σ c a aᵀ, B_k = Σ k a eᵀ, B_c = Σ c a eᵀ: symmetric by construction,
+//! never typed by hand.
 
 mod state_space;
 
 pub use state_space::{OutputKind, OutputMap, StateSpace};
 
 use crate::error::{Result, WbvError};
-use crate::model::{LowerEnd, Model, Point};
+use crate::model::{Direction, LowerEnd, Model, Point, SeatAxes};
 use nalgebra::{DMatrix, DVector};
 
 /// An eigenvalue of the state matrix whose imaginary part is at most this fraction of the
@@ -32,6 +40,19 @@ pub enum DofKind {
     Pitch,
     /// Rotation about x, rad (right side down positive).
     Roll,
+    /// Fore-aft displacement of the centre of gravity, m (forward positive).
+    Surge,
+    /// Lateral displacement of the centre of gravity, m (left positive).
+    Sway,
+    /// Rotation about z, rad (nose left positive).
+    Yaw,
+}
+
+impl DofKind {
+    /// Whether the coordinate is an angle (rad) rather than a displacement (m).
+    pub fn is_rotation(self) -> bool {
+        matches!(self, DofKind::Pitch | DofKind::Roll | DofKind::Yaw)
+    }
 }
 
 /// One generalised coordinate of the assembled system.
@@ -52,9 +73,10 @@ pub struct Dof {
 impl Dof {
     /// SI unit of the coordinate.
     pub fn unit(&self) -> &'static str {
-        match self.kind {
-            DofKind::Heave => "m",
-            DofKind::Pitch | DofKind::Roll => "rad",
+        if self.kind.is_rotation() {
+            "rad"
+        } else {
+            "m"
         }
     }
 }
@@ -76,6 +98,32 @@ pub struct LinkMap {
     pub a: DVector<f64>,
     /// Road contact under the lower end, if any.
     pub contact: Option<usize>,
+    /// Direction the link acts along; the road displaces only vertical links.
+    pub axis: Direction,
+}
+
+/// The seat surface's accelerations along x, y and z as rows over the DOFs: a = g_acc·q̈ +
+/// g_disp·q (the second is the tilt of gravity a seat-pad accelerometer senses, zero when
+/// [`SeatAxes::Inertial`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SeatAxesMap {
+    /// The seat body's name.
+    pub seat: String,
+    /// x, y, z: coefficients of q̈ (length n each).
+    pub acc: [DVector<f64>; 3],
+    /// x, y, z: coefficients of q, m/s² per m or rad (the gravity tilt).
+    pub disp: [DVector<f64>; 3],
+    /// Whether the gravity tilt is included.
+    pub axes: SeatAxes,
+    /// How the rows were formed, in words (for the output's notes).
+    pub basis: String,
+}
+
+impl SeatAxesMap {
+    /// Whether the seat moves at all along axis `i` (0 = x, 1 = y, 2 = z) in this model.
+    pub fn moves(&self, i: usize) -> bool {
+        self.acc[i].amax() > 0.0 || self.disp[i].amax() > 0.0
+    }
 }
 
 /// The assembled linear system of a model.
@@ -99,6 +147,98 @@ pub struct LinearSystem {
     pub bk: DMatrix<f64>,
     /// Road velocity input matrix, N·s/m.
     pub bc: DMatrix<f64>,
+    /// The seat surface's x, y, z accelerations over the DOFs, when the model has a seat.
+    pub seat_axes: Option<SeatAxesMap>,
+}
+
+/// DOF indices of one body's freedoms.
+#[derive(Debug, Clone, Copy)]
+struct BodyDofs {
+    heave: usize,
+    pitch: Option<usize>,
+    roll: Option<usize>,
+    surge: Option<usize>,
+    sway: Option<usize>,
+    yaw: Option<usize>,
+}
+
+impl BodyDofs {
+    /// Adds `sign` × the displacement along `axis` of point `at` (t + ω × r) to `a`.
+    fn point_gradient(&self, at: Point, axis: Direction, sign: f64, a: &mut DVector<f64>) {
+        let mut add = |dof: Option<usize>, lever: f64| {
+            if let Some(i) = dof {
+                a[i] += sign * lever;
+            }
+        };
+        match axis {
+            Direction::X => {
+                add(self.surge, 1.0);
+                add(self.pitch, at.z);
+                add(self.yaw, -at.y);
+            }
+            Direction::Y => {
+                add(self.sway, 1.0);
+                add(self.roll, -at.z);
+                add(self.yaw, at.x);
+            }
+            Direction::Z => {
+                add(Some(self.heave), 1.0);
+                add(self.pitch, -at.x);
+                add(self.roll, at.y);
+            }
+        }
+    }
+}
+
+/// The seat surface's three accelerations. z is the seat body's heave. x and y are the seat
+/// body's own surge and sway when it has them; otherwise the seat moves horizontally with the
+/// point it stands on (the explicit `seat_point`, else the lower attachment of its vertical link
+/// to a body, with its height). The accelerometer's axes tilt with the seat body when it pitches
+/// or rolls, else with the body it stands on: for small angles its x reads a_x − g·θ and its y
+/// a_y + g·φ (R(ω)ᵀ(a + g·ẑ) ≈ a + g·ẑ − g·ω × ẑ, docs/models.md §6).
+fn seat_axes_map(model: &Model, index: &[BodyDofs], n: usize) -> Option<SeatAxesMap> {
+    let seat_name = model.seat_body()?;
+    let seat = model.body_index(seat_name)?;
+    let own = index[seat];
+    let base: Option<(usize, Point)> = match &model.model.seat_point {
+        Some(p) => model.body_index(&p.body).map(|b| (b, Point { x: p.x, y: p.y, z: p.z })),
+        None => model.links.iter().filter(|l| l.upper == seat_name && l.axis == Direction::Z).find_map(|l| match model.lower_end(l) {
+            Some(LowerEnd::Body(b)) => Some((b, l.lower_at)),
+            _ => None,
+        }),
+    };
+    let zero = || DVector::zeros(n);
+    let mut acc = [zero(), zero(), zero()];
+    let mut basis = Vec::new();
+    own.point_gradient(Point::default(), Direction::Z, 1.0, &mut acc[2]);
+    for (i, axis, own_dof) in [(0, Direction::X, own.surge), (1, Direction::Y, own.sway)] {
+        match (own_dof, base) {
+            (Some(_), _) => own.point_gradient(Point::default(), axis, 1.0, &mut acc[i]),
+            (None, Some((b, at))) => {
+                if i == 0 {
+                    basis.push(format!("x and y at the seat are those of '{}' at ({}, {}, {}) m, the point the seat stands on", model.bodies[b].name, at.x, at.y, at.z));
+                }
+                index[b].point_gradient(at, axis, 1.0, &mut acc[i]);
+            }
+            (None, None) => {}
+        }
+    }
+    let axes = model.model.seat_axes;
+    let mut disp = [zero(), zero(), zero()];
+    if axes == SeatAxes::Accelerometer {
+        let g = crate::model::STANDARD_GRAVITY;
+        let tilt = |own_dof: Option<usize>, base_dof: fn(&BodyDofs) -> Option<usize>| own_dof.or_else(|| base.and_then(|(b, _)| base_dof(&index[b])));
+        if let Some(p) = tilt(own.pitch, |d| d.pitch) {
+            disp[0][p] = -g;
+        }
+        if let Some(r) = tilt(own.roll, |d| d.roll) {
+            disp[1][r] = g;
+        }
+        basis.push("as a seat-pad accelerometer reads them: its axes tilt with the seat, so x also senses −g·θ and y +g·φ (gravity's tilt)".into());
+    } else {
+        basis.push("the inertial acceleration alone, in the vehicle's axes (no gravity tilt)".into());
+    }
+    Some(SeatAxesMap { seat: seat_name.to_string(), acc, disp, axes, basis: basis.join("; ") })
 }
 
 impl LinearSystem {
@@ -116,8 +256,8 @@ impl LinearSystem {
     /// rotation with no elastic path to the road), naming the DOF that is free.
     pub fn assemble(model: &Model) -> Result<LinearSystem> {
         let mut dofs = Vec::new();
-        // body index → (heave, pitch, roll) DOF indices
-        let mut index = Vec::new();
+        // body index → DOF indices of heave, pitch, roll, surge, sway, yaw
+        let mut index: Vec<BodyDofs> = Vec::new();
         for (bi, b) in model.bodies.iter().enumerate() {
             let heave = dofs.len();
             dofs.push(Dof {
@@ -147,50 +287,73 @@ impl LinearSystem {
                 });
                 dofs.len() - 1
             });
-            index.push((heave, pitch, roll));
+            // Surge, sway and yaw come after, so models without them keep today's DOF order.
+            let mut extra = |on: bool, kind: DofKind, suffix: &str, symbol: String, inertia: String| {
+                on.then(|| {
+                    dofs.push(Dof { name: format!("{}_{suffix}", b.name), body: bi, kind, symbol, inertia_symbol: inertia });
+                    dofs.len() - 1
+                })
+            };
+            let mass_symbol = b.symbol.clone().unwrap_or_else(|| format!("m_{}", b.name));
+            let surge = extra(b.surge, DofKind::Surge, "surge", format!("x_{}", b.name), mass_symbol.clone());
+            let sway = extra(b.sway, DofKind::Sway, "sway", format!("y_{}", b.name), mass_symbol);
+            let yaw = extra(b.yaw_inertia.is_some(), DofKind::Yaw, "yaw", format!("ψ_{}", b.name), format!("I_zz,{}", b.name));
+            index.push(BodyDofs { heave, pitch, roll, surge, sway, yaw });
         }
         let n = dofs.len();
         let nc = model.contacts.len();
         let mut m = DMatrix::zeros(n, n);
         for (bi, b) in model.bodies.iter().enumerate() {
-            let (h, p, r) = index[bi];
-            m[(h, h)] = b.mass;
-            if let (Some(p), Some(i)) = (p, b.pitch_inertia) {
-                m[(p, p)] = i;
-            }
-            if let (Some(r), Some(i)) = (r, b.roll_inertia) {
-                m[(r, r)] = i;
+            let d = index[bi];
+            for (dof, inertia) in [
+                (Some(d.heave), Some(b.mass)),
+                (d.pitch, b.pitch_inertia),
+                (d.roll, b.roll_inertia),
+                (d.surge, Some(b.mass)),
+                (d.sway, Some(b.mass)),
+                (d.yaw, b.yaw_inertia),
+            ] {
+                if let (Some(i), Some(v)) = (dof, inertia) {
+                    m[(i, i)] = v;
+                }
             }
         }
-        // Vertical displacement of point (x, y) of body bi: z − x·θ + y·φ (ISO 8855).
-        let point_gradient = |bi: usize, at: Point, sign: f64, a: &mut DVector<f64>| {
-            let (h, p, r) = index[bi];
-            a[h] += sign;
-            if let Some(p) = p {
-                a[p] -= sign * at.x;
-            }
-            if let Some(r) = r {
-                a[r] += sign * at.y;
-            }
-        };
+        let point_gradient = |bi: usize, at: Point, axis: Direction, sign: f64, a: &mut DVector<f64>| index[bi].point_gradient(at, axis, sign, a);
         let (mut k, mut c) = (DMatrix::zeros(n, n), DMatrix::zeros(n, n));
         let (mut bk, mut bc) = (DMatrix::zeros(n, nc), DMatrix::zeros(n, nc));
         let mut links = Vec::new();
         for l in &model.links {
             let mut a = DVector::zeros(n);
             let upper = model.body_index(&l.upper).expect("validated");
-            point_gradient(upper, l.upper_at, 1.0, &mut a);
+            point_gradient(upper, l.upper_at, l.axis, 1.0, &mut a);
             let contact = match model.lower_end(l).expect("validated") {
                 LowerEnd::Body(b) => {
-                    point_gradient(b, l.lower_at, -1.0, &mut a);
+                    point_gradient(b, l.lower_at, l.axis, -1.0, &mut a);
                     None
                 }
                 LowerEnd::Contact(j) => Some(j),
             };
+            if a.amax() == 0.0 && l.k + l.c > 0.0 {
+                return Err(WbvError::Invalid {
+                    source_name: "model".into(),
+                    message: format!(
+                        "link '{}' acts along {} but neither of its ends can move along {} (no {} freedom at its points): give a body that freedom, or move the link's points",
+                        l.name(),
+                        l.axis.letter(),
+                        l.axis.letter(),
+                        match l.axis {
+                            Direction::X => "surge, or pitch at a height, or yaw off the centre line,",
+                            Direction::Y => "sway, or roll at a height, or yaw off the centre,",
+                            Direction::Z => "heave",
+                        }
+                    ),
+                });
+            }
+            let road = if l.axis == Direction::Z { contact } else { None };
             let aat = &a * a.transpose();
             k += l.k * &aat;
             c += l.c * &aat;
-            if let Some(j) = contact {
+            if let Some(j) = road {
                 for i in 0..n {
                     bk[(i, j)] += l.k * a[i];
                     bc[(i, j)] += l.c * a[i];
@@ -204,9 +367,11 @@ impl LinearSystem {
                 k: l.k,
                 c: l.c,
                 a,
-                contact,
+                contact: road,
+                axis: l.axis,
             });
         }
+        let seat_axes = seat_axes_map(model, &index, n);
         let mut sys = LinearSystem {
             dofs,
             contacts: model.contacts.iter().map(|c| c.name.clone()).collect(),
@@ -217,6 +382,7 @@ impl LinearSystem {
             k,
             bk,
             bc,
+            seat_axes,
         };
         sys.tidy_symbols();
         sys.check_grounded()?;
@@ -267,6 +433,10 @@ impl LinearSystem {
         }
     }
 
+    fn model_body_name(&self, dof: &Dof) -> String {
+        self.dofs.iter().find(|d| d.body == dof.body && d.kind == DofKind::Heave).map(|d| d.name.clone()).unwrap_or_default()
+    }
+
     /// A singular K means a free rigid-body motion; name the DOF that moves most in it.
     fn check_grounded(&self) -> Result<()> {
         let scale = self.k.amax().max(f64::MIN_POSITIVE);
@@ -276,13 +446,22 @@ impl LinearSystem {
             return Ok(());
         }
         let v = eig.eigenvectors.column(imin);
-        let free = v.iamax();
+        let free = &self.dofs[v.iamax()];
+        let freedom = match free.kind {
+            DofKind::Heave => "heave",
+            DofKind::Pitch => "pitch",
+            DofKind::Roll => "roll",
+            DofKind::Surge => "surge (fore-aft)",
+            DofKind::Sway => "sway (lateral)",
+            DofKind::Yaw => "yaw",
+        };
         Err(WbvError::Invalid {
             source_name: "model".into(),
             message: format!(
-                "DOF '{}' has no elastic path to the road (the stiffness matrix is singular): \
-                 add a spring, or for a rotation attach links at different positions",
-                self.dofs[free].name
+                "the {freedom} of body '{}' is restrained by no link: DOF '{}' has no elastic path to the road (the stiffness matrix is singular); \
+                 add a link along that freedom, or for a rotation attach links at different positions",
+                self.model_body_name(free),
+                free.name
             ),
         })
     }

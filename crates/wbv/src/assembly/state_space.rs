@@ -29,6 +29,10 @@ pub enum OutputKind {
     Deflection,
     /// Link force k·δ + c·δ̇, N (positive in tension).
     Force,
+    /// The seat surface's acceleration along x, y or z (rows `seat_x`, `seat_y`, `seat_z`),
+    /// m/s²: what a seat-pad accelerometer reads unless the model asks for the inertial one
+    /// ([`crate::model::SeatAxes`]).
+    SeatAxis,
 }
 
 impl OutputKind {
@@ -40,12 +44,13 @@ impl OutputKind {
             OutputKind::Acceleration => "acceleration",
             OutputKind::Deflection => "deflection",
             OutputKind::Force => "force",
+            OutputKind::SeatAxis => "seat acceleration",
         }
     }
 }
 
 /// y = C x + D u + E u̇ for every output: DOF displacement, velocity, acceleration, then link
-/// deflection and force.
+/// deflection and force, then the seat surface's x, y, z accelerations when the model has a seat.
 #[derive(Debug, Clone)]
 pub struct OutputMap {
     /// Output names (`head`, `seat-body`), one per row.
@@ -68,11 +73,19 @@ impl OutputMap {
         (0..self.names.len()).find(|&i| self.names[i] == name && self.kinds[i] == kind)
     }
 
+    /// The seat's axis rows that move in this model: (0 = x, 1 = y, 2 = z, row).
+    pub fn seat_axes(&self) -> Vec<(usize, usize)> {
+        SEAT_AXIS_NAMES.iter().enumerate().filter_map(|(i, n)| self.row(n, OutputKind::SeatAxis).map(|r| (i, r))).collect()
+    }
+
     /// Rows of one kind, in order.
     pub fn rows_of(&self, kind: OutputKind) -> impl Iterator<Item = usize> + '_ {
         (0..self.kinds.len()).filter(move |&i| self.kinds[i] == kind)
     }
 }
+
+/// Names of the seat's axis rows, x, y, z.
+pub const SEAT_AXIS_NAMES: [&str; 3] = ["seat_x", "seat_y", "seat_z"];
 
 impl LinearSystem {
     /// M⁻¹, which is diagonal for lumped bodies but is inverted generally.
@@ -102,7 +115,8 @@ impl LinearSystem {
         let nc = self.contacts.len();
         let minv = self.m_inverse();
         let nl = self.links.len();
-        let ny = 3 * n + 2 * nl;
+        let seat_rows: Vec<usize> = self.seat_axes.as_ref().map(|s| (0..3).filter(|&i| s.moves(i)).collect()).unwrap_or_default();
+        let ny = 3 * n + 2 * nl + seat_rows.len();
         let (mut c, mut d, mut e) = (DMatrix::zeros(ny, 2 * n), DMatrix::zeros(ny, nc), DMatrix::zeros(ny, nc));
         let (mut names, mut kinds, mut units) = (Vec::new(), Vec::new(), Vec::new());
         let rot = |i: usize| self.dofs[i].unit() == "rad";
@@ -148,6 +162,27 @@ impl LinearSystem {
                 names.push(l.name.clone());
                 kinds.push(kind);
                 units.push(unit);
+            }
+        }
+        if let Some(seat) = &self.seat_axes {
+            // Each axis row is g_acc·(q̈ rows) + g_disp·(q rows); axes the seat cannot move along
+            // are left out.
+            for (r, &i) in seat_rows.iter().enumerate() {
+                let row = 3 * n + 2 * nl + r;
+                for j in 0..n {
+                    let (ga, gd) = (seat.acc[i][j], seat.disp[i][j]);
+                    if ga != 0.0 {
+                        for m in [&mut c, &mut d, &mut e] {
+                            let src = m.row(2 * n + j).clone_owned();
+                            let mut dst = m.row_mut(row);
+                            dst += ga * src;
+                        }
+                    }
+                    c[(row, j)] += gd;
+                }
+                names.push(SEAT_AXIS_NAMES[i].to_string());
+                kinds.push(OutputKind::SeatAxis);
+                units.push("m/s²");
             }
         }
         OutputMap { names, kinds, units, c, d, e }

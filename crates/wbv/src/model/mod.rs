@@ -18,16 +18,58 @@ pub use statics::{static_deflection, static_link_deflections, Statics, StaticsEr
 
 use serde::{Deserialize, Serialize};
 
-/// A point on a body, measured from its centre of gravity in ISO 8855 axes (x forward, y left), m.
+/// A point on a body, measured from its centre of gravity in ISO 8855 axes (x forward, y left,
+/// z up), m.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Point {
     /// Longitudinal offset from the body's centre of gravity, m (forward positive).
+    #[serde(default)]
     pub x: f64,
     /// Lateral offset from the body's centre of gravity, m (left positive).
+    #[serde(default)]
     pub y: f64,
+    /// Height above the body's centre of gravity, m (up positive). It matters to links along x
+    /// (with pitch) and y (with roll), and to the seat surface's fore-aft and lateral motion.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub z: f64,
 }
 
-/// A rigid body: heave always, pitch and roll when their inertias are given.
+pub(crate) fn is_zero(v: &f64) -> bool {
+    *v == 0.0
+}
+
+/// A direction along the vehicle's axes (ISO 8855: x forward, y left, z up).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Direction {
+    /// Fore-aft, forward positive.
+    X,
+    /// Lateral, left positive.
+    Y,
+    /// Vertical, up positive (the default of a link).
+    #[default]
+    Z,
+}
+
+impl Direction {
+    /// The letter: `x`, `y` or `z`.
+    pub fn letter(self) -> &'static str {
+        match self {
+            Direction::X => "x",
+            Direction::Y => "y",
+            Direction::Z => "z",
+        }
+    }
+
+    fn is_z(&self) -> bool {
+        *self == Direction::Z
+    }
+}
+
+/// A rigid body: heave always; pitch, roll and yaw when their inertias are given; surge and sway
+/// when asked for. Its small motion moves a point r of it by t + ω × r (t = surge, sway, heave;
+/// ω = roll, pitch, yaw about x, y, z).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Body {
@@ -41,6 +83,15 @@ pub struct Body {
     /// Roll inertia about the x axis through the centre of gravity, kg·m²; adds a roll DOF.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub roll_inertia: Option<f64>,
+    /// Yaw inertia about the z axis through the centre of gravity, kg·m²; adds a yaw DOF.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub yaw_inertia: Option<f64>,
+    /// Whether the body moves fore-aft (a surge DOF along x, its mass as inertia).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub surge: bool,
+    /// Whether the body moves sideways (a sway DOF along y, its mass as inertia).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub sway: bool,
     /// Symbol of the mass in printed equations (e.g. `m_h`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub symbol: Option<String>,
@@ -97,7 +148,9 @@ fn default_track() -> Track {
 }
 
 /// A spring and a damper in parallel between a point of an upper body and a point of a lower
-/// body or a road contact. Deflection is the upper point's displacement minus the lower's, m.
+/// body or a road contact, acting along `axis`. Deflection is the upper point's displacement
+/// minus the lower's along that axis, m: δ = e·(t + ω × r) at the upper end minus the same at the
+/// lower end (the road moves a contact vertically only).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Link {
@@ -114,6 +167,10 @@ pub struct Link {
     /// Attachment on the lower body, from its centre of gravity, m (ignored for a contact).
     #[serde(default, skip_serializing_if = "is_origin")]
     pub lower_at: Point,
+    /// Direction the link acts along: `z` (the default), `x` or `y`. A lateral tyre link at the
+    /// contact patch, below the centre of gravity, gives a body its roll centre.
+    #[serde(default, skip_serializing_if = "Direction::is_z")]
+    pub axis: Direction,
     /// Stiffness, N/m.
     pub k: f64,
     /// Viscous damping, N·s/m.
@@ -223,7 +280,7 @@ impl Stops {
 }
 
 fn is_origin(p: &Point) -> bool {
-    p.x == 0.0 && p.y == 0.0
+    p.x == 0.0 && p.y == 0.0 && p.z == 0.0
 }
 
 impl Link {
@@ -257,6 +314,51 @@ pub struct ModelInfo {
     /// of attaching it through those links. Standalone, the links are used as written.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub rigid_mount: bool,
+    /// Where the occupant sits, on the body the seat is mounted on (from its centre of gravity,
+    /// with its height), when it is not the seat link's lower attachment point: the seat
+    /// surface's fore-aft and lateral motion is that point's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seat_point: Option<SeatPoint>,
+    /// What the seat's x, y and z accelerations are: `accelerometer` (the default: what a
+    /// seat-pad accelerometer reads, its axes tilting with the seat so that it also senses the
+    /// tilt of gravity, −g·θ in x and +g·φ in y) or `inertial` (the acceleration alone).
+    #[serde(default, skip_serializing_if = "SeatAxes::is_accelerometer")]
+    pub seat_axes: SeatAxes,
+}
+
+/// An explicit seat point: a body and a point on it, m.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SeatPoint {
+    /// The vehicle body the seat stands on.
+    pub body: String,
+    /// Longitudinal position from its centre of gravity, m.
+    #[serde(default)]
+    pub x: f64,
+    /// Lateral position, m.
+    #[serde(default)]
+    pub y: f64,
+    /// Height above its centre of gravity, m.
+    #[serde(default)]
+    pub z: f64,
+}
+
+/// What the seat's three accelerations measure.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum SeatAxes {
+    /// A seat-pad accelerometer: the inertial acceleration plus the tilt of gravity in its
+    /// tilting axes (−g·θ in x, +g·φ in y for small angles; docs/models.md §6).
+    #[default]
+    Accelerometer,
+    /// The inertial acceleration alone, in the vehicle's axes.
+    Inertial,
+}
+
+impl SeatAxes {
+    fn is_accelerometer(&self) -> bool {
+        *self == SeatAxes::Accelerometer
+    }
 }
 
 /// A validated lumped-parameter model: every name unique, every reference resolved, every

@@ -46,24 +46,28 @@ pub struct Mount {
     /// Lateral position, m (left positive).
     #[serde(default)]
     pub y: f64,
+    /// Height of the seat surface above the body's centre of gravity, m: its fore-aft and
+    /// lateral motion is this point's.
+    #[serde(default, skip_serializing_if = "super::is_zero")]
+    pub z: f64,
 }
 
 impl std::str::FromStr for Mount {
     type Err = WbvError;
 
-    /// `BODY`, `BODY:X` or `BODY:X,Y` (m), e.g. `body:-0.3,0`.
+    /// `BODY`, `BODY:X`, `BODY:X,Y` or `BODY:X,Y,Z` (m), e.g. `body:-0.3,0,1.1`.
     fn from_str(s: &str) -> Result<Mount> {
-        let bad = || WbvError::Option(format!("mount '{s}': expected BODY[:X[,Y]] with X, Y in m, e.g. body:-0.3,0"));
+        let bad = || WbvError::Option(format!("mount '{s}': expected BODY[:X[,Y[,Z]]] with X, Y, Z in m, e.g. body:-0.3,0,1.1"));
         let (body, at) = s.split_once(':').unwrap_or((s, ""));
         if body.trim().is_empty() {
             return Err(bad());
         }
         let nums: Vec<&str> = at.split(',').map(str::trim).filter(|t| !t.is_empty()).collect();
-        if nums.len() > 2 {
+        if nums.len() > 3 {
             return Err(bad());
         }
         let num = |i: usize| nums.get(i).map(|t| t.parse::<f64>().map_err(|_| bad())).transpose().map(|v| v.unwrap_or(0.0));
-        Ok(Mount { body: body.trim().to_string(), x: num(0)?, y: num(1)? })
+        Ok(Mount { body: body.trim().to_string(), x: num(0)?, y: num(1)?, z: num(2)? })
     }
 }
 
@@ -133,8 +137,8 @@ pub fn check_mount(vehicle: &Model, vehicle_name: &str, mount: &Mount) -> Result
         let bodies: Vec<&str> = vehicle.bodies.iter().map(|b| b.name.as_str()).collect();
         return Err(invalid(format!("mount body '{}' is not a body of vehicle '{vehicle_name}'; its bodies are: {}", mount.body, bodies.join(", "))));
     }
-    if !(mount.x.is_finite() && mount.y.is_finite()) {
-        return Err(invalid(format!("mount point ({}, {}) m must be finite", mount.x, mount.y)));
+    if !(mount.x.is_finite() && mount.y.is_finite() && mount.z.is_finite()) {
+        return Err(invalid(format!("mount point ({}, {}, {}) m must be finite", mount.x, mount.y, mount.z)));
     }
     let pts: Vec<Point> = vehicle
         .links
@@ -235,9 +239,15 @@ pub fn compose(info: ModelInfo, parts: [(&str, Model); 3], mount: Option<Mount>)
     notes.push(format!("Part (vehicle) '{vname}': {}", m.model.description.clone().unwrap_or_else(|| m.model.name.clone())));
     notes.extend(m.model.notes.iter().map(|n| format!("vehicle: {n}")));
     m.model = ModelInfo { notes, seat: None, mount: None, rigid_mount: false, ..info };
-    mount_part(&mut m, seat, &mount.body, Point { x: mount.x, y: mount.y }, "seat", sname)?;
+    mount_part(&mut m, seat, &mount.body, Point { x: mount.x, y: mount.y, z: mount.z }, "seat", sname)?;
     mount_part(&mut m, occupant, &seat_body, Point::default(), "occupant", oname)?;
-    m.model.notes.push(format!("Seat mounted on '{}' at x = {} m, y = {} m; occupant on '{seat_body}'.", mount.body, mount.x, mount.y));
+    m.model.notes.push(format!(
+        "Seat mounted on '{}' at x = {} m, y = {} m{}; occupant on '{seat_body}'.",
+        mount.body,
+        mount.x,
+        mount.y,
+        if mount.z != 0.0 { format!(", seat surface z = {} m", mount.z) } else { String::new() }
+    ));
     m.model.seat = Some(seat_body);
     Ok(m)
 }
@@ -295,7 +305,7 @@ pub fn split(model: &Model) -> Result<(Model, Model, Model, Mount)> {
             if model.body_index(&l.lower).is_none() {
                 return Err(invalid(format!("model '{name}': seat '{seat}' stands on road contact '{}', not on a vehicle body", l.lower)));
             }
-            let m = Mount { body: l.lower.clone(), x: l.lower_at.x, y: l.lower_at.y };
+            let m = Mount { body: l.lower.clone(), x: l.lower_at.x, y: l.lower_at.y, z: l.lower_at.z };
             if mount.as_ref().is_some_and(|old| *old != m) {
                 return Err(invalid(format!("model '{name}': seat '{seat}' stands on the vehicle at more than one point; use a parts file to swap its parts")));
             }

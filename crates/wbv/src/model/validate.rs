@@ -1,6 +1,6 @@
 //! Checks that a parsed model is physical and consistent, with messages in the user's terms.
 
-use super::{LinkContact, LowerEnd, Model};
+use super::{Direction, LinkContact, LowerEnd, Model};
 use std::collections::HashSet;
 
 /// Returns the first problem found, worded for the user.
@@ -35,6 +35,9 @@ pub(super) fn validate(m: &Model) -> Result<(), String> {
         if let Some(i) = b.roll_inertia {
             positive(&format!("body '{}'", b.name), "roll_inertia", i, "kg·m²")?;
         }
+        if let Some(i) = b.yaw_inertia {
+            positive(&format!("body '{}'", b.name), "yaw_inertia", i, "kg·m²")?;
+        }
     }
     for c in &m.contacts {
         let what = format!("contact '{}'", c.name);
@@ -64,9 +67,36 @@ pub(super) fn validate(m: &Model) -> Result<(), String> {
         non_negative(&what, "k", l.k, "N/m")?;
         non_negative(&what, "c", l.c, "N·s/m")?;
         for (field, p) in [("upper_at", l.upper_at), ("lower_at", l.lower_at)] {
-            if !(p.x.is_finite() && p.y.is_finite()) {
-                return Err(format!("{what}: {field} must be finite, got ({}, {}) m", p.x, p.y));
+            if !(p.x.is_finite() && p.y.is_finite() && p.z.is_finite()) {
+                return Err(format!("{what}: {field} must be finite, got ({}, {}, {}) m", p.x, p.y, p.z));
             }
+        }
+        // A height only acts through pitch (along x) or roll (along y); on a body without that
+        // rotation it would silently do nothing.
+        let ends =
+            [(Some(l.upper.as_str()), "upper_at", l.upper_at), (matches!(m.lower_end(l), Some(LowerEnd::Body(_))).then_some(l.lower.as_str()), "lower_at", l.lower_at)];
+        for (body, field, p) in ends {
+            let Some(b) = body.and_then(|n| m.bodies.iter().find(|b| b.name == n)) else { continue };
+            let needs = match l.axis {
+                Direction::X if p.z != 0.0 && b.pitch_inertia.is_none() => Some(("pitch", "pitch_inertia")),
+                Direction::Y if p.z != 0.0 && b.roll_inertia.is_none() => Some(("roll", "roll_inertia")),
+                _ => None,
+            };
+            if let Some((rotation, field_name)) = needs {
+                return Err(format!(
+                    "{what}: acts along {} at height {field}.z = {} m on body '{}', which has no {rotation} ({field_name}): the height would do nothing; give '{}' a {field_name} or put the point at z = 0",
+                    l.axis.letter(),
+                    p.z,
+                    b.name,
+                    b.name
+                ));
+            }
+        }
+        if l.contact == LinkContact::Unilateral && l.axis != Direction::Z {
+            return Err(format!(
+                "{what}: contact = \"unilateral\" is for a vertical tyre link (it can only push on the road), but this link acts along {}; a tyre's fore-aft or lateral link stays bilateral (wbv does not let it slide or lift)",
+                l.axis.letter()
+            ));
         }
         if l.contact == LinkContact::Unilateral {
             if let Some(LowerEnd::Body(_)) = m.lower_end(l) {
@@ -98,7 +128,41 @@ pub(super) fn validate(m: &Model) -> Result<(), String> {
             return Err(format!("model.seat '{seat}' is not a body"));
         }
     }
+    if let Some(p) = &m.model.seat_point {
+        if !(p.x.is_finite() && p.y.is_finite() && p.z.is_finite()) {
+            return Err(format!("model.seat_point ({}, {}, {}) m must be finite", p.x, p.y, p.z));
+        }
+        let Some(seat) = m.seat_body() else {
+            return Err("model.seat_point is given but the model has no seat body (model.seat, or a body named 'seat')".into());
+        };
+        let below = bodies_below(m, seat);
+        if !below.contains(&p.body.as_str()) {
+            return Err(format!(
+                "model.seat_point body '{}' is not on the vehicle under the seat '{seat}'{}",
+                p.body,
+                if below.is_empty() { " (the seat stands on no body)".to_string() } else { format!(" (the seat stands on: {})", below.join(", ")) }
+            ));
+        }
+    }
     Ok(())
+}
+
+/// The bodies reached from `seat` by going down its links, nearest first.
+fn bodies_below<'a>(m: &'a Model, seat: &str) -> Vec<&'a str> {
+    let mut found: Vec<&str> = Vec::new();
+    let mut frontier = vec![seat.to_string()];
+    while let Some(top) = frontier.pop() {
+        for l in m.links.iter().filter(|l| l.upper == top) {
+            if let Some(LowerEnd::Body(b)) = m.lower_end(l) {
+                let name = m.bodies[b].name.as_str();
+                if !found.contains(&name) && name != seat {
+                    found.push(name);
+                    frontier.push(name.to_string());
+                }
+            }
+        }
+    }
+    found
 }
 
 fn positive(what: &str, field: &str, v: f64, unit: &str) -> Result<(), String> {
