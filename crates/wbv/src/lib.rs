@@ -15,6 +15,7 @@ pub mod numbers;
 pub mod optimize;
 pub mod presets;
 pub mod road;
+pub mod seat_axes;
 pub mod seat_test;
 pub mod sim;
 

@@ -9,7 +9,7 @@ use clap::{Args, ValueEnum};
 use serde::Serialize;
 use wbv::assembly::OutputKind;
 use wbv::freq::random::{
-    random_response_integral, random_response_lyapunov, DelayModel, FrequencyGrid, RandomResponse, RandomRoad, RoadGeometry, RoadSpectrum, TrackCorrelation,
+    random_response_integral, random_response_lyapunov, DelayModel, FrequencyGrid, RandomResponse, RandomRoad, RoadGeometry, RoadSpectrum, TrackCorrelation, WeightedRow,
 };
 use wbv::model::{Statics, STANDARD_GRAVITY};
 use wbv::road::iso8608::{Iso8608, RoadClass};
@@ -84,6 +84,16 @@ struct Row {
     rms_lyapunov: Option<f64>,
 }
 
+/// One seat axis's weighted r.m.s., m/s².
+#[derive(Serialize)]
+struct SeatAxisRms {
+    axis: wbv_iso2631::Axis,
+    weighting: wbv_iso2631::Weighting,
+    aw: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    aw_lyapunov: Option<f64>,
+}
+
 #[derive(Serialize)]
 struct Report {
     model: String,
@@ -91,11 +101,9 @@ struct Report {
     speed_mps: f64,
     method: String,
     outputs: Vec<Row>,
-    /// Seat Wk-weighted r.m.s., m/s², by the main method.
-    seat_aw: Option<f64>,
-    /// The same by Lyapunov, with `--method both`.
-    seat_aw_lyapunov: Option<f64>,
-    /// The ISO 2631 assessment of the seat (docs/assessment.md), from seat_aw; its findings of
+    /// The seat's weighted r.m.s. per axis (x, y with Wd; z with Wk), by each method computed.
+    seat_axes: Vec<SeatAxisRms>,
+    /// The ISO 2631 assessment of the seat (docs/assessment.md), from seat_axes; its findings of
     /// kind `model` say where the linear answer stops holding.
     iso2631: Option<wbv_iso2631::Assessment>,
     /// What a part swap replaced (`--vehicle/--seat/--occupant/--mount`); absent without one.
@@ -120,9 +128,14 @@ pub fn run(args: &RandomArgs) -> Result<()> {
     check_speed(args.speed)?;
     check_hours(args.hours)?;
     let map = sys.outputs();
-    let rows: Vec<usize> = map.rows_of(OutputKind::Acceleration).chain(map.rows_of(OutputKind::Displacement)).chain(map.rows_of(OutputKind::Deflection)).collect();
-    let seat = model.seat_body().and_then(|s| map.row(s, OutputKind::Acceleration));
-    let weighted = seat.map(|r| rows.iter().position(|&x| x == r).expect("seat acceleration is selected"));
+    let rows: Vec<usize> = map
+        .rows_of(OutputKind::Acceleration)
+        .chain(map.rows_of(OutputKind::SeatAxis))
+        .chain(map.rows_of(OutputKind::Displacement))
+        .chain(map.rows_of(OutputKind::Deflection))
+        .collect();
+    let seat_axes = wbv::seat_axes::seat_axes(&sys, &map);
+    let weighted: Vec<WeightedRow> = seat_axes.iter().map(|a| a.weighted()).collect();
     let tracks = match args.tracks {
         Tracks::Identical => TrackCorrelation::Identical,
         Tracks::Independent => TrackCorrelation::Independent,
@@ -132,11 +145,9 @@ pub fn run(args: &RandomArgs) -> Result<()> {
     let integral = |spectrum| -> Result<RandomResponse> {
         let r = road(spectrum);
         let grid = FrequencyGrid::default_for(&r, &sys);
-        Ok(random_response_integral(&sys, &map, &rows, weighted.map(|w| rows[w]), r, geometry.clone(), DelayModel::Exact, grid)?)
+        Ok(random_response_integral(&sys, &map, &rows, &weighted, r, geometry.clone(), DelayModel::Exact, grid)?)
     };
-    let lyap = || -> Result<RandomResponse> {
-        Ok(random_response_lyapunov(&sys, &map, &rows, weighted.map(|w| rows[w]), road(RoadSpectrum::FirstOrder), &geometry, args.pade)?)
-    };
+    let lyap = || -> Result<RandomResponse> { Ok(random_response_lyapunov(&sys, &map, &rows, &weighted, road(RoadSpectrum::FirstOrder), &geometry, args.pade)?) };
     let (main, second) = match args.method {
         Method::Integral => (integral(RoadSpectrum::IsoBand)?, None),
         Method::Lyapunov => (lyap()?, None),
@@ -155,7 +166,12 @@ pub fn run(args: &RandomArgs) -> Result<()> {
             rms_lyapunov: second.as_ref().map(|s| s.rms[i]),
         })
         .collect();
-    let aw = main.weighted_rms;
+    let seat_rms: Vec<SeatAxisRms> = seat_axes
+        .iter()
+        .zip(&weighted)
+        .enumerate()
+        .map(|(i, (a, w))| SeatAxisRms { axis: a.axis, weighting: w.weighting, aw: main.weighted_rms[i], aw_lyapunov: second.as_ref().map(|s| s.weighted_rms[i]) })
+        .collect();
     // The Gaussian response is linear about the static equilibrium: how often would a tyre pull
     // or a stop be passed? Always by the integral over the ISO band.
     let (linear_validity, findings) = match Statics::new(&model, &sys, STANDARD_GRAVITY) {
@@ -166,21 +182,16 @@ pub fn run(args: &RandomArgs) -> Result<()> {
         }
         Err(e) => (None, vec![Finding::new(FindingKind::Model, format!("the linear answer cannot be judged against the model's nonlinear links: {e}"))]),
     };
-    let iso2631 = match (aw, model.seat_body()) {
-        (Some(a), Some(seat)) => {
-            use wbv_iso2631::assessment::{assess_levels, AxisLevels, AxisSpec, Setup, VdvBasis};
-            let spec = AxisSpec::new(wbv_iso2631::Axis::Z, format!("{seat} (vertical)"));
-            // A random road is stationary: its VDV over 8 h of it, for a Gaussian response.
-            Some(assess_levels(
-                Setup::seat_health(args.hours),
-                wbv_iso2631::exposure::EIGHT_HOURS_S,
-                &[(spec, AxisLevels { aw: a, basis: VdvBasis::Gaussian })],
-                findings.clone(),
-                Vec::new(),
-            )?)
-        }
-        _ => None,
+    let iso2631 = if seat_axes.is_empty() {
+        None
+    } else {
+        use wbv_iso2631::assessment::{assess_levels, AxisLevels, Setup, VdvBasis};
+        let levels: Vec<_> = seat_axes.iter().zip(&seat_rms).map(|(a, r)| (a.spec(), AxisLevels { aw: r.aw, basis: VdvBasis::Gaussian })).collect();
+        // A random road is stationary: its VDV over 8 h of it, for a Gaussian response.
+        Some(assess_levels(Setup::seat_health(args.hours), wbv_iso2631::exposure::EIGHT_HOURS_S, &levels, findings.clone(), Vec::new())?)
     };
+    let mut notes = super::replaced_notes(&model);
+    notes.extend(wbv::seat_axes::seat_axes_note(&sys));
     let report = Report {
         model: model.model.name.clone(),
         road: format!("ISO 8608, Gd(n0) = {:.4e} m³, w = {}, {}–{} cycles/m, tracks {:?}", profile.gd_n0_m3, profile.waviness, profile.n_min, profile.n_max, args.tracks)
@@ -189,12 +200,11 @@ pub fn run(args: &RandomArgs) -> Result<()> {
             .replace("gd(n0)", "Gd(n0)"),
         speed_mps: args.speed,
         method,
-        seat_aw: aw,
-        seat_aw_lyapunov: second.as_ref().and_then(|s| s.weighted_rms),
+        seat_axes: seat_rms,
         iso2631,
         linear_validity,
         outputs,
-        notes: super::replaced_notes(&model),
+        notes,
     };
     if args.json {
         return print_json(&report);
@@ -229,8 +239,10 @@ pub fn run(args: &RandomArgs) -> Result<()> {
             );
         }
     }
-    if let (Some(a), Some(l)) = (aw, report.seat_aw_lyapunov) {
-        println!("\nSeat (Wk): a_w = {a:.4} m/s² by the integral, {l:.4} m/s² by Lyapunov.");
+    for r in &report.seat_axes {
+        if let Some(l) = r.aw_lyapunov {
+            println!("\nSeat {} ({}): a_w = {:.4} m/s² by the integral, {l:.4} m/s² by Lyapunov.", r.axis, r.weighting, r.aw);
+        }
     }
     if let Some(iso) = &report.iso2631 {
         println!();

@@ -16,7 +16,6 @@ use wbv::sim::validity::LinearValidity;
 use wbv::sim::{SimOptions, TimeResponse};
 use wbv::{LinearSystem, Model};
 use wbv_iso2631::assessment::{assess_levels, assess_series, Assessment, AxisLevels, AxisSpec, Finding, FindingKind, Setup, ShockRequest, VdvBasis};
-use wbv_iso2631::Axis;
 
 /// The road: wbv's default sinusoid (docs/models.md §6, wbv's choice), or any road by `--road`.
 #[derive(Args, Clone, Debug)]
@@ -293,6 +292,7 @@ pub fn simulate(model: Model, road_args: &RoadArgs, opts: &RunOptions, nonlinear
             (sim.run(road.as_mut(), samples, &rows)?, None)
         } else {
             let mut wanted: Vec<(String, OutputKind)> = model.seat_body().map(|s| (s.to_string(), OutputKind::Acceleration)).into_iter().collect();
+            wanted.extend(wbv::seat_axes::seat_axes(&sys, map).iter().map(|a| (map.names[a.row].clone(), OutputKind::SeatAxis)));
             if let Ok(st) = &statics {
                 wanted.extend(LinearValidity::time_run_outputs(&model, st));
             }
@@ -328,17 +328,19 @@ pub fn simulate(model: Model, road_args: &RoadArgs, opts: &RunOptions, nonlinear
                 .into(),
         );
     }
+    let seat_axes = wbv::seat_axes::seat_axes(&sys, &sys.outputs());
+    notes.extend(wbv::seat_axes::seat_axes_note(&sys));
     let iso2631 = match model.seat_body() {
         None => {
             notes.push("ISO 2631: not assessed, the model names no seat (model.seat).".into());
             None
         }
-        Some(seat) => {
-            let acc = response.get(seat, OutputKind::Acceleration).context("seat output")?;
+        Some(_) => {
+            let axes = seat_axes.iter().map(|a| Ok((a.spec(), response.get(&a.name, OutputKind::SeatAxis).context("seat output")?))).collect::<Result<Vec<_>>>()?;
             // End-stop impacts make the seat's record shocky: ISO 2631-5 is always computed for a
             // nonlinear run, not only above a crest factor of 9.
             let shock = if nonlinear.is_some() { ShockRequest::Always } else { ShockRequest::Auto };
-            match seat_assessment(seat, acc, opts, shock, model_findings.clone()) {
+            match seat_assessment(&axes, opts, shock, model_findings.clone()) {
                 Ok(a) => Some(a),
                 Err(e) => {
                     notes.push(format!("ISO 2631: not assessed: {e}"));
@@ -364,19 +366,20 @@ pub fn simulate(model: Model, road_args: &RoadArgs, opts: &RunOptions, nonlinear
     Ok(Outcome { model, response, summary })
 }
 
-/// The seat's ISO 2631 assessment from its vertical acceleration `acc` (m/s² at `opts.rate`),
-/// leaving out the first `opts.settle` seconds; `shock` says when ISO 2631-5 is computed, and
+/// The seat's ISO 2631 assessment from its axes' accelerations (m/s² at `opts.rate`), leaving
+/// out the first `opts.settle` seconds; `shock` says when ISO 2631-5 is computed, and
 /// `model_findings` (the model's, e.g. a tyre that would lift off) are said before the verdict.
-pub fn seat_assessment(seat: &str, acc: &[f64], opts: &RunOptions, shock: ShockRequest, model_findings: Vec<Finding>) -> Result<Assessment> {
+pub fn seat_assessment(axes: &[(AxisSpec, &[f64])], opts: &RunOptions, shock: ShockRequest, model_findings: Vec<Finding>) -> Result<Assessment> {
     let settle = opts.settle.unwrap_or(0.0);
-    let skip = ((settle * opts.rate).round() as usize).min(acc.len());
+    let len = axes.iter().map(|(_, a)| a.len()).min().unwrap_or(0);
+    let skip = ((settle * opts.rate).round() as usize).min(len);
     let mut findings = model_findings;
     if settle > 0.0 {
         findings.push(Finding::new(FindingKind::Settle, format!("the first {settle:.2} s of the run (its start-up from rest) are left out of the ISO 2631 metrics")));
     }
-    let spec = AxisSpec::new(Axis::Z, format!("{seat} (vertical)"));
     let setup = Setup { shock, ..Setup::seat_health(opts.hours) };
-    Ok(assess_series(setup, opts.rate, &[(spec, &acc[skip..])], findings, Vec::new(), skip as f64 / opts.rate)?)
+    let series: Vec<(AxisSpec, &[f64])> = axes.iter().map(|(spec, a)| (spec.clone(), &a[skip..])).collect();
+    Ok(assess_series(setup, opts.rate, &series, findings, Vec::new(), skip as f64 / opts.rate)?)
 }
 
 /// The per-DOF and per-link figures from `stats(name, kind)` = (r.m.s., peak): shared by the
@@ -636,12 +639,17 @@ pub fn steady_summary(model: &Model, road_args: &RoadArgs, opts: &RunOptions) ->
         }
         Err(e) => (None, vec![Finding::new(FindingKind::Model, format!("the linear answer cannot be judged against the model's nonlinear links: {e}"))]),
     };
+    notes.extend(wbv::seat_axes::seat_axes_note(&sys));
     let iso2631 = match model.seat_body() {
         None => None,
-        Some(seat) => {
-            let aw = wbv::freq::steady::steady_weighted_rms(&sys, seat, &road)?;
-            let spec = AxisSpec::new(Axis::Z, format!("{seat} (vertical)"));
-            Some(assess_levels(Setup::seat_health(opts.hours), opts.duration, &[(spec, AxisLevels { aw, basis: VdvBasis::Sine })], model_findings, Vec::new())?)
+        Some(_) => {
+            // A sinusoid of r.m.s. Y/√2 weighted at its frequency: a_w = |W(f)|·Y/√2, exact.
+            let f = road.omega() / (2.0 * std::f64::consts::PI);
+            let levels: Vec<(AxisSpec, AxisLevels)> = wbv::seat_axes::seat_axes(&sys, &map)
+                .iter()
+                .map(|a| (a.spec(), AxisLevels { aw: rms_all[a.row] * a.weighted().weighting.analog_response(f).0, basis: VdvBasis::Sine }))
+                .collect();
+            Some(assess_levels(Setup::seat_health(opts.hours), opts.duration, &levels, model_findings, Vec::new())?)
         }
     };
     Ok(Summary {

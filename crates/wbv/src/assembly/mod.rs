@@ -15,7 +15,7 @@
 
 mod state_space;
 
-pub use state_space::{OutputKind, OutputMap, StateSpace};
+pub use state_space::{OutputKind, OutputMap, StateSpace, SEAT_AXIS_NAMES};
 
 use crate::error::{Result, WbvError};
 use crate::model::{Direction, LowerEnd, Model, Point, SeatAxes};

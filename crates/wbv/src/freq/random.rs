@@ -175,10 +175,28 @@ pub struct RandomResponse {
     /// r.m.s. of each output (its unit); infinite when the road velocity, white for w = 2,
     /// reaches the output directly (a damped tyre's acceleration or force).
     pub rms: Vec<f64>,
-    /// Wk-weighted r.m.s. of the requested acceleration (the seat), m/s².
-    pub weighted_rms: Option<f64>,
+    /// Weighted r.m.s. of each requested acceleration ([`WeightedRow`], the seat's axes), in
+    /// the order asked, m/s².
+    pub weighted_rms: Vec<f64>,
     /// Which method produced it, for people.
     pub method: String,
+}
+
+/// An output row whose frequency-weighted r.m.s. is wanted (the seat's x and y with Wd, z with
+/// Wk).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct WeightedRow {
+    /// Row of the output map (an acceleration, m/s²).
+    pub row: usize,
+    /// Its ISO 2631-1 frequency weighting.
+    pub weighting: Weighting,
+}
+
+impl WeightedRow {
+    /// Row `row` weighted by Wk (the seat's vertical axis).
+    pub fn wk(row: usize) -> WeightedRow {
+        WeightedRow { row, weighting: Weighting::Wk }
+    }
 }
 
 /// Everything of a frequency integral that does not depend on the vehicle: the grid and its
@@ -194,9 +212,10 @@ pub struct SpectralPlan {
     omegas: Vec<f64>,
     /// Simpson weights in ln f times f, so Σ w_k S_k ≈ ∫ S df.
     weights: Vec<f64>,
-    /// G(f_k), m²/Hz, |Wk(f_k)|² and the coherence γ(f_k) of the tracks.
+    /// G(f_k), m²/Hz, |W(f_k)|² of each weighting asked for so far, and the coherence γ(f_k)
+    /// of the tracks.
     road_psd: Vec<f64>,
-    wk2: Vec<f64>,
+    w2: Vec<(Weighting, Arc<Vec<f64>>)>,
     gamma: Vec<f64>,
     /// Delay factor of contact j at f_k, at k·contacts + j (exact or Padé).
     phasors: Vec<C64>,
@@ -230,7 +249,8 @@ impl SpectralPlan {
         let phasors = omegas.iter().flat_map(|&w| geometry.delays_s.iter().map(move |&t| (w, t))).map(|(w, t)| phasor(delay, &pade, w, t)).collect();
         Ok(SpectralPlan {
             road_psd: freqs.iter().map(|&f| road.temporal_psd(f)).collect(),
-            wk2: freqs.iter().map(|&f| Weighting::Wk.analog_response(f).0.powi(2)).collect(),
+            // The seat's weightings, shared by every evaluator on this plan; others on demand.
+            w2: [Weighting::Wk, Weighting::Wd].iter().map(|&w| (w, Arc::new(squared_response(w, &freqs)))).collect(),
             gamma: freqs.iter().map(|&f| road.gamma(f)).collect(),
             tails: road.spectrum == RoadSpectrum::FirstOrder,
             geometry,
@@ -240,6 +260,14 @@ impl SpectralPlan {
             weights,
             phasors,
         })
+    }
+
+    /// |W(f_k)|² on the grid, computed once per weighting and shared.
+    fn weighting_squared(&self, w: Weighting) -> Arc<Vec<f64>> {
+        match self.w2.iter().find(|(x, _)| *x == w) {
+            Some((_, v)) => v.clone(),
+            None => Arc::new(squared_response(w, &self.freqs)),
+        }
     }
 
     /// Whether this plan is the one for contacts at `geometry` on `grid` (the road given).
@@ -280,8 +308,8 @@ const CHUNK: usize = 16 * super::frf::LANES;
 pub struct SpectralEvaluator {
     frf: FrfEvaluator,
     plan: Arc<SpectralPlan>,
-    /// Index (among the selected rows) of the Wk-weighted acceleration.
-    weighted: Option<usize>,
+    /// Index (among the selected rows) of each weighted acceleration, with |W|² on the grid.
+    weighted: Vec<(usize, Arc<Vec<f64>>)>,
     /// H at up to [`CHUNK`] grid points (point·rows·contacts + row·contacts + contact).
     h: Vec<C64>,
     psd: Vec<f64>,
@@ -293,14 +321,14 @@ pub struct SpectralEvaluator {
 }
 
 impl SpectralEvaluator {
-    /// Prepares the PSDs of `rows` of `map` (and the Wk-weighted PSD of row `weighted`, which
+    /// Prepares the PSDs of `rows` of `map` (and the weighted PSDs of `weighted`, whose rows
     /// must be among `rows`) over `road` on `grid`.
     #[allow(clippy::too_many_arguments)]
     pub fn new(
         sys: &LinearSystem,
         map: &OutputMap,
         rows: &[usize],
-        weighted: Option<usize>,
+        weighted: &[WeightedRow],
         road: RandomRoad,
         geometry: RoadGeometry,
         delay: DelayModel,
@@ -310,15 +338,18 @@ impl SpectralEvaluator {
     }
 
     /// As [`SpectralEvaluator::new`] on a prepared (shared) plan.
-    pub fn with_plan(sys: &LinearSystem, map: &OutputMap, rows: &[usize], weighted: Option<usize>, plan: Arc<SpectralPlan>) -> Result<SpectralEvaluator> {
+    pub fn with_plan(sys: &LinearSystem, map: &OutputMap, rows: &[usize], weighted: &[WeightedRow], plan: Arc<SpectralPlan>) -> Result<SpectralEvaluator> {
         let nc = sys.contacts.len();
         if plan.geometry.delays_s.len() != nc {
             return Err(WbvError::Option(format!("road geometry has {} contacts, the model {}", plan.geometry.delays_s.len(), nc)));
         }
-        let weighted = match weighted {
-            None => None,
-            Some(r) => Some(rows.iter().position(|&x| x == r).ok_or_else(|| WbvError::Option("the weighted output must be one of the selected outputs".into()))?),
-        };
+        let weighted = weighted
+            .iter()
+            .map(|w| {
+                let i = rows.iter().position(|&x| x == w.row).ok_or_else(|| WbvError::Option("the weighted output must be one of the selected outputs".into()))?;
+                Ok((i, plan.weighting_squared(w.weighting)))
+            })
+            .collect::<Result<Vec<_>>>()?;
         let nr = rows.len();
         Ok(SpectralEvaluator {
             frf: FrfEvaluator::new(sys, map, rows),
@@ -336,14 +367,23 @@ impl SpectralEvaluator {
         &self.plan.freqs
     }
 
-    /// Variances of the selected outputs (into `var`, (unit)²) and of the weighted output
+    /// Variances of the selected outputs (into `var`, (unit)²) and of the first weighted output
     /// (returned, (m/s²)²). No allocation.
     pub fn variances(&mut self, var: &mut [f64]) -> Result<Option<f64>> {
+        let mut w = [0.0; 3];
+        let n = self.weighted.len().min(3);
+        self.variances_weighted(var, &mut w[..n])?;
+        Ok((n > 0).then_some(w[0]))
+    }
+
+    /// Variances of the selected outputs (into `var`, (unit)²) and of the weighted outputs
+    /// (into `wvar`, (m/s²)², in the order asked; as many as fit). No allocation.
+    pub fn variances_weighted(&mut self, var: &mut [f64], wvar: &mut [f64]) -> Result<()> {
         let nr = self.frf.outputs();
         let nc = self.frf.contacts();
         let m = nr * nc;
         var[..nr].fill(0.0);
-        let mut wvar = 0.0;
+        wvar.fill(0.0);
         let plan = &*self.plan;
         let (psd, env, prev) = (&mut self.psd[..nr], &mut self.env[..nr], &mut self.prev[..nr]);
         let nf = plan.freqs.len();
@@ -357,8 +397,8 @@ impl SpectralEvaluator {
                 for r in 0..nr {
                     var[r] += plan.weights[k] * psd[r];
                 }
-                if let Some(w) = self.weighted {
-                    wvar += plan.weights[k] * psd[w] * plan.wk2[k];
+                for ((i, w2), wv) in self.weighted.iter().zip(wvar.iter_mut()) {
+                    *wv += plan.weights[k] * psd[*i] * w2[k];
                 }
                 if plan.tails && k == 0 {
                     // Below the grid the PSDs are flat (road PSD flat below n_min·v): ∫₀^f0 S df = S f0.
@@ -393,8 +433,13 @@ impl SpectralEvaluator {
                 }
             }
         }
-        Ok(self.weighted.map(|_| wvar))
+        Ok(())
     }
+}
+
+/// |W(f)|² of the analog weighting at each of `freqs`, Hz.
+fn squared_response(w: Weighting, freqs: &[f64]) -> Vec<f64> {
+    freqs.iter().map(|&f| w.analog_response(f).0.powi(2)).collect()
 }
 
 /// PSDs of the outputs (into `out`) and their incoherent envelopes G Σ_j |H_j|² (into `env`)
@@ -419,14 +464,14 @@ fn psd_from_frf(h: &[C64], ph: &[C64], right: &[bool], gamma: f64, g: f64, out: 
     }
 }
 
-/// Random response by the frequency integral (method a), with the Wk-weighted r.m.s. of row
-/// `weighted` (an acceleration, the seat's) when given.
+/// Random response by the frequency integral (method a), with the weighted r.m.s. of the rows
+/// `weighted` (accelerations, the seat's axes).
 #[allow(clippy::too_many_arguments)]
 pub fn random_response_integral(
     sys: &LinearSystem,
     map: &OutputMap,
     rows: &[usize],
-    weighted: Option<usize>,
+    weighted: &[WeightedRow],
     road: RandomRoad,
     geometry: RoadGeometry,
     delay: DelayModel,
@@ -434,13 +479,14 @@ pub fn random_response_integral(
 ) -> Result<RandomResponse> {
     let mut ev = SpectralEvaluator::new(sys, map, rows, weighted, road, geometry, delay, grid)?;
     let mut var = vec![0.0; rows.len()];
-    let wv = ev.variances(&mut var)?;
+    let mut wv = vec![0.0; weighted.len()];
+    ev.variances_weighted(&mut var, &mut wv)?;
     Ok(RandomResponse {
         names: rows.iter().map(|&r| map.names[r].clone()).collect(),
         kinds: rows.iter().map(|&r| map.kinds[r]).collect(),
         units: rows.iter().map(|&r| map.units[r]).collect(),
         rms: var.iter().map(|v| v.sqrt()).collect(),
-        weighted_rms: wv.map(f64::sqrt),
+        weighted_rms: wv.iter().map(|v| v.sqrt()).collect(),
         method: format!(
             "frequency integral: Simpson's rule in ln f, {} points from {} to {} Hz ({} per decade){}; delays {}",
             ev.frequencies().len(),
@@ -469,16 +515,17 @@ pub struct AugmentedSystem {
     pub c: DMatrix<f64>,
     /// Whether each output has white-noise feed-through (infinite variance).
     pub white: Vec<bool>,
-    /// The Wk-weighted output row, if requested.
-    pub cw: Option<RowDVector<f64>>,
+    /// The weighted output rows, in the order asked.
+    pub cw: Vec<RowDVector<f64>>,
 }
 
-/// Builds the augmented system for `rows` of `map` (and the Wk-weighted `weighted` row).
+/// Builds the augmented system for `rows` of `map` (and the weighted rows, each with its own
+/// analog weighting filter's states).
 pub fn augment(
     sys: &LinearSystem,
     map: &OutputMap,
     rows: &[usize],
-    weighted: Option<usize>,
+    weighted: &[WeightedRow],
     road: &RandomRoad,
     geometry: &RoadGeometry,
     pade_order: usize,
@@ -539,8 +586,8 @@ pub fn augment(
         let dy = map.e.row(r) * &crbr;
         (cy_r, map.c.row(r).into_owned(), dy)
     };
-    let wf = weighting_filter(Weighting::Wk);
-    let nw = if weighted.is_some() { wf.order() } else { 0 };
+    let filters: Vec<Siso> = weighted.iter().map(|w| weighting_filter(w.weighting)).collect();
+    let nw: usize = filters.iter().map(Siso::order).sum();
     let ntot = nr + nx + nw;
     let mut a = DMatrix::zeros(ntot, ntot);
     let mut b = DMatrix::zeros(ntot, tracks);
@@ -548,10 +595,11 @@ pub fn augment(
     a.view_mut((nr, 0), (nx, nr)).copy_from(&(&ss.b * &cr));
     a.view_mut((nr, nr), (nx, nx)).copy_from(&ss.a);
     b.view_mut((0, 0), (nr, tracks)).copy_from(&br);
-    let mut cw = None;
-    if let Some(s) = weighted {
-        let (cy_r, cy_x, dy) = row_parts(s);
-        let o = nr + nx;
+    let mut cw = Vec::new();
+    let mut o = nr + nx;
+    for (w, wf) in weighted.iter().zip(&filters) {
+        let nw = wf.order();
+        let (cy_r, cy_x, dy) = row_parts(w.row);
         a.view_mut((o, o), (nw, nw)).copy_from(&wf.a);
         a.view_mut((o, 0), (nw, nr)).copy_from(&(&wf.b * &cy_r));
         a.view_mut((o, nr), (nw, nx)).copy_from(&(&wf.b * &cy_x));
@@ -563,7 +611,8 @@ pub fn augment(
         if wf.d != 0.0 && dy.iter().any(|&x| x != 0.0) {
             return Err(WbvError::Option("the weighted output has white-noise feed-through".into()));
         }
-        cw = Some(row);
+        cw.push(row);
+        o += nw;
     }
     let mut c = DMatrix::zeros(rows.len(), ntot);
     let mut white = Vec::with_capacity(rows.len());
@@ -581,7 +630,7 @@ pub fn random_response_lyapunov(
     sys: &LinearSystem,
     map: &OutputMap,
     rows: &[usize],
-    weighted: Option<usize>,
+    weighted: &[WeightedRow],
     road: RandomRoad,
     geometry: &RoadGeometry,
     pade_order: usize,
@@ -599,7 +648,7 @@ pub fn random_response_lyapunov(
             }
         })
         .collect();
-    let weighted_rms = aug.cw.as_ref().map(|c| (c * &p * c.transpose())[(0, 0)].max(0.0).sqrt());
+    let weighted_rms = aug.cw.iter().map(|c| (c * &p * c.transpose())[(0, 0)].max(0.0).sqrt()).collect();
     Ok(RandomResponse {
         names: rows.iter().map(|&r| map.names[r].clone()).collect(),
         kinds: rows.iter().map(|&r| map.kinds[r]).collect(),
@@ -608,8 +657,9 @@ pub fn random_response_lyapunov(
         weighted_rms,
         method: format!(
             "Lyapunov equation (Bartels–Stewart) on the model augmented with a first-order road shaping filter \
-             (high-pass at n_min = {} cycles/m), Padé [{pade_order}/{pade_order}] wheelbase delays and the analog Wk filter ({} states)",
+             (high-pass at n_min = {} cycles/m), Padé [{pade_order}/{pade_order}] wheelbase delays and the analog weighting filters ({}) ({} states)",
             road.profile.n_min,
+            if weighted.is_empty() { "none".to_string() } else { weighted.iter().map(|w| w.weighting.to_string()).collect::<Vec<_>>().join(", ") },
             aug.a.nrows()
         ),
     })

@@ -18,7 +18,7 @@ use super::spec::{Method, Scenario, Spec};
 use crate::assembly::{LinearSystem, OutputKind, OutputMap};
 use crate::error::{Result, WbvError};
 use crate::freq::frf::FrfEvaluator;
-use crate::freq::random::{DelayModel, FrequencyGrid, RandomRoad, RoadGeometry, RoadSpectrum, SpectralEvaluator, SpectralPlan, TrackCorrelation};
+use crate::freq::random::{DelayModel, FrequencyGrid, RandomRoad, RoadGeometry, RoadSpectrum, SpectralEvaluator, SpectralPlan, TrackCorrelation, WeightedRow};
 use crate::freq::C64;
 use crate::model::{Model, Statics, STANDARD_GRAVITY};
 use crate::road::{RoadInput, SineRoad, Term};
@@ -399,7 +399,7 @@ impl Evaluator {
                     Some(p) if p.fits(&geometry, &grid) => p.clone(),
                     _ => Arc::new(SpectralPlan::new(road, geometry, DelayModel::Exact, grid)?),
                 };
-                let mut ev = SpectralEvaluator::with_plan(sys, map, &rows.all, Some(rows.seat_acc), plan)?;
+                let mut ev = SpectralEvaluator::with_plan(sys, map, &rows.all, &[WeightedRow::wk(rows.seat_acc)], plan)?;
                 let mut var = vec![0.0; rows.all.len()];
                 let wvar = ev.variances(&mut var)?.unwrap_or(f64::NAN);
                 let sd = |r: usize| at(r).map_or(f64::NAN, |i| var[i].max(0.0).sqrt());

@@ -540,6 +540,11 @@ impl PiecewiseSimulator {
         for (i, r) in map.rows_of(OutputKind::Acceleration).enumerate() {
             dconst[r] = acc_const[i];
         }
+        if let Some(seat) = &sys.seat_axes {
+            for (i, r) in map.seat_axes() {
+                dconst[r] = seat.acc[i].dot(&acc_const);
+            }
+        }
         let nl = self.base.links.len();
         for (i, e) in self.elements.iter().enumerate() {
             let r_force = 3 * n + nl + e.link;

@@ -324,7 +324,7 @@ impl LinearValidity {
         }
         let road = RandomRoad { spectrum: RoadSpectrum::IsoBand, ..road };
         let grid = FrequencyGrid::default_for(&road, sys);
-        let r = random_response_integral(sys, &map, &rows, None, road, RoadGeometry::new(model, road.speed_mps)?, DelayModel::Exact, grid)?;
+        let r = random_response_integral(sys, &map, &rows, &[], road, RoadGeometry::new(model, road.speed_mps)?, DelayModel::Exact, grid)?;
         let rms = |name: &str, kind: OutputKind| (0..rows.len()).find(|&i| r.names[i] == name && r.kinds[i] == kind).map(|i| r.rms[i]);
         Ok(LinearValidity::from_rms(model, statics, rms))
     }
