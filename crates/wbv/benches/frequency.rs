@@ -8,7 +8,7 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 use wbv::assembly::OutputKind;
 use wbv::freq::frf::{log_grid, FrfEvaluator};
-use wbv::freq::random::{random_response_integral, random_response_lyapunov, DelayModel, FrequencyGrid, RandomRoad, RoadGeometry, RoadSpectrum, TrackCorrelation};
+use wbv::freq::random::{random_response_integral, random_response_lyapunov, WeightedRow, DelayModel, FrequencyGrid, RandomRoad, RoadGeometry, RoadSpectrum, TrackCorrelation};
 use wbv::freq::C64;
 use wbv::road::iso8608::{Iso8608, RoadClass};
 use wbv::{presets, LinearSystem};
@@ -46,12 +46,12 @@ fn random(c: &mut Criterion) {
         let geom = RoadGeometry::new(&model, 5.0).unwrap();
         for order in [4, 6] {
             c.bench_function(&format!("random road by Lyapunov (build + solve), Padé {order}, all DOF accelerations + seat Wk, {label}"), |b| {
-                b.iter(|| black_box(random_response_lyapunov(&sys, &map, &rows, Some(seat), road, &geom, order).unwrap()))
+                b.iter(|| black_box(random_response_lyapunov(&sys, &map, &rows, &[WeightedRow::wk(seat)], road, &geom, order).unwrap()))
             });
         }
         let grid = FrequencyGrid::default_for(&road, &sys);
         c.bench_function(&format!("random road by frequency integral (default grid), all DOF accelerations + seat Wk, {label}"), |b| {
-            b.iter(|| black_box(random_response_integral(&sys, &map, &rows, Some(seat), road, geom.clone(), DelayModel::Exact, grid).unwrap()))
+            b.iter(|| black_box(random_response_integral(&sys, &map, &rows, &[WeightedRow::wk(seat)], road, geom.clone(), DelayModel::Exact, grid).unwrap()))
         });
     }
 }

@@ -11,7 +11,7 @@ use wbv::assembly::OutputKind;
 use wbv::freq::frf::{log_grid, FrfEvaluator};
 use wbv::freq::modes::modal_analysis;
 use wbv::freq::occupant::{occupant_on_rigid_seat, occupant_response};
-use wbv::freq::random::{random_response_integral, random_response_lyapunov, DelayModel, FrequencyGrid, RandomRoad, RoadGeometry, RoadSpectrum, TrackCorrelation};
+use wbv::freq::random::{random_response_integral, random_response_lyapunov, WeightedRow, DelayModel, FrequencyGrid, RandomRoad, RoadGeometry, RoadSpectrum, TrackCorrelation};
 use wbv::freq::steady::{sine_amplitudes, steady_acceleration_series, steady_rms, steady_weighted_rms};
 use wbv::freq::C64;
 use wbv::road::iso8608::{Iso8608, RoadClass};
@@ -350,9 +350,9 @@ fn lyapunov_equals_frequency_integral_half_car_with_pade_delays() {
     for v in [2.0, 8.0] {
         let road = first_order_road(RoadClass::C, v, TrackCorrelation::Identical);
         let geom = RoadGeometry::new(&model, v).unwrap();
-        let lyap = random_response_lyapunov(&sys, &map, &rows, Some(rows[0]), road, &geom, 6).unwrap();
+        let lyap = random_response_lyapunov(&sys, &map, &rows, &[WeightedRow::wk(rows[0])], road, &geom, 6).unwrap();
         let grid = FrequencyGrid::default_for(&road, &sys);
-        let int = random_response_integral(&sys, &map, &rows, Some(rows[0]), road, geom.clone(), DelayModel::Pade(6), grid).unwrap();
+        let int = random_response_integral(&sys, &map, &rows, &[WeightedRow::wk(rows[0])], road, geom.clone(), DelayModel::Pade(6), grid).unwrap();
         println!("{}\n{}", lyap.method, int.method);
         for i in 0..rows.len() {
             let rel = (lyap.rms[i] - int.rms[i]).abs() / lyap.rms[i];
@@ -360,11 +360,11 @@ fn lyapunov_equals_frequency_integral_half_car_with_pade_delays() {
             // r.m.s. within 5e-5 ⇔ variance within 1e-4.
             assert!(rel < 5e-5, "{} {:?}", lyap.names[i], lyap.kinds[i]);
         }
-        let (a, b) = (lyap.weighted_rms.unwrap(), int.weighted_rms.unwrap());
+        let (a, b) = (lyap.weighted_rms[0], int.weighted_rms[0]);
         println!("v = {v}: seat a_w: Lyapunov {a:.6e}, integral {b:.6e}");
         assert_relative_eq!(a, b, max_relative = 5e-5);
         // The exact delay differs from Padé [6/6] only where ωτ is large: a small change.
-        let exact = random_response_integral(&sys, &map, &rows, Some(rows[0]), road, geom, DelayModel::Exact, grid).unwrap();
+        let exact = random_response_integral(&sys, &map, &rows, &[WeightedRow::wk(rows[0])], road, geom, DelayModel::Exact, grid).unwrap();
         assert_relative_eq!(exact.rms[0], int.rms[0], max_relative = 0.05);
     }
 }
@@ -380,13 +380,13 @@ fn frequency_integral_is_converged_on_its_default_grid() {
         let geom = RoadGeometry::new(&model, 5.0).unwrap();
         let grid = FrequencyGrid::default_for(&road, &sys);
         let fine = FrequencyGrid { points_per_decade: 4 * grid.points_per_decade, ..grid };
-        let a = random_response_integral(&sys, &map, &rows, Some(seat), road, geom.clone(), DelayModel::Exact, grid).unwrap();
-        let b = random_response_integral(&sys, &map, &rows, Some(seat), road, geom, DelayModel::Exact, fine).unwrap();
+        let a = random_response_integral(&sys, &map, &rows, &[WeightedRow::wk(seat)], road, geom.clone(), DelayModel::Exact, grid).unwrap();
+        let b = random_response_integral(&sys, &map, &rows, &[WeightedRow::wk(seat)], road, geom, DelayModel::Exact, fine).unwrap();
         for i in 0..rows.len() {
             let rel = (a.rms[i] - b.rms[i]).abs() / b.rms[i];
             assert!(rel < 1e-6, "{spectrum:?} {}: {rel:e} ({} vs {})", a.names[i], a.rms[i], b.rms[i]);
         }
-        let rel = (a.weighted_rms.unwrap() - b.weighted_rms.unwrap()).abs() / b.weighted_rms.unwrap();
+        let rel = (a.weighted_rms[0] - b.weighted_rms[0]).abs() / b.weighted_rms[0];
         assert!(rel < 1e-6, "{spectrum:?} weighted: {rel:e}");
     }
 }
@@ -400,8 +400,8 @@ fn independent_tracks_halve_nothing_on_a_half_car_but_coherence_interpolates() {
     let geom = RoadGeometry::new(&hc, 4.0).unwrap();
     let mk = |t| RandomRoad { tracks: t, ..first_order_road(RoadClass::A, 4.0, TrackCorrelation::Identical) };
     let grid = FrequencyGrid::default_for(&mk(TrackCorrelation::Identical), &sys);
-    let a = random_response_integral(&sys, &map, &rows, None, mk(TrackCorrelation::Identical), geom.clone(), DelayModel::Exact, grid).unwrap();
-    let b = random_response_integral(&sys, &map, &rows, None, mk(TrackCorrelation::Independent), geom.clone(), DelayModel::Exact, grid).unwrap();
+    let a = random_response_integral(&sys, &map, &rows, &[], mk(TrackCorrelation::Identical), geom.clone(), DelayModel::Exact, grid).unwrap();
+    let b = random_response_integral(&sys, &map, &rows, &[], mk(TrackCorrelation::Independent), geom.clone(), DelayModel::Exact, grid).unwrap();
     assert_relative_eq!(a.rms[0], b.rms[0], max_relative = 1e-12);
     // Two contacts side by side on a rigid beam: identical tracks give heave only, independent
     // tracks give half the heave variance of the centre.
@@ -437,17 +437,17 @@ c = 300.0
     let rows = vec![map.row("beam", OutputKind::Displacement).unwrap(), map.row("beam_roll", OutputKind::Displacement).unwrap()];
     let geom = RoadGeometry::new(&m, 4.0).unwrap();
     let grid = FrequencyGrid::default_for(&mk(TrackCorrelation::Identical), &s);
-    let same = random_response_integral(&s, &map, &rows, None, mk(TrackCorrelation::Identical), geom.clone(), DelayModel::Exact, grid).unwrap();
-    let ind = random_response_integral(&s, &map, &rows, None, mk(TrackCorrelation::Independent), geom.clone(), DelayModel::Exact, grid).unwrap();
+    let same = random_response_integral(&s, &map, &rows, &[], mk(TrackCorrelation::Identical), geom.clone(), DelayModel::Exact, grid).unwrap();
+    let ind = random_response_integral(&s, &map, &rows, &[], mk(TrackCorrelation::Independent), geom.clone(), DelayModel::Exact, grid).unwrap();
     fn half(_: f64) -> f64 {
         0.5
     }
-    let coh = random_response_integral(&s, &map, &rows, None, mk(TrackCorrelation::Coherence(half)), geom.clone(), DelayModel::Exact, grid).unwrap();
+    let coh = random_response_integral(&s, &map, &rows, &[], mk(TrackCorrelation::Coherence(half)), geom.clone(), DelayModel::Exact, grid).unwrap();
     assert!(same.rms[1] < 1e-9 * same.rms[0], "identical tracks excite no roll: {} rad vs {} m", same.rms[1], same.rms[0]);
     assert!((ind.rms[0].powi(2) - 0.5 * same.rms[0].powi(2)).abs() < 1e-9 * same.rms[0].powi(2));
     assert!((coh.rms[0].powi(2) - 0.75 * same.rms[0].powi(2)).abs() < 1e-9 * same.rms[0].powi(2));
     // Lyapunov with independent tracks agrees with the integral.
-    let ly = random_response_lyapunov(&s, &map, &rows, None, mk(TrackCorrelation::Independent), &geom, 4).unwrap();
+    let ly = random_response_lyapunov(&s, &map, &rows, &[], mk(TrackCorrelation::Independent), &geom, 4).unwrap();
     for i in 0..2 {
         assert!((ly.rms[i] - ind.rms[i]).abs() < 5e-5 * ind.rms[i], "{}", ly.names[i]);
     }
@@ -516,7 +516,7 @@ fn lyapunov_variance_equals_a_long_random_run() {
     let v = 10.0;
     let road = first_order_road(RoadClass::C, v, TrackCorrelation::Identical);
     let geom = RoadGeometry::new(&m, v).unwrap();
-    let ly = random_response_lyapunov(&sys, &map, &rows, None, road, &geom, 4).unwrap();
+    let ly = random_response_lyapunov(&sys, &map, &rows, &[], road, &geom, 4).unwrap();
     let rate = 1000.0;
     let h = 1.0 / rate;
     let alpha = 2.0 * PI * road.profile.n_min * v;

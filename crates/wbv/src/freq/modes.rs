@@ -346,7 +346,10 @@ fn describe(model: &Model, sys: &LinearSystem, shape: &[ShapeEntry], roles: &[Ro
         Role::Vehicle => {
             let total = by_body[b].max(1e-300);
             let mut parts: Vec<(f64, &str)> =
-                [(DofKind::Heave, "bounce"), (DofKind::Pitch, "pitch"), (DofKind::Roll, "roll")].iter().map(|&(k, w)| (kind_share(b, k) / total, w)).collect();
+                [(DofKind::Heave, "bounce"), (DofKind::Pitch, "pitch"), (DofKind::Roll, "roll"), (DofKind::Surge, "surge"), (DofKind::Sway, "sway"), (DofKind::Yaw, "yaw")]
+                    .iter()
+                    .map(|&(k, w)| (kind_share(b, k) / total, w))
+                    .collect();
             parts.sort_by(|a, b| b.0.total_cmp(&a.0));
             let what = parts.iter().enumerate().filter(|(i, p)| *i == 0 || p.0 >= 0.25).map(|(_, p)| p.1).collect::<Vec<_>>().join("–");
             if roles.iter().filter(|r| **r == Role::Vehicle).count() > 1 {
@@ -358,8 +361,15 @@ fn describe(model: &Model, sys: &LinearSystem, shape: &[ShapeEntry], roles: &[Ro
         Role::Wheel { end, axle, .. } => {
             let end_txt = end.map(|e| format!("{e} ")).unwrap_or_default();
             if axle {
-                let roll = kind_share(b, DofKind::Roll) / by_body[b].max(1e-300);
-                let what = if roll >= 0.5 { "axle tramp" } else { "axle hop" };
+                let total = by_body[b].max(1e-300);
+                let (roll, sway) = (kind_share(b, DofKind::Roll) / total, (kind_share(b, DofKind::Sway) + kind_share(b, DofKind::Surge)) / total);
+                let what = if sway >= 0.5 {
+                    "axle sway"
+                } else if roll >= 0.5 {
+                    "axle tramp"
+                } else {
+                    "axle hop"
+                };
                 return format!("{end_txt}{what} ({})", pretty(b));
             }
             match unit.get(1) {

@@ -32,6 +32,12 @@ pub const PRESETS: &[Preset] = &[
         toml: include_str!("saravanan-full-car.toml"),
     },
     Preset {
+        name: "saravanan-tractor",
+        kind: "model",
+        summary: "a tractor on the paper's values, 18 DOF: rigid rear axle, pivoting front axle, tyres stiff in x, y, z, seat high above the CG",
+        toml: include_str!("saravanan-tractor.toml"),
+    },
+    Preset {
         name: "full-car-boileau-rakheja",
         kind: "model",
         summary: "composed from parts: the paper's full-car vehicle and seat with the Boileau & Rakheja occupant",
