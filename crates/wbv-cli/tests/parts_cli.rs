@@ -62,7 +62,8 @@ fn random_takes_an_occupant_and_the_mount() {
     assert!(n.iter().any(|n| n.contains("the seat's mount of 'saravanan-full-car'") && n.contains("by 'body' at x = 0.2 m, y = 0.3 m")), "{n:?}");
     // A different occupant changes the answer.
     let own = json(&wbv(&["random", "saravanan-full-car", "--class", "C", "--json"], d.path()));
-    assert!((v["seat_aw"].as_f64().unwrap() - own["seat_aw"].as_f64().unwrap()).abs() > 1e-6);
+    let z = |v: &serde_json::Value| v["seat_axes"].as_array().unwrap().iter().find(|a| a["axis"] == "z").unwrap()["aw"].as_f64().unwrap();
+    assert!((z(&v) - z(&own)).abs() > 1e-6);
     let o = wbv(&["random", "saravanan-full-car", "--class", "C", "--occupant", "rigid-occupant"], d.path());
     assert!(stdout(&o).contains("Note: Replaced from the command line: the occupant"), "{}", stdout(&o));
 }

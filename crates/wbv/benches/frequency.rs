@@ -8,7 +8,9 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 use wbv::assembly::OutputKind;
 use wbv::freq::frf::{log_grid, FrfEvaluator};
-use wbv::freq::random::{random_response_integral, random_response_lyapunov, WeightedRow, DelayModel, FrequencyGrid, RandomRoad, RoadGeometry, RoadSpectrum, TrackCorrelation};
+use wbv::freq::random::{
+    random_response_integral, random_response_lyapunov, DelayModel, FrequencyGrid, RandomRoad, RoadGeometry, RoadSpectrum, TrackCorrelation, WeightedRow,
+};
 use wbv::freq::C64;
 use wbv::road::iso8608::{Iso8608, RoadClass};
 use wbv::{presets, LinearSystem};

@@ -11,7 +11,9 @@ use wbv::assembly::OutputKind;
 use wbv::freq::frf::{log_grid, FrfEvaluator};
 use wbv::freq::modes::modal_analysis;
 use wbv::freq::occupant::{occupant_on_rigid_seat, occupant_response};
-use wbv::freq::random::{random_response_integral, random_response_lyapunov, WeightedRow, DelayModel, FrequencyGrid, RandomRoad, RoadGeometry, RoadSpectrum, TrackCorrelation};
+use wbv::freq::random::{
+    random_response_integral, random_response_lyapunov, DelayModel, FrequencyGrid, RandomRoad, RoadGeometry, RoadSpectrum, TrackCorrelation, WeightedRow,
+};
 use wbv::freq::steady::{sine_amplitudes, steady_acceleration_series, steady_rms, steady_weighted_rms};
 use wbv::freq::C64;
 use wbv::road::iso8608::{Iso8608, RoadClass};

@@ -5,7 +5,9 @@
 use approx::assert_relative_eq;
 use nalgebra::DVector;
 use wbv::assembly::OutputKind;
-use wbv::freq::random::{random_response_integral, random_response_lyapunov, DelayModel, FrequencyGrid, RandomRoad, RoadGeometry, RoadSpectrum, TrackCorrelation, WeightedRow};
+use wbv::freq::random::{
+    random_response_integral, random_response_lyapunov, DelayModel, FrequencyGrid, RandomRoad, RoadGeometry, RoadSpectrum, TrackCorrelation, WeightedRow,
+};
 use wbv::freq::steady::steady_response;
 use wbv::freq::C64;
 use wbv::model::{parse_model, ModelSource, Statics, STANDARD_GRAVITY};
@@ -166,10 +168,11 @@ fn with_identical_tracks_the_tractor_neither_rolls_nor_sways() {
     let sys = LinearSystem::assemble(&m).unwrap();
     let sim = Simulator::new(&sys, 500.0);
     let map = sim.output_map();
-    let rows: Vec<usize> = [("body_roll", OutputKind::Displacement), ("body_sway", OutputKind::Displacement), ("seat_y", OutputKind::SeatAxis), ("seat_x", OutputKind::SeatAxis)]
-        .iter()
-        .map(|(n, k)| map.row(n, *k).unwrap())
-        .collect();
+    let rows: Vec<usize> =
+        [("body_roll", OutputKind::Displacement), ("body_sway", OutputKind::Displacement), ("seat_y", OutputKind::SeatAxis), ("seat_x", OutputKind::SeatAxis)]
+            .iter()
+            .map(|(n, k)| map.row(n, *k).unwrap())
+            .collect();
     let run = |tracks| {
         let random = RandomProfile::new(Iso8608::class(RoadClass::D), 3, tracks, 256).unwrap();
         let mut road = ProfileRoad::new(&m, Box::new(random), 3.0, 20.0).unwrap();
@@ -352,7 +355,8 @@ fn the_seat_s_axes_are_the_same_rows_in_time_and_frequency() {
     let rate = 2000.0;
     let sim = Simulator::new(&sys, rate);
     let rows: Vec<usize> = seat_axes(&sys, &map).iter().map(|a| a.row).collect();
-    let n = (60.0 * rate) as usize;
+    // The slowest mode (pitch–surge, 0.69 Hz, ζ 0.02) decays in 11.5 s: 200 s leave e^−17 of the start.
+    let n = (200.0 * rate) as usize;
     let r = sim.run(&mut Sine(w, 2, sys.contacts.len()), n, &rows).unwrap();
     for (i, &row) in rows.iter().enumerate() {
         let s = r.series(i);
@@ -360,7 +364,8 @@ fn the_seat_s_axes_are_the_same_rows_in_time_and_frequency() {
         let t = k as f64 / rate;
         let want = (y[row] * C64::from_polar(1.0, w * t)).re;
         let scale = y[row].norm();
-        assert!((s[k] - want).abs() < 1e-6 * scale, "{}: time {} vs frequency {want}", map.names[row], s[k]);
+        // The hold is linear between samples: (ω·dt)²/12 ≈ 5e-6 of the cosine's amplitude.
+        assert!((s[k] - want).abs() < 2e-5 * scale, "{}: time {} vs frequency {want}", map.names[row], s[k]);
     }
 }
 
@@ -369,13 +374,19 @@ fn bad_three_dimensional_inputs_are_refused_with_their_reason() {
     let e = refused(&PITCH.replace("lower_at = { x = 0.0, z = 0.8 }", "lower_at = { x = 0.0, z = 0.8 }\naxis = \"w\""));
     assert!(e.contains("unknown variant `w`") && e.contains("`x`, `y`, `z`"), "{e}");
     // A height on a link along x of a body that cannot pitch.
-    let e = refused(&ROLL.replace("[[link]]\nupper = \"seat\"", "[[link]]\nname = \"fa\"\nupper = \"cab\"\nlower = \"left\"\naxis = \"x\"\nupper_at = { z = -0.5 }\nk = 1e4\n\n[[link]]\nupper = \"seat\""));
+    let e = refused(&ROLL.replace(
+        "[[link]]\nupper = \"seat\"",
+        "[[link]]\nname = \"fa\"\nupper = \"cab\"\nlower = \"left\"\naxis = \"x\"\nupper_at = { z = -0.5 }\nk = 1e4\n\n[[link]]\nupper = \"seat\"",
+    ));
     assert!(e.contains("link 'fa'") && e.contains("no pitch (pitch_inertia)") && e.contains("height"), "{e}");
     // A freedom no link restrains.
     let e = refused(&PITCH.replace("pitch_inertia = 800.0", "pitch_inertia = 800.0\nsurge = true"));
     assert!(e.contains("surge (fore-aft) of body 'cab' is restrained by no link") && e.contains("cab_surge"), "{e}");
     // A link along an axis neither end can move along.
-    let e = refused(&PITCH.replace("[[link]]\nupper = \"seat\"", "[[link]]\nname = \"side\"\nupper = \"cab\"\nlower = \"front\"\naxis = \"y\"\nk = 1e4\n\n[[link]]\nupper = \"seat\""));
+    let e = refused(
+        &PITCH
+            .replace("[[link]]\nupper = \"seat\"", "[[link]]\nname = \"side\"\nupper = \"cab\"\nlower = \"front\"\naxis = \"y\"\nk = 1e4\n\n[[link]]\nupper = \"seat\""),
+    );
     assert!(e.contains("link 'side' acts along y but neither of its ends can move along y"), "{e}");
     // A seat point off the vehicle.
     let e = refused(&PITCH.replace("seat = \"seat\"", "seat = \"seat\"\nseat_point = { body = \"seat\", z = 0.5 }"));
@@ -396,4 +407,46 @@ fn an_explicit_seat_point_moves_the_seat_with_that_point() {
     let w2 = (2.0 * std::f64::consts::PI * 2.0f64).powi(2);
     let want = -w2 * 1.6 * theta;
     assert!((x.unwrap() - want).norm() <= 1e-9 * want.norm());
+}
+
+#[test]
+fn the_three_axis_weighted_rms_of_long_time_runs_agrees_with_the_integral() {
+    // The ISO 8608 band road of the time runs (harmonic superposition) against the frequency
+    // integral over the same band with exact delays. A seed's variance is fixed by its draws
+    // of frequency and phase (a long run does not average them out), so the spread is over
+    // seeds; 4096 components put about 25 of them across the tractor's pitch–surge resonance
+    // (0.69 Hz, ζ = 0.02), which 1024 sample too coarsely for ten seeds to settle.
+    let m = presets::load("saravanan-tractor", &[]).unwrap();
+    let sys = LinearSystem::assemble(&m).unwrap();
+    let map = sys.outputs();
+    let axes = seat_axes(&sys, &map);
+    let weighted: Vec<WeightedRow> = axes.iter().map(|a| a.weighted()).collect();
+    let rows: Vec<usize> = axes.iter().map(|a| a.row).collect();
+    let v = 3.0;
+    let class = Iso8608::class(RoadClass::D);
+    let road = RandomRoad { profile: class, speed_mps: v, tracks: TrackCorrelation::Independent, spectrum: RoadSpectrum::IsoBand };
+    let geom = RoadGeometry::new(&m, v).unwrap();
+    let int = random_response_integral(&sys, &map, &rows, &weighted, road, geom, DelayModel::Exact, FrequencyGrid::default_for(&road, &sys)).unwrap();
+    let (rate, secs, skip) = (250.0, 180.0, 60.0);
+    let sim = Simulator::new(&sys, rate);
+    let seeds = [1u64, 2, 3, 4, 5, 6, 7, 8, 9, 10];
+    let mut vars = vec![Vec::new(); axes.len()];
+    for seed in seeds {
+        let random = RandomProfile::new(class, seed, TrackRelation::Independent, 4096).unwrap();
+        let mut road = ProfileRoad::new(&m, Box::new(random), v, secs).unwrap();
+        let r = sim.run(&mut road as &mut dyn RoadInput, (secs * rate) as usize, &rows).unwrap();
+        for (i, w) in weighted.iter().enumerate() {
+            let aw = wbv_iso2631::weighted_metrics(&r.series(i)[(skip * rate) as usize..], rate, w.weighting).unwrap().aw;
+            vars[i].push(aw * aw);
+        }
+    }
+    for (i, a) in axes.iter().enumerate() {
+        let n = seeds.len() as f64;
+        let mean = vars[i].iter().sum::<f64>() / n;
+        let se = (vars[i].iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt() / n.sqrt();
+        let want = int.weighted_rms[i].powi(2);
+        eprintln!("seat {}: time runs a_w² {mean:.5e} ± {se:.1e}, integral {want:.5e} ({:+.2} standard errors)", a.axis, (mean - want) / se);
+        // 4 standard errors, plus 1 % for the digital weighting's fit and the hold between samples.
+        assert!((mean - want).abs() < 4.0 * se + 0.01 * want, "seat {}", a.axis);
+    }
 }

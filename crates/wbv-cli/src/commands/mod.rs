@@ -30,12 +30,22 @@ pub struct ModelArgs {
     pub sets: Vec<String>,
     #[command(flatten)]
     pub parts: PartArgs,
+    /// Judge the seat's x, y and z as inertial accelerations in the vehicle's axes, instead of
+    /// what a seat-pad accelerometer reads (its axes tilt with the seat, so it also senses
+    /// −g·θ in x and +g·φ in y).
+    #[arg(long)]
+    pub seat_inertial: bool,
 }
 
 impl ModelArgs {
     /// The model, parts swapped and overrides applied.
     pub fn resolve(&self) -> Result<wbv::Model> {
-        Ok(wbv::model::parts::resolve(&self.model, &self.sets, &self.parts.swaps()?)?)
+        let mut model = wbv::model::parts::resolve(&self.model, &self.sets, &self.parts.swaps()?)?;
+        if self.seat_inertial {
+            model.model.seat_axes = wbv::model::SeatAxes::Inertial;
+            model.model.notes.insert(0, "--seat-inertial: the seat's axes are inertial accelerations, without the gravity tilt a seat-pad accelerometer senses.".into());
+        }
+        Ok(model)
     }
 }
 
@@ -51,8 +61,9 @@ pub struct PartArgs {
     /// Replace the occupant (wan-schimmels-4dof, boileau-rakheja-4dof, rigid-occupant, a file).
     #[arg(long, value_name = "PART")]
     pub occupant: Option<String>,
-    /// Where the seat stands on the vehicle: BODY[:X[,Y]] in m, e.g. body:-0.3,0.
-    #[arg(long, value_name = "BODY:X,Y", allow_hyphen_values = true)]
+    /// Where the seat stands on the vehicle: BODY[:X[,Y[,Z]]] in m, e.g. body:-0.3,0,0.6 (Z: the
+    /// seat surface's height above the body's CG, which gives its fore-aft and lateral motion).
+    #[arg(long, value_name = "BODY:X,Y,Z", allow_hyphen_values = true)]
     pub mount: Option<String>,
 }
 

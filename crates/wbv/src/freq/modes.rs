@@ -345,11 +345,17 @@ fn describe(model: &Model, sys: &LinearSystem, shape: &[ShapeEntry], roles: &[Ro
         }
         Role::Vehicle => {
             let total = by_body[b].max(1e-300);
-            let mut parts: Vec<(f64, &str)> =
-                [(DofKind::Heave, "bounce"), (DofKind::Pitch, "pitch"), (DofKind::Roll, "roll"), (DofKind::Surge, "surge"), (DofKind::Sway, "sway"), (DofKind::Yaw, "yaw")]
-                    .iter()
-                    .map(|&(k, w)| (kind_share(b, k) / total, w))
-                    .collect();
+            let mut parts: Vec<(f64, &str)> = [
+                (DofKind::Heave, "bounce"),
+                (DofKind::Pitch, "pitch"),
+                (DofKind::Roll, "roll"),
+                (DofKind::Surge, "surge"),
+                (DofKind::Sway, "sway"),
+                (DofKind::Yaw, "yaw"),
+            ]
+            .iter()
+            .map(|&(k, w)| (kind_share(b, k) / total, w))
+            .collect();
             parts.sort_by(|a, b| b.0.total_cmp(&a.0));
             let what = parts.iter().enumerate().filter(|(i, p)| *i == 0 || p.0 >= 0.25).map(|(_, p)| p.1).collect::<Vec<_>>().join("–");
             if roles.iter().filter(|r| **r == Role::Vehicle).count() > 1 {

@@ -54,7 +54,7 @@ pub fn parse_model_with(source: &ModelSource, sets: &[String], swaps: &Swaps) ->
         }
         if let Some(m) = &swaps.mount {
             let old = p.mount.as_ref().map(|o| format!("on '{}' at x = {} m, y = {} m", o.body, o.x, o.y)).unwrap_or_else(|| "the vehicle's default".into());
-            replaced.push(format!("{prefix}the seat's mount of parts file {} ({old}) by '{}' at x = {} m, y = {} m.", source.name, m.body, m.x, m.y));
+            replaced.push(format!("{prefix}the seat's mount of parts file {} ({old}) by '{}' at x = {} m, y = {} m, z = {} m.", source.name, m.body, m.x, m.y, m.z));
             p.mount = Some(m.clone());
         }
         let own: Model =

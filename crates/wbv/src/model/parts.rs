@@ -369,8 +369,8 @@ pub fn swap(model: &Model, swaps: &Swaps, dir: Option<&Path>) -> Result<Model> {
     }
     if let Some(m) = &swaps.mount {
         replaced.push(format!(
-            "{REPLACED_PREFIX}the seat's mount of '{own}' (on '{}' at x = {} m, y = {} m) by '{}' at x = {} m, y = {} m.",
-            mount.body, mount.x, mount.y, m.body, m.x, m.y
+            "{REPLACED_PREFIX}the seat's mount of '{own}' (on '{}' at x = {} m, y = {} m, z = {} m) by '{}' at x = {} m, y = {} m, z = {} m.",
+            mount.body, mount.x, mount.y, mount.z, m.body, m.x, m.y, m.z
         ));
     }
     let (vn, v) = pick("vehicle", &swaps.vehicle, vehicle)?;
