@@ -1,4 +1,4 @@
-//! Models in three dimensions (docs/models.md §6–7): links along x, y and z, points with a
+//! Models in three dimensions (docs/models.md §9–10): links along x, y and z, points with a
 //! height, the seat surface's x, y, z accelerations as a seat-pad accelerometer reads them, the
 //! tractor preset, and the bad inputs of each, each against a hand calculation.
 

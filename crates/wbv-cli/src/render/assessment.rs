@@ -75,7 +75,11 @@ fn exposure_text(e: &DirectiveExposure) -> String {
                 e.vdv_state.map(state_word).unwrap_or("")
             );
         }
-        _ => s += "  no daily duration given (--hours): no A(8)\n",
+        _ => {
+            // A(8) = k·a_w·√(T/8 h): for an 8-hour day of this, the governing level itself.
+            let at8 = e.axes.iter().map(|a| a.level).fold(0.0, f64::max);
+            s += &format!("  no daily duration given (--hours): no A(8) is claimed; for reference, were it 8 h a day, A(8) would be {at8:.3} m/s²\n");
+        }
     }
     s
 }

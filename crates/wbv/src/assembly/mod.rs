@@ -195,7 +195,7 @@ impl BodyDofs {
 /// point it stands on (the explicit `seat_point`, else the lower attachment of its vertical link
 /// to a body, with its height). The accelerometer's axes tilt with the seat body when it pitches
 /// or rolls, else with the body it stands on: for small angles its x reads a_x − g·θ and its y
-/// a_y + g·φ (R(ω)ᵀ(a + g·ẑ) ≈ a + g·ẑ − g·ω × ẑ, docs/models.md §6).
+/// a_y + g·φ (R(ω)ᵀ(a + g·ẑ) ≈ a + g·ẑ − g·ω × ẑ, docs/models.md §9).
 fn seat_axes_map(model: &Model, index: &[BodyDofs], n: usize) -> Option<SeatAxesMap> {
     let seat_name = model.seat_body()?;
     let seat = model.body_index(seat_name)?;

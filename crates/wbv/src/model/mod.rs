@@ -348,7 +348,7 @@ pub struct SeatPoint {
 #[serde(rename_all = "lowercase")]
 pub enum SeatAxes {
     /// A seat-pad accelerometer: the inertial acceleration plus the tilt of gravity in its
-    /// tilting axes (−g·θ in x, +g·φ in y for small angles; docs/models.md §6).
+    /// tilting axes (−g·θ in x, +g·φ in y for small angles; docs/models.md §9).
     #[default]
     Accelerometer,
     /// The inertial acceleration alone, in the vehicle's axes.

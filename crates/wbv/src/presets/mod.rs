@@ -34,7 +34,7 @@ pub const PRESETS: &[Preset] = &[
     Preset {
         name: "saravanan-tractor",
         kind: "model",
-        summary: "a tractor on the paper's values, 18 DOF: rigid rear axle, pivoting front axle, tyres stiff in x, y, z, seat high above the CG",
+        summary: "a tractor on the paper's values, 13 DOF: rigid rear axle, pivoting front axle, tyres stiff in x, y, z, seat high above the CG",
         toml: include_str!("saravanan-tractor.toml"),
     },
     Preset {
