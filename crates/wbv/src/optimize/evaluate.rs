@@ -163,6 +163,9 @@ impl Target {
 /// Output rows every scenario reads.
 struct Rows {
     seat_acc: usize,
+    /// The seat's fore-aft and lateral rows, when the seat moves along them.
+    seat_x: Option<usize>,
+    seat_y: Option<usize>,
     head_acc: Option<usize>,
     travel: usize,
     /// Force row of each tyre (a link ending on a road contact), its static load, N, and its
@@ -240,7 +243,7 @@ impl Evaluator {
             scenarios: spec.scenarios.clone(),
             wanted: std::array::from_fn(|i| {
                 let m = Metric::ALL[i];
-                !m.is_seat_test() || spec.objectives.iter().map(|o| o.metric).chain(spec.constraints.iter().map(|c| c.metric)).any(|x| x == m)
+                !m.on_request() || spec.objectives.iter().map(|o| o.metric).chain(spec.constraints.iter().map(|c| c.metric)).any(|x| x == m)
             }),
             plans,
             seat_plan: spec.seat_class.map(|c| Arc::new(FrequencyPlan::new(c))),
@@ -287,7 +290,12 @@ impl Evaluator {
         }
         all.extend(head_acc);
         all.extend(tyres.iter().map(|t| t.0));
-        Ok(Rows { seat_acc, head_acc, travel, tyres, all, statics: None })
+        let horizontal = [Metric::SeatAwX, Metric::SeatAwY, Metric::SeatAv, Metric::SeatA8].iter().any(|&m| want(m));
+        let axis_row = |name: &str| if horizontal { map.row(name, OutputKind::SeatAxis) } else { None };
+        let (seat_x, seat_y) = (axis_row("seat_x"), axis_row("seat_y"));
+        all.extend(seat_x);
+        all.extend(seat_y);
+        Ok(Rows { seat_acc, seat_x, seat_y, head_acc, travel, tyres, all, statics: None })
     }
 
     /// Every metric of `model` in every scenario.
@@ -385,6 +393,9 @@ impl Evaluator {
                 m[Metric::SeatVdv.index()] = aw_amp * (3.0 * s.duration_s / 8.0).powf(0.25);
                 m[Metric::SeatTravelRms.index()] = amp(rows.travel) / 2f64.sqrt();
                 m[Metric::SeatTravelPeak.index()] = amp(rows.travel);
+                let wd = Weighting::Wd.analog_response(road.omega() / (2.0 * PI)).0;
+                m[Metric::SeatAwX.index()] = rows.seat_x.map_or(0.0, |r| amp(r) * wd / 2f64.sqrt());
+                m[Metric::SeatAwY.index()] = rows.seat_y.map_or(0.0, |r| amp(r) * wd / 2f64.sqrt());
                 if has_tyres {
                     m[Metric::TyreLoadRms.index()] = tyre_ratio(&|r| amp(r) / 2f64.sqrt());
                 }
@@ -399,11 +410,24 @@ impl Evaluator {
                     Some(p) if p.fits(&geometry, &grid) => p.clone(),
                     _ => Arc::new(SpectralPlan::new(road, geometry, DelayModel::Exact, grid)?),
                 };
-                let mut ev = SpectralEvaluator::with_plan(sys, map, &rows.all, &[WeightedRow::wk(rows.seat_acc)], plan)?;
+                let mut weighted = vec![WeightedRow::wk(rows.seat_acc)];
+                weighted.extend([rows.seat_x, rows.seat_y].iter().flatten().map(|&row| WeightedRow { row, weighting: Weighting::Wd }));
+                let mut ev = SpectralEvaluator::with_plan(sys, map, &rows.all, &weighted, plan)?;
                 let mut var = vec![0.0; rows.all.len()];
-                let wvar = ev.variances(&mut var)?.unwrap_or(f64::NAN);
+                let mut wvar = [0.0; 3];
+                ev.variances_weighted(&mut var, &mut wvar[..weighted.len()])?;
                 let sd = |r: usize| at(r).map_or(f64::NAN, |i| var[i].max(0.0).sqrt());
-                m[Metric::SeatAw.index()] = wvar.max(0.0).sqrt();
+                m[Metric::SeatAw.index()] = wvar[0].max(0.0).sqrt();
+                let mut k = 1;
+                for (row, metric) in [(rows.seat_x, Metric::SeatAwX), (rows.seat_y, Metric::SeatAwY)] {
+                    m[metric.index()] = match row {
+                        Some(_) => {
+                            k += 1;
+                            wvar[k - 1].max(0.0).sqrt()
+                        }
+                        None => 0.0,
+                    };
+                }
                 m[Metric::HeadRms.index()] = rows.head_acc.map_or(f64::NAN, sd);
                 m[Metric::SeatTravelRms.index()] = sd(rows.travel);
                 if has_tyres {
@@ -424,6 +448,14 @@ impl Evaluator {
                     .map_err(|e| WbvError::Option(format!("scenario '{}': {e}", s.name)))?;
                 m[Metric::SeatAw.index()] = w.aw;
                 m[Metric::SeatVdv.index()] = w.vdv;
+                for (row, metric) in [(rows.seat_x, Metric::SeatAwX), (rows.seat_y, Metric::SeatAwY)] {
+                    m[metric.index()] = match row {
+                        Some(r) => {
+                            wbv_iso2631::weighted_metrics(series(r), s.rate_hz, Weighting::Wd).map_err(|e| WbvError::Option(format!("scenario '{}': {e}", s.name)))?.aw
+                        }
+                        None => 0.0,
+                    };
+                }
                 m[Metric::HeadRms.index()] = rows.head_acc.map_or(f64::NAN, |h| rms(series(h)));
                 if has_travel {
                     m[Metric::SeatTravelRms.index()] = rms(series(rows.travel));
@@ -441,6 +473,18 @@ impl Evaluator {
                     };
                     m[Metric::TyreLiftOffFraction.index()] = rows.tyres.iter().map(fraction).fold(0.0, f64::max);
                 }
+            }
+        }
+        // The seat's combined figures, ISO 2631-1 Annex B's k on a seat: 1.4 on x and y. Not
+        // computed (NaN) unless a horizontal metric is asked for: the rows were not evaluated.
+        let horizontal = [Metric::SeatAwX, Metric::SeatAwY, Metric::SeatAv, Metric::SeatA8].iter().any(|&k| self.wanted[k.index()]);
+        if horizontal {
+            let (x, y, z) = (1.4 * m[Metric::SeatAwX.index()], 1.4 * m[Metric::SeatAwY.index()], m[Metric::SeatAw.index()]);
+            m[Metric::SeatAv.index()] = (x * x + y * y + z * z).sqrt();
+            m[Metric::SeatA8.index()] = x.max(y).max(z);
+        } else {
+            for k in [Metric::SeatAwX, Metric::SeatAwY] {
+                m[k.index()] = f64::NAN;
             }
         }
         Ok(ScenarioMetrics(m))
@@ -528,11 +572,15 @@ pub fn seat_assessment(model: &Model, seat: &str, s: &Scenario, hours: Option<f6
     let sys = LinearSystem::assemble(model)?;
     crate::sim::check_options(&sys, &crate::sim::SimOptions { duration_s: s.duration_s, rate_hz: s.rate_hz })?;
     let sim = Simulator::new(&sys, s.rate_hz);
-    let row = sim.output_map().row(seat, OutputKind::Acceleration).ok_or_else(|| WbvError::Option(format!("no seat '{seat}'")))?;
+    // Every axis the seat moves along, as `wbv simulate` judges them.
+    let axes = crate::seat_axes::seat_axes(&sys, sim.output_map());
+    if axes.is_empty() {
+        return Err(WbvError::Option(format!("no seat '{seat}'")));
+    }
+    let rows: Vec<usize> = axes.iter().map(|a| a.row).collect();
     let mut road = time_road(model, s)?;
-    let r = sim.run(road.as_mut(), (s.duration_s * s.rate_hz).round() as usize, &[row])?;
-    use wbv_iso2631::assessment::{assess_series, AxisSpec, Setup};
-    let spec = AxisSpec::new(wbv_iso2631::Axis::Z, format!("{seat} (vertical)"));
-    assess_series(Setup::seat_health(hours), s.rate_hz, &[(spec, r.series(0))], Vec::new(), Vec::new(), 0.0)
-        .map_err(|e| WbvError::Option(format!("scenario '{}': {e}", s.name)))
+    let r = sim.run(road.as_mut(), (s.duration_s * s.rate_hz).round() as usize, &rows)?;
+    use wbv_iso2631::assessment::{assess_series, Setup};
+    let series: Vec<_> = axes.iter().enumerate().map(|(i, a)| (a.spec(), r.series(i))).collect();
+    assess_series(Setup::seat_health(hours), s.rate_hz, &series, Vec::new(), Vec::new(), 0.0).map_err(|e| WbvError::Option(format!("scenario '{}': {e}", s.name)))
 }

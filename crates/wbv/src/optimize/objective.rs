@@ -56,10 +56,23 @@ pub enum Metric {
     /// end-stops its piecewise-linear time sweep, for a linear seat the FRF peak the sweep
     /// equals ([`crate::seat_test::damping::linear_damping_peak`]). The same in every scenario.
     DampingTransmissibility,
+    /// ISO 2631-1 Wd-weighted r.m.s. fore-aft acceleration of the seat surface a_wx, m/s²
+    /// (the seat's x axis, docs/models.md §9: a seat-pad accelerometer's, with the tilt of
+    /// gravity, unless the model says `seat_axes = "inertial"`); 0 when the seat cannot move
+    /// fore-aft in the model.
+    SeatAwX,
+    /// The same laterally, a_wy (Wd), m/s².
+    SeatAwY,
+    /// The seat's vibration total value for health, a_v = √((1.4·a_wx)² + (1.4·a_wy)² + a_wz²),
+    /// m/s² (ISO 2631-1 §6.5 with the seat's k of Annex B).
+    SeatAv,
+    /// The Directive's daily exposure A(8) for 8 hours a day of the scenario: the highest of
+    /// 1.4·a_wx, 1.4·a_wy and a_wz, m/s² (2002/44/EC; the governing axis).
+    SeatA8,
 }
 
 /// Number of metrics, the length of [`Metric::ALL`].
-pub const METRIC_COUNT: usize = 11;
+pub const METRIC_COUNT: usize = 15;
 
 impl Metric {
     /// Every metric, in the order of [`Metric::index`].
@@ -75,6 +88,10 @@ impl Metric {
         Metric::TyreLiftOffFraction,
         Metric::SeatFactor,
         Metric::DampingTransmissibility,
+        Metric::SeatAwX,
+        Metric::SeatAwY,
+        Metric::SeatAv,
+        Metric::SeatA8,
     ];
 
     /// The name written in a spec.
@@ -91,13 +108,17 @@ impl Metric {
             Metric::TyreLiftOffFraction => "tyre_lift_off_fraction",
             Metric::SeatFactor => "seat_factor",
             Metric::DampingTransmissibility => "damping_transmissibility",
+            Metric::SeatAwX => "seat_aw_x",
+            Metric::SeatAwY => "seat_aw_y",
+            Metric::SeatAv => "seat_av",
+            Metric::SeatA8 => "seat_a8",
         }
     }
 
     /// SI unit.
     pub fn unit(self) -> &'static str {
         match self {
-            Metric::SeatAw | Metric::HeadRms => "m/s²",
+            Metric::SeatAw | Metric::HeadRms | Metric::SeatAwX | Metric::SeatAwY | Metric::SeatAv | Metric::SeatA8 => "m/s²",
             Metric::SeatVdv => "m/s^1.75",
             Metric::SeatTravelRms | Metric::SeatTravelPeak | Metric::SeatStaticSag => "m",
             Metric::SeatNaturalFrequency => "Hz",
@@ -108,7 +129,11 @@ impl Metric {
     /// What it is, for people.
     pub fn describe(self) -> &'static str {
         match self {
-            Metric::SeatAw => "seat a_w (Wk-weighted r.m.s. acceleration)",
+            Metric::SeatAw => "seat a_w (Wk-weighted r.m.s. vertical acceleration)",
+            Metric::SeatAwX => "seat a_wx (Wd-weighted r.m.s. fore-aft acceleration)",
+            Metric::SeatAwY => "seat a_wy (Wd-weighted r.m.s. lateral acceleration)",
+            Metric::SeatAv => "seat vibration total value √((1.4·a_wx)² + (1.4·a_wy)² + a_wz²)",
+            Metric::SeatA8 => "A(8) for 8 h a day: the highest of 1.4·a_wx, 1.4·a_wy, a_wz (Directive 2002/44/EC)",
             Metric::HeadRms => "head r.m.s. acceleration",
             Metric::SeatVdv => "seat VDV (Wk)",
             Metric::SeatTravelRms => "seat travel r.m.s. (seat link deflection)",
@@ -135,6 +160,12 @@ impl Metric {
     /// Whether it is a property of the design at rest, the same in every scenario.
     pub fn is_static(self) -> bool {
         matches!(self, Metric::SeatStaticSag | Metric::SeatNaturalFrequency | Metric::SeatFactor | Metric::DampingTransmissibility)
+    }
+
+    /// Whether it is computed only when a spec asks for it (the seat test's, and the seat's
+    /// horizontal axes, which cost extra rows and weightings in every evaluation).
+    pub fn on_request(self) -> bool {
+        self.is_seat_test() || matches!(self, Metric::SeatAwX | Metric::SeatAwY | Metric::SeatAv | Metric::SeatA8)
     }
 
     /// Whether it is a figure of the seat test of the seat part ([`crate::seat_test`]).
