@@ -24,8 +24,8 @@ use crate::model::{Model, Statics, STANDARD_GRAVITY};
 use crate::road::{RoadInput, SineRoad, Term};
 use crate::seat_test::run::FrequencyPlan;
 use crate::seat_test::{Occupant, TestPerson, TestRig};
-use crate::sim::validity::LinearValidity;
-use crate::sim::{peak, rms, Simulator};
+use crate::sim::validity::{LinearValidity, ValidityWarning};
+use crate::sim::{peak, rms, NonlinearRun, PiecewiseSimulator, Simulator};
 use std::f64::consts::PI;
 use std::sync::Arc;
 use wbv_iso2631::Weighting;
@@ -160,19 +160,55 @@ impl Target {
     }
 }
 
+/// A tyre the metrics and the validity checks read.
+struct TyreRow {
+    /// Output row of its force (tension positive, dynamic).
+    row: usize,
+    /// Its static load, N (compression positive).
+    load: f64,
+    /// Its link's name.
+    name: String,
+    /// Whether the link is declared unilateral (the nonlinear simulation lets it fly).
+    unilateral: bool,
+}
+
 /// Output rows every scenario reads.
 struct Rows {
     seat_acc: usize,
     head_acc: Option<usize>,
     travel: usize,
-    /// Force row of each tyre (a link ending on a road contact), its static load, N, and its
-    /// link's name.
-    tyres: Vec<(usize, f64, String)>,
+    /// Every tyre (a link ending on a road contact).
+    tyres: Vec<TyreRow>,
+    /// Deflection row of each link with end-stops, by link name (the validity checks').
+    stop_links: Vec<(String, usize)>,
     /// All of them, for the evaluators.
     all: Vec<usize>,
-    /// The static equilibrium, when a metric needs it (the seat's sag and frequency, the
-    /// tyres' lift-off).
+    /// The static equilibrium, when a metric or the linear-range check needs it (the seat's
+    /// sag and frequency, the tyres' lift-off, the stops' travels).
     statics: Option<Statics>,
+}
+
+impl Rows {
+    /// The row of link `name`'s force (a tyre) or deflection (a link with stops), for the
+    /// validity checks (which ask for them by name).
+    fn validity_row(&self, name: &str, kind: OutputKind) -> Option<usize> {
+        match kind {
+            OutputKind::Force => self.tyres.iter().find(|t| t.name == name).map(|t| t.row),
+            OutputKind::Deflection => self.stop_links.iter().find(|t| t.0 == name).map(|t| t.1),
+            _ => None,
+        }
+    }
+}
+
+/// How one scenario of a candidate was evaluated, and what it gave.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ScenarioEvaluation {
+    /// Every metric (NaN where the method does not give it or it was not asked for).
+    pub metrics: ScenarioMetrics,
+    /// Whether the linear evaluation showed the candidate leaving its linear range in this
+    /// scenario (a unilateral tyre lifting off, a link beyond its end-stops), so that its
+    /// metrics are those of the exact piecewise-linear simulation of the scenario instead.
+    pub nonlinear: bool,
 }
 
 /// Evaluates candidates of a spec.
@@ -262,53 +298,89 @@ impl Evaluator {
         m
     }
 
-    fn rows(&self, sys: &LinearSystem, map: &OutputMap) -> Result<Rows> {
+    fn rows(&self, model: &Model, sys: &LinearSystem, map: &OutputMap) -> Result<Rows> {
         let missing = |what: &str| WbvError::Option(format!("the candidate model has no output for {what}"));
         let seat_acc = map.row(&self.seat, OutputKind::Acceleration).ok_or_else(|| missing("the seat acceleration"))?;
         let want = |m: Metric| self.wanted[m.index()];
         let head_acc = if want(Metric::HeadRms) { self.head.as_ref().and_then(|h| map.row(h, OutputKind::Acceleration)) } else { None };
         let travel = map.row(&self.seat_link, OutputKind::Deflection).ok_or_else(|| missing("the seat travel"))?;
-        let tyres: Vec<(usize, f64, String)> = if want(Metric::TyreLoadRms) || want(Metric::TyreLiftOffFraction) {
+        // A model with unilateral tyres or end-stops is checked for its linear range in every
+        // scenario: its tyres' forces and its stop links' deflections are read always.
+        let check = model.is_nonlinear();
+        let tyres: Vec<TyreRow> = if check || want(Metric::TyreLoadRms) || want(Metric::TyreLiftOffFraction) {
             let statics = crate::model::static_link_deflections(sys, crate::model::STANDARD_GRAVITY)?;
             sys.links
                 .iter()
+                .zip(&model.links)
                 .zip(&statics)
-                .filter(|(l, _)| l.contact.is_some())
-                .filter_map(|(l, (_, d))| map.row(&l.name, OutputKind::Force).map(|r| (r, l.k * d.abs(), l.name.clone())))
+                .filter(|((l, _), _)| l.contact.is_some())
+                .filter_map(|((l, ml), (_, d))| {
+                    map.row(&l.name, OutputKind::Force).map(|row| TyreRow {
+                        row,
+                        load: l.k * d.abs(),
+                        name: l.name.clone(),
+                        unilateral: ml.contact == crate::model::LinkContact::Unilateral,
+                    })
+                })
                 .collect()
         } else {
             Vec::new()
         };
+        let stop_links: Vec<(String, usize)> = model
+            .links
+            .iter()
+            .zip(&sys.links)
+            .filter(|(l, _)| l.stops.is_some())
+            .filter_map(|(_, l)| map.row(&l.name, OutputKind::Deflection).map(|r| (l.name.clone(), r)))
+            .collect();
         // The seat acceleration is always needed (the weighted output of the spectral
-        // evaluator); the travel row only when asked for.
+        // evaluator); the travel row only when asked for (or checked against its stops).
         let mut all = vec![seat_acc];
+        let mut add = |r: usize| {
+            if !all.contains(&r) {
+                all.push(r)
+            }
+        };
         if want(Metric::SeatTravelRms) || want(Metric::SeatTravelPeak) {
-            all.push(travel);
+            add(travel);
         }
-        all.extend(head_acc);
-        all.extend(tyres.iter().map(|t| t.0));
-        Ok(Rows { seat_acc, head_acc, travel, tyres, all, statics: None })
+        head_acc.into_iter().for_each(&mut add);
+        tyres.iter().for_each(|t| add(t.row));
+        stop_links.iter().for_each(|t| add(t.1));
+        Ok(Rows { seat_acc, head_acc, travel, tyres, stop_links, all, statics: None })
     }
 
     /// Every metric of `model` in every scenario.
     pub fn metrics(&self, model: &Model) -> Result<Vec<ScenarioMetrics>> {
+        Ok(self.evaluate_model(model)?.into_iter().map(|e| e.metrics).collect())
+    }
+
+    /// Every metric of `model` in every scenario, and whether each scenario had to be
+    /// evaluated by the nonlinear simulation (the candidate left its linear range there).
+    pub fn evaluate_model(&self, model: &Model) -> Result<Vec<ScenarioEvaluation>> {
         let sys = LinearSystem::assemble(model)?;
         let map = sys.outputs();
-        let mut rows = self.rows(&sys, &map)?;
+        let mut rows = self.rows(model, &sys, &map)?;
         let want = |m: Metric| self.wanted[m.index()];
-        // The static equilibrium, for the metrics of the design at rest and the tyres' preloads.
-        rows.statics = if want(Metric::SeatStaticSag) || want(Metric::SeatNaturalFrequency) || want(Metric::TyreLiftOffFraction) {
+        // The static equilibrium, for the metrics of the design at rest, the tyres' preloads and
+        // the linear-range check of a model with unilateral tyres or stops.
+        rows.statics = if model.is_nonlinear() || want(Metric::SeatStaticSag) || want(Metric::SeatNaturalFrequency) || want(Metric::TyreLiftOffFraction) {
             Some(Statics::new(model, &sys, STANDARD_GRAVITY)?)
         } else {
             None
         };
-        let at_rest = rows.statics.as_ref().map(|st| self.static_metrics(model, st)).transpose()?;
+        let at_rest = if want(Metric::SeatStaticSag) || want(Metric::SeatNaturalFrequency) {
+            rows.statics.as_ref().map(|st| self.static_metrics(model, st)).transpose()?
+        } else {
+            None
+        };
         let seat_test = self.seat_test_metrics(model)?;
         self.scenarios
             .iter()
             .zip(&self.plans)
             .map(|(s, plan)| {
-                let mut m = self.scenario_metrics(model, &sys, &map, &rows, s, plan.as_ref())?;
+                let mut e = self.scenario_metrics(model, &sys, &map, &rows, s, plan.as_ref())?;
+                let m = &mut e.metrics;
                 if let Some((sag, f)) = at_rest {
                     m.0[Metric::SeatStaticSag.index()] = sag;
                     m.0[Metric::SeatNaturalFrequency.index()] = f;
@@ -316,7 +388,7 @@ impl Evaluator {
                 for (metric, v) in &seat_test {
                     m.0[metric.index()] = *v;
                 }
-                Ok(m)
+                Ok(e)
             })
             .collect()
     }
@@ -352,6 +424,11 @@ impl Evaluator {
         Ok((sag, f))
     }
 
+    /// The metrics of scenario `s` by its method. When that linear evaluation shows the
+    /// candidate leaving its linear range (the validity checks of [`LinearValidity`] warn that a
+    /// unilateral tyre lifts off or a link passes its stops), the scenario is simulated again
+    /// with the tyres and stops ([`PiecewiseSimulator`]: its road, duration and rate, from
+    /// rest) and the response metrics are that run's.
     fn scenario_metrics(
         &self,
         model: &Model,
@@ -360,16 +437,17 @@ impl Evaluator {
         rows: &Rows,
         s: &Scenario,
         plan: Option<&Arc<SpectralPlan>>,
-    ) -> Result<ScenarioMetrics> {
+    ) -> Result<ScenarioEvaluation> {
         let mut m = [f64::NAN; METRIC_COUNT];
         let lift_off = self.wanted[Metric::TyreLiftOffFraction.index()];
         let statics = rows.statics.as_ref();
+        let check = model.is_nonlinear();
         // The position of a row in `rows.all`.
         let at = |r: usize| rows.all.iter().position(|&x| x == r);
-        let has_travel = at(rows.travel).is_some();
         let has_tyres = !rows.tyres.is_empty();
-        let tyre_ratio =
-            |rms_of: &dyn Fn(usize) -> f64| rows.tyres.iter().map(|&(r, load, _)| if load > 0.0 { rms_of(r) / load } else { f64::INFINITY }).fold(0.0, f64::max);
+        let tyre_ratio = |rms_of: &dyn Fn(usize) -> f64| rows.tyres.iter().map(|t| if t.load > 0.0 { rms_of(t.row) / t.load } else { f64::INFINITY }).fold(0.0, f64::max);
+        // The linear validity of the answer, for a model that has a linear range to leave.
+        let mut validity = None;
         match &s.method {
             Method::Steady(spec) => {
                 let road = SineRoad::new(model, *spec)?;
@@ -388,9 +466,10 @@ impl Evaluator {
                 if has_tyres {
                     m[Metric::TyreLoadRms.index()] = tyre_ratio(&|r| amp(r) / 2f64.sqrt());
                 }
-                if let (true, Some(st)) = (lift_off, statics) {
-                    let v = LinearValidity::from_steady(model, st, |name, kind| tyre_row(rows, name, kind).map(amp));
-                    m[Metric::TyreLiftOffFraction.index()] = v.lift_off_fraction();
+                if let (true, Some(st)) = (lift_off || check, statics) {
+                    let v = LinearValidity::from_steady(model, st, |name, kind| rows.validity_row(name, kind).map(amp));
+                    m[Metric::TyreLiftOffFraction.index()] = if lift_off { v.lift_off_fraction() } else { f64::NAN };
+                    validity = Some(v);
                 }
             }
             Method::Random { .. } => {
@@ -409,42 +488,98 @@ impl Evaluator {
                 if has_tyres {
                     m[Metric::TyreLoadRms.index()] = tyre_ratio(&sd);
                 }
-                if let (true, Some(st)) = (lift_off, statics) {
-                    let v = LinearValidity::from_rms(model, st, |name, kind| tyre_row(rows, name, kind).map(sd));
-                    m[Metric::TyreLiftOffFraction.index()] = v.lift_off_fraction();
+                if let (true, Some(st)) = (lift_off || check, statics) {
+                    let v = LinearValidity::from_rms(model, st, |name, kind| rows.validity_row(name, kind).map(sd));
+                    m[Metric::TyreLiftOffFraction.index()] = if lift_off { v.lift_off_fraction() } else { f64::NAN };
+                    validity = Some(v);
                 }
             }
             Method::Time => {
                 let sim = Simulator::new(sys, s.rate_hz);
-                let samples = (s.duration_s * s.rate_hz).round() as usize;
                 let mut road = time_road(model, s)?;
-                let r = sim.run(road.as_mut(), samples, &rows.all)?;
-                let series = |row: usize| r.series(at(row).expect("selected"));
-                let w = wbv_iso2631::weighted_metrics(series(rows.seat_acc), s.rate_hz, Weighting::Wk)
-                    .map_err(|e| WbvError::Option(format!("scenario '{}': {e}", s.name)))?;
-                m[Metric::SeatAw.index()] = w.aw;
-                m[Metric::SeatVdv.index()] = w.vdv;
-                m[Metric::HeadRms.index()] = rows.head_acc.map_or(f64::NAN, |h| rms(series(h)));
-                if has_travel {
-                    m[Metric::SeatTravelRms.index()] = rms(series(rows.travel));
-                    m[Metric::SeatTravelPeak.index()] = peak(series(rows.travel));
-                }
-                if has_tyres {
-                    m[Metric::TyreLoadRms.index()] = tyre_ratio(&|row| rms(series(row)));
-                }
+                let r = sim.run(road.as_mut(), samples_of(s), &rows.all)?;
+                self.series_metrics(rows, s, &|row| at(row).map(|i| r.series(i)), &mut m)?;
                 if lift_off {
                     // As LinearValidity::from_time_run: the fraction of samples in which the
                     // total load, static minus the force (tension positive), is negative.
-                    let fraction = |&(row, load, _): &(usize, f64, String)| {
-                        let f = series(row);
-                        f.iter().filter(|&&x| load - x < 0.0).count() as f64 / f.len().max(1) as f64
+                    let fraction = |t: &TyreRow| {
+                        let f = r.series(at(t.row).expect("selected"));
+                        f.iter().filter(|&&x| t.load - x < 0.0).count() as f64 / f.len().max(1) as f64
                     };
                     m[Metric::TyreLiftOffFraction.index()] = rows.tyres.iter().map(fraction).fold(0.0, f64::max);
                 }
+                if let (true, Some(st)) = (check, statics) {
+                    validity = Some(LinearValidity::from_time_run(model, st, &r));
+                }
             }
         }
-        Ok(ScenarioMetrics(m))
+        // A tyre not declared unilateral pulls in the nonlinear simulation too: only the
+        // behaviours that simulation models take a candidate out of the linear range.
+        let leaves = validity
+            .as_ref()
+            .is_some_and(|v| v.warnings.iter().any(|w| matches!(w, ValidityWarning::LiftOff { unilateral: true, .. } | ValidityWarning::StrokeExceeded { .. })));
+        let want_impacts = self.wanted[Metric::EndstopImpactsPerHour.index()];
+        let seat_stops = model.links.iter().any(|l| l.name() == self.seat_link && l.stops.is_some());
+        let run = match (leaves || (want_impacts && seat_stops), statics) {
+            (true, Some(st)) => Some(self.nonlinear_run(model, sys, st, rows, s)?),
+            _ => None,
+        };
+        if let (true, Some(run)) = (leaves, &run) {
+            // Every response metric from the nonlinear run, by the time run's formulas (the
+            // metrics at rest are set by the caller).
+            m = [f64::NAN; METRIC_COUNT];
+            self.series_metrics(rows, s, &|row| at(row).map(|i| run.response.series(i)), &mut m)?;
+            if lift_off {
+                // A unilateral tyre's time in the air; a bilateral one's samples of pull.
+                let bilateral = |t: &TyreRow| {
+                    let f = run.response.series(at(t.row).expect("selected"));
+                    f.iter().filter(|&&x| t.load - x < 0.0).count() as f64 / f.len().max(1) as f64
+                };
+                let pull = rows.tyres.iter().filter(|t| !t.unilateral).map(bilateral).fold(0.0, f64::max);
+                m[Metric::TyreLiftOffFraction.index()] = run.outcome.lift_off_fraction().max(pull);
+            }
+        }
+        if want_impacts {
+            m[Metric::EndstopImpactsPerHour.index()] = match &run {
+                Some(run) => run.outcome.stops.iter().filter(|st| st.link == self.seat_link).map(|st| st.impacts_per_hour).sum(),
+                None => 0.0,
+            };
+        }
+        Ok(ScenarioEvaluation { metrics: ScenarioMetrics(m), nonlinear: leaves })
     }
+
+    /// The response metrics of a time run (linear or nonlinear) from its series (`series(row)`,
+    /// `None` for a row not recorded): seat a_w and VDV, head r.m.s., seat travel, tyre load.
+    fn series_metrics<'a>(&self, rows: &Rows, s: &Scenario, series: &dyn Fn(usize) -> Option<&'a [f64]>, m: &mut [f64; METRIC_COUNT]) -> Result<()> {
+        let seat = series(rows.seat_acc).expect("the seat acceleration is recorded");
+        let w = wbv_iso2631::weighted_metrics(seat, s.rate_hz, Weighting::Wk).map_err(|e| WbvError::Option(format!("scenario '{}': {e}", s.name)))?;
+        m[Metric::SeatAw.index()] = w.aw;
+        m[Metric::SeatVdv.index()] = w.vdv;
+        m[Metric::HeadRms.index()] = rows.head_acc.and_then(series).map_or(f64::NAN, rms);
+        if let Some(t) = series(rows.travel) {
+            m[Metric::SeatTravelRms.index()] = rms(t);
+            m[Metric::SeatTravelPeak.index()] = peak(t);
+        }
+        if !rows.tyres.is_empty() {
+            m[Metric::TyreLoadRms.index()] =
+                rows.tyres.iter().map(|t| if t.load > 0.0 { series(t.row).map_or(f64::NAN, rms) / t.load } else { f64::INFINITY }).fold(0.0, f64::max);
+        }
+        Ok(())
+    }
+
+    /// The exact piecewise-linear simulation of `model` (at rest in `statics`) in scenario
+    /// `s`: its time road, duration and rate, from rest, recording `rows.all`.
+    fn nonlinear_run(&self, model: &Model, sys: &LinearSystem, statics: &Statics, rows: &Rows, s: &Scenario) -> Result<NonlinearRun> {
+        crate::sim::check_options(sys, &crate::sim::SimOptions { duration_s: s.duration_s, rate_hz: s.rate_hz })?;
+        let sim = PiecewiseSimulator::new(model, sys, statics, s.rate_hz)?;
+        let mut road = time_road(model, s)?;
+        sim.run(road.as_mut(), samples_of(s), &rows.all)
+    }
+}
+
+/// Samples of a time run of scenario `s`.
+fn samples_of(s: &Scenario) -> usize {
+    (s.duration_s * s.rate_hz).round() as usize
 }
 
 /// A seat-test error as the optimiser's.
@@ -489,12 +624,6 @@ pub fn damping_transmissibility(part: &Model) -> Result<f64> {
     } else {
         Ok(crate::seat_test::damping::linear_damping_peak(part, &name).map_err(seat_err)?.1)
     }
-}
-
-/// The output row of tyre link `name`'s force, for the validity checks (which ask for every
-/// tyre's force and every stop link's deflection by name).
-fn tyre_row(rows: &Rows, name: &str, kind: OutputKind) -> Option<usize> {
-    (kind == OutputKind::Force).then(|| rows.tyres.iter().find(|t| t.2 == name).map(|t| t.0)).flatten()
 }
 
 /// The random road of scenario `s` (whose method is random), the contact geometry of `model`

@@ -29,7 +29,7 @@ pub use spec::{load_spec, load_spec_with, parse_spec, parse_spec_with, Algorithm
 
 use crate::error::{Result, WbvError};
 use crate::model::{parse_model, Model, ModelSource};
-use std::sync::atomic::AtomicBool;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 /// A design and everything measured of it.
 #[derive(Debug, Clone, PartialEq)]
@@ -38,6 +38,9 @@ pub struct Evaluation {
     pub values: Vec<f64>,
     /// Every metric in every scenario.
     pub metrics: Vec<ScenarioMetrics>,
+    /// Per scenario, whether the design left its linear range there (a unilateral tyre lifting
+    /// off, a link beyond its end-stops) and was evaluated by the nonlinear simulation.
+    pub nonlinear: Vec<bool>,
     /// Each objective's value, in its metric's unit.
     pub objectives: Vec<f64>,
     /// Each constraint's value, in its metric's unit.
@@ -50,6 +53,11 @@ impl Evaluation {
     /// Whether every constraint holds.
     pub fn feasible(&self) -> bool {
         self.violation <= 0.0
+    }
+
+    /// Whether any scenario was evaluated by the nonlinear simulation.
+    pub fn any_nonlinear(&self) -> bool {
+        self.nonlinear.iter().any(|&x| x)
     }
 }
 
@@ -95,18 +103,21 @@ pub struct Outcome {
     pub interrupted: bool,
     /// Number of model evaluations.
     pub evaluations: usize,
+    /// Of the search's evaluations, those of candidates that left their linear range in some
+    /// scenario and were simulated with their end-stops and tyre lift-off.
+    pub nonlinear_evaluations: usize,
     /// Wall time of the search, s.
     pub elapsed_s: f64,
 }
 
 /// Evaluates design `values` (SI units) of `spec`.
 pub fn evaluate(spec: &Spec, ev: &Evaluator, values: &[f64]) -> Result<Evaluation> {
-    let metrics = ev.metrics(&ev.model_at(values))?;
+    let (metrics, nonlinear): (Vec<ScenarioMetrics>, Vec<bool>) = ev.evaluate_model(&ev.model_at(values))?.into_iter().map(|e| (e.metrics, e.nonlinear)).unzip();
     let weights: Vec<f64> = spec.scenarios.iter().map(|s| s.weight).collect();
     let objectives = spec.objectives.iter().map(|o| o.value(&metrics, &weights)).collect();
     let constraints: Vec<f64> = spec.constraints.iter().map(|c| c.value(&metrics)).collect();
     let violation = spec.constraints.iter().zip(&constraints).map(|(c, &v)| c.violation(v)).sum();
-    Ok(Evaluation { values: values.to_vec(), metrics, objectives, constraints, violation })
+    Ok(Evaluation { values: values.to_vec(), metrics, nonlinear, objectives, constraints, violation })
 }
 
 /// The number a GA minimises: the objective itself, or Σ wᵢ·fᵢ/fᵢ(baseline) for several
@@ -132,15 +143,21 @@ pub fn optimize(spec: &Spec, stop: &AtomicBool, on_generation: &mut dyn FnMut(&G
     let nobj = spec.objectives.len();
     let to_values = |genes: &[f64]| -> Vec<f64> { spec.variables.iter().zip(genes).map(|(v, &g)| v.value(g)).collect() };
     let base_genes: Vec<f64> = spec.variables.iter().zip(&base_values).map(|(v, &x)| v.gene(x)).collect();
+    let nonlinear_evaluations = AtomicUsize::new(0);
     let fitness = |genes: &[f64]| -> Fitness {
         match evaluate(spec, &ev, &to_values(genes)) {
-            Ok(e) => Fitness {
-                objectives: match spec.algorithm {
-                    Algorithm::Ga => vec![scalar(spec, &e.objectives, &baseline.objectives)],
-                    Algorithm::Nsga2 => e.objectives,
-                },
-                violation: e.violation,
-            },
+            Ok(e) => {
+                if e.any_nonlinear() {
+                    nonlinear_evaluations.fetch_add(1, Ordering::Relaxed);
+                }
+                Fitness {
+                    objectives: match spec.algorithm {
+                        Algorithm::Ga => vec![scalar(spec, &e.objectives, &baseline.objectives)],
+                        Algorithm::Nsga2 => e.objectives,
+                    },
+                    violation: e.violation,
+                }
+            }
             // A candidate the model cannot take (a singular matrix) is worse than any other.
             Err(_) => Fitness::failed(if spec.algorithm == Algorithm::Ga { 1 } else { nobj }),
         }
@@ -179,7 +196,20 @@ pub fn optimize(spec: &Spec, stop: &AtomicBool, on_generation: &mut dyn FnMut(&G
     let optimum = evaluate(spec, &full, &rounded)?;
     let front = front_genes.iter().map(|g| evaluate(spec, &full, &to_values(g))).collect::<Result<Vec<_>>>()?;
     let optimum_model = optimised_model(spec, &ev, &optimum.values)?;
-    Ok(Outcome { algorithm: spec.algorithm, baseline, optimum, optimum_model, front, history, feasible: any_feasible, interrupted, evaluations, elapsed_s })
+    let nonlinear_evaluations = nonlinear_evaluations.into_inner();
+    Ok(Outcome {
+        algorithm: spec.algorithm,
+        baseline,
+        optimum,
+        optimum_model,
+        front,
+        history,
+        feasible: any_feasible,
+        interrupted,
+        evaluations,
+        nonlinear_evaluations,
+        elapsed_s,
+    })
 }
 
 /// Index of the front member closest (Euclidean) to the ideal point, each objective scaled to

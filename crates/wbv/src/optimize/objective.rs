@@ -39,8 +39,17 @@ pub enum Metric {
     /// Fraction of the time the worst tyre's total load (static plus dynamic) would be
     /// negative, 0–1: the linear validity of [`crate::sim::validity`] (random road: the
     /// Gaussian P(load < 0) = Φ(−L₀/σ_F); sine: arccos(L₀/F̂)/π; time run: the fraction of
-    /// samples).
+    /// samples). A candidate evaluated by the nonlinear simulation (it left its linear range,
+    /// see [`crate::optimize::evaluate`]): the fraction of the run the worst unilateral tyre
+    /// spends in the air.
     TyreLiftOffFraction,
+    /// Impacts on the seat suspension link's end-stops per hour of such driving, 1/h: the
+    /// impacts the exact piecewise-linear simulation ([`crate::sim::piecewise`]) counts in a
+    /// time run of the scenario from rest (its road, duration and rate, the start-up included)
+    /// with every end-stop and unilateral tyre of the candidate, times 3600 over the run's
+    /// duration. 0 for a seat link without stops (no run is made). Every scenario method
+    /// makes this run when the metric is asked for.
+    EndstopImpactsPerHour,
     /// SEAT value of the seat part for the spec's input class (`seat_class = "AG2"`), the
     /// ratio of seat-surface over platform Wk-weighted r.m.s. (dimensionless, ISO 10326-1):
     /// the frequency-domain SEAT of [`crate::seat_test::seat_by_frequency`], the mean of the
@@ -59,7 +68,7 @@ pub enum Metric {
 }
 
 /// Number of metrics, the length of [`Metric::ALL`].
-pub const METRIC_COUNT: usize = 11;
+pub const METRIC_COUNT: usize = 12;
 
 impl Metric {
     /// Every metric, in the order of [`Metric::index`].
@@ -73,6 +82,7 @@ impl Metric {
         Metric::SeatStaticSag,
         Metric::SeatNaturalFrequency,
         Metric::TyreLiftOffFraction,
+        Metric::EndstopImpactsPerHour,
         Metric::SeatFactor,
         Metric::DampingTransmissibility,
     ];
@@ -89,6 +99,7 @@ impl Metric {
             Metric::SeatStaticSag => "seat_static_sag",
             Metric::SeatNaturalFrequency => "seat_natural_frequency",
             Metric::TyreLiftOffFraction => "tyre_lift_off_fraction",
+            Metric::EndstopImpactsPerHour => "endstop_impacts_per_hour",
             Metric::SeatFactor => "seat_factor",
             Metric::DampingTransmissibility => "damping_transmissibility",
         }
@@ -101,6 +112,7 @@ impl Metric {
             Metric::SeatVdv => "m/s^1.75",
             Metric::SeatTravelRms | Metric::SeatTravelPeak | Metric::SeatStaticSag => "m",
             Metric::SeatNaturalFrequency => "Hz",
+            Metric::EndstopImpactsPerHour => "1/h",
             Metric::TyreLoadRms | Metric::TyreLiftOffFraction | Metric::SeatFactor | Metric::DampingTransmissibility => "1",
         }
     }
@@ -117,6 +129,7 @@ impl Metric {
             Metric::SeatStaticSag => "static sag of the seat link under gravity",
             Metric::SeatNaturalFrequency => "seat natural frequency √(k_s/m)/2π, m the mass the seat link carries",
             Metric::TyreLiftOffFraction => "fraction of the time a tyre would pull (worst tyre)",
+            Metric::EndstopImpactsPerHour => "impacts on the seat link's end-stops per hour (nonlinear time run)",
             Metric::SeatFactor => "SEAT value of the seat part for seat_class (frequency domain, mean of the light and heavy person)",
             Metric::DampingTransmissibility => "damping-test transmissibility at resonance (75 kg inert mass; time sweep with end-stops, FRF peak without)",
         }
