@@ -295,8 +295,16 @@ fn a_constraint_needs_exactly_one_of_max_and_min() {
 #[test]
 fn tyre_lift_off_on_a_random_road_is_the_gaussian_tail_of_the_tyre_force() {
     // P(load < 0) = Φ(−L₀/σ) of the worst tyre, which is also the one with the largest σ/L₀.
+    // The Gaussian figure of a linear answer: the paper's seat passes its ±50 mm stroke on class
+    // E (and a tyre may fly), so the half car with its stops and unilateral tyres would be
+    // evaluated by the nonlinear simulation; the linear half car keeps its linear answer.
     let text = SEAT_SPEC.replace("road = \"sine\"", "road = \"iso8608:E\"\nspeed = 5.0");
-    let spec = parse_spec("seat.toml", &text, None).unwrap();
+    let mut spec = parse_spec("seat.toml", &text, None).unwrap();
+    assert!(optimize::Evaluator::full(&spec).unwrap().evaluate_model(&spec.base).unwrap()[0].nonlinear);
+    spec.base.links.iter_mut().for_each(|l| {
+        l.stops = None;
+        l.contact = Default::default();
+    });
     let ev = optimize::Evaluator::full(&spec).unwrap();
     let m = ev.metrics(&spec.base).unwrap();
     let ratio = m[0].get(optimize::Metric::TyreLoadRms);

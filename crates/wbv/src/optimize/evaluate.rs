@@ -9,6 +9,16 @@
 //!   ([`crate::freq::random::SpectralEvaluator`], the ISO band spectrum, exact delays).
 //! - anything else, or VDV / peaks on a random road: time simulation from rest.
 //!
+//! Leaving the linear range: a candidate with unilateral tyres or end-stops is checked by its
+//! linear answer's own validity checks ([`LinearValidity`]: a sine's amplitudes, a random
+//! road's Gaussian tails above 0.1 %, a time run's samples). When they say that a unilateral
+//! tyre lifts off or a link passes its stops, the scenario is simulated again by the exact
+//! piecewise-linear simulation ([`PiecewiseSimulator`], the scenario's road as a time run, its
+//! duration and rate, from rest) and every response metric is that run's, the candidate
+//! recorded as evaluated nonlinearly ([`ScenarioEvaluation::nonlinear`]). Inside its range a
+//! candidate keeps its linear answer, which the nonlinear run would equal. The metric
+//! `endstop_impacts_per_hour` needs that run always (when the seat link has stops).
+//!
 //! The seat test's metrics (`seat_factor`, `damping_transmissibility`) are properties of the
 //! design, not of a scenario: the seat part of the candidate ([`seat_part`]) on the seat-test
 //! rig of [`crate::seat_test`], computed once per candidate.
@@ -652,14 +662,24 @@ pub fn time_road(model: &Model, s: &Scenario) -> Result<Box<dyn RoadInput>> {
 }
 
 /// ISO 2631-1 assessment of the seat of `model` in scenario `s` by time simulation (the same
-/// path as `wbv simulate`): the figures a before/after table needs.
-pub fn seat_assessment(model: &Model, seat: &str, s: &Scenario, hours: Option<f64>) -> Result<wbv_iso2631::Assessment> {
+/// path as `wbv simulate`): the figures a before/after table needs. `nonlinear`: by the
+/// piecewise-linear simulation with the model's end-stops and unilateral tyres (as `wbv
+/// simulate --nonlinear`), for a design the optimiser evaluated so in this scenario.
+pub fn seat_assessment(model: &Model, seat: &str, s: &Scenario, hours: Option<f64>, nonlinear: bool) -> Result<wbv_iso2631::Assessment> {
     let sys = LinearSystem::assemble(model)?;
     crate::sim::check_options(&sys, &crate::sim::SimOptions { duration_s: s.duration_s, rate_hz: s.rate_hz })?;
-    let sim = Simulator::new(&sys, s.rate_hz);
-    let row = sim.output_map().row(seat, OutputKind::Acceleration).ok_or_else(|| WbvError::Option(format!("no seat '{seat}'")))?;
+    let no_seat = || WbvError::Option(format!("no seat '{seat}'"));
     let mut road = time_road(model, s)?;
-    let r = sim.run(road.as_mut(), (s.duration_s * s.rate_hz).round() as usize, &[row])?;
+    let r = if nonlinear {
+        let statics = Statics::new(model, &sys, STANDARD_GRAVITY)?;
+        let sim = PiecewiseSimulator::new(model, &sys, &statics, s.rate_hz)?;
+        let row = sim.output_map().row(seat, OutputKind::Acceleration).ok_or_else(no_seat)?;
+        sim.run(road.as_mut(), samples_of(s), &[row])?.response
+    } else {
+        let sim = Simulator::new(&sys, s.rate_hz);
+        let row = sim.output_map().row(seat, OutputKind::Acceleration).ok_or_else(no_seat)?;
+        sim.run(road.as_mut(), samples_of(s), &[row])?
+    };
     use wbv_iso2631::assessment::{assess_series, AxisSpec, Setup};
     let spec = AxisSpec::new(wbv_iso2631::Axis::Z, format!("{seat} (vertical)"));
     assess_series(Setup::seat_health(hours), s.rate_hz, &[(spec, r.series(0))], Vec::new(), Vec::new(), 0.0)

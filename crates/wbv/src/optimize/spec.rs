@@ -27,7 +27,8 @@
 //! metric = "seat_aw"                   # seat_aw, head_rms, seat_vdv, seat_travel_rms,
 //!                                      # seat_travel_peak, tyre_load_rms, seat_static_sag,
 //!                                      # seat_natural_frequency, tyre_lift_off_fraction,
-//!                                      # seat_factor, damping_transmissibility
+//!                                      # endstop_impacts_per_hour, seat_factor,
+//!                                      # damping_transmissibility
 //!
 //! [[constraint]]
 //! metric = "seat_travel_rms"
