@@ -87,6 +87,10 @@ pub struct ScenarioRow {
     /// Every metric by the optimiser's method, SI units (`null`: not given by that method).
     pub metrics_baseline: Vec<(&'static str, Option<f64>)>,
     pub metrics_optimum: Vec<(&'static str, Option<f64>)>,
+    /// Whether the baseline (the optimum) left its linear range in this scenario and was
+    /// evaluated by the nonlinear simulation instead of `method`.
+    pub nonlinear_baseline: bool,
+    pub nonlinear_optimum: bool,
     /// ISO 2631 assessment by time simulation (docs/assessment.md; `null` when it cannot be
     /// assessed).
     pub iso_baseline: Option<Assessment>,
@@ -124,6 +128,9 @@ pub struct Summary {
     pub generations_run: usize,
     pub seed: u64,
     pub evaluations: usize,
+    /// Of `evaluations`, the candidates that left their linear range in some scenario and were
+    /// simulated with end-stops and tyre lift-off.
+    pub nonlinear_evaluations: usize,
     pub elapsed_s: f64,
     pub hours_per_day: f64,
     pub interrupted: bool,
@@ -160,8 +167,8 @@ fn method_name(m: &Method) -> &'static str {
     }
 }
 
-fn iso(model: &wbv::Model, spec: &Spec, s: &optimize::Scenario, notes: &mut Vec<String>) -> Option<Assessment> {
-    match optimize::evaluate::seat_assessment(model, &spec.seat, s, Some(spec.hours)) {
+fn iso(model: &wbv::Model, spec: &Spec, s: &optimize::Scenario, nonlinear: bool, notes: &mut Vec<String>) -> Option<Assessment> {
+    match optimize::evaluate::seat_assessment(model, &spec.seat, s, Some(spec.hours), nonlinear) {
         Ok(a) => Some(a),
         Err(e) => {
             notes.push(format!("ISO 2631 in scenario '{}' not assessed: {e}", s.name));
@@ -237,11 +244,25 @@ pub fn summarise(spec: &Spec, out: &Outcome) -> Summary {
             method: method_name(&s.method),
             metrics_baseline: metrics(&out.baseline, i),
             metrics_optimum: metrics(&out.optimum, i),
-            iso_baseline: iso(&base_model, spec, s, &mut notes),
-            iso_optimum: iso(&out.optimum_model, spec, s, &mut notes),
+            nonlinear_baseline: out.baseline.nonlinear[i],
+            nonlinear_optimum: out.optimum.nonlinear[i],
+            iso_baseline: iso(&base_model, spec, s, out.baseline.nonlinear[i], &mut notes),
+            iso_optimum: iso(&out.optimum_model, spec, s, out.optimum.nonlinear[i], &mut notes),
         })
         .collect();
-    notes.push("Objectives and constraints come from the optimiser's evaluators (exact steady response for a sine road, frequency integral for an ISO 8608 road, time simulation otherwise); the ISO 2631 figures of each scenario come from a time simulation from rest over its duration, as `wbv simulate` does.".into());
+    notes.push("Objectives and constraints come from the optimiser's evaluators (exact steady response for a sine road, frequency integral for an ISO 8608 road, time simulation otherwise; for a candidate whose linear answer leaves the linear range, the piecewise-linear simulation of the scenario with its end-stops and tyre lift-off); the ISO 2631 figures of each scenario come from a time simulation from rest over its duration, as `wbv simulate` does (`--nonlinear` where the design was so evaluated).".into());
+    if spec.base.is_nonlinear() {
+        notes.push(format!(
+            "{} of {} candidates left the linear range (a unilateral tyre lifting off or a link beyond its end-stops, by the linear answer's own checks) and were simulated with end-stops and lift-off.",
+            out.nonlinear_evaluations, out.evaluations
+        ));
+    }
+    for (design, e) in [("baseline", &out.baseline), ("optimum", &out.optimum)] {
+        let left: Vec<String> = names.iter().zip(&e.nonlinear).filter(|(_, &n)| n).map(|(s, _)| format!("'{s}'")).collect();
+        if !left.is_empty() {
+            notes.push(format!("The {design} leaves the linear range in scenario {}: its figures there are the nonlinear simulation's.", left.join(", ")));
+        }
+    }
     for (v, &x) in spec.variables.iter().zip(&out.optimum.values) {
         let g = v.gene(x);
         if g <= 1e-3 || g >= 1.0 - 1e-3 {
@@ -271,6 +292,7 @@ pub fn summarise(spec: &Spec, out: &Outcome) -> Summary {
         generations_run: out.history.last().map_or(0, |h| h.generation),
         seed: spec.settings.seed,
         evaluations: out.evaluations,
+        nonlinear_evaluations: out.nonlinear_evaluations,
         elapsed_s: out.elapsed_s,
         hours_per_day: spec.hours,
         interrupted: out.interrupted,
@@ -332,7 +354,7 @@ fn hours(h: Option<f64>) -> String {
 /// The tables for people.
 pub fn human(s: &Summary) -> String {
     let mut out = format!(
-        "Optimised '{}' ({}) with {}: population {}, {} generations, seed {}, {} evaluations in {:.1} s{}\n\n",
+        "Optimised '{}' ({}) with {}: population {}, {} generations, seed {}, {} evaluations in {:.1} s{}{}\n\n",
         s.model,
         s.spec,
         s.algorithm,
@@ -341,6 +363,7 @@ pub fn human(s: &Summary) -> String {
         s.seed,
         s.evaluations,
         s.elapsed_s,
+        if s.nonlinear_evaluations > 0 { format!(" ({} simulated with end-stops and lift-off)", s.nonlinear_evaluations) } else { String::new() },
         if s.interrupted { " (interrupted)" } else { "" }
     );
     let mut t = Table::new(["variable", "min", "max", "baseline", "optimum"]);
@@ -527,8 +550,23 @@ fn report(s: &Summary, figs: &[(String, String)]) -> String {
     body += &format!("<p>ISO 2631-1 at the seat by time simulation, {} h a day:</p>\n", s.hours_per_day);
     body += &table(&["scenario", "design", "a_w (m/s²)", "A(8) (m/s²)", "VDV (m/s^1.75)", "caution zone", "hours to action value"], &iso_rows);
     rep.section("before-after", "Before and after", body);
-    let scen: Vec<Vec<String>> = s.scenarios.iter().map(|sc| vec![sc.name.clone(), sc.road.clone(), num(sc.speed_mps), num(sc.weight), sc.method.to_string()]).collect();
-    rep.section("scenarios", "Scenarios", table(&["scenario", "road", "speed (m/s)", "weight", "evaluated by"], &scen));
+    let yes_no = |b: bool| if b { "nonlinear simulation" } else { "as the scenario" };
+    let scen: Vec<Vec<String>> = s
+        .scenarios
+        .iter()
+        .map(|sc| {
+            vec![
+                sc.name.clone(),
+                sc.road.clone(),
+                num(sc.speed_mps),
+                num(sc.weight),
+                sc.method.to_string(),
+                yes_no(sc.nonlinear_baseline).into(),
+                yes_no(sc.nonlinear_optimum).into(),
+            ]
+        })
+        .collect();
+    rep.section("scenarios", "Scenarios", table(&["scenario", "road", "speed (m/s)", "weight", "evaluated by", "baseline", "optimum"], &scen));
     for (stem, svg) in figs {
         let title = if stem == "pareto" { "Pareto front" } else { "Convergence" };
         rep.section(stem, title, format!("<figure>{}</figure>", inline_svg(svg)));
