@@ -244,3 +244,35 @@ fn the_paper_seat_example_finds_a_seat_within_its_sag_bound() {
     assert!(sag["optimum"].as_f64().unwrap() <= limit * (1.0 + 1e-9), "{sag}");
     assert!(sag["baseline_ok"] == false, "the paper's seat sags beyond the bound: {sag}");
 }
+
+#[test]
+fn candidates_leaving_the_linear_range_are_counted_and_named() {
+    // Seat strokes from 1 mm to 1 m on the paper's sine (about 8 mm of travel): some candidates
+    // hit their stops and are simulated nonlinearly, the ±1 mm baseline among them.
+    let text = BASE
+        .replace("name = \"paper\"\nroad = \"sine\"", "name = \"paper\"\nroad = \"sine\"\nduration = 10.0")
+        .replace("path = \"seat-body.k\"\nmin = 1000.0\nmax = 30000.0", "path = \"seat-body.stops.extension\"\nmin = 0.001\nmax = 1.0")
+        .replace("path = \"seat-body.c\"\nmin = 50.0\nmax = 3000.0", "path = \"seat-body.stops.compression\"\nmin = 0.001\nmax = 1.0\nlog = true")
+        .replace("set = []", "")
+        + "\n[[constraint]]\nmetric = \"endstop_impacts_per_hour\"\nmax = 100000.0\n";
+    let text = text.replacen(
+        "model = \"saravanan-half-car\"",
+        "model = \"saravanan-half-car\"\nset = [\"seat-body.stops.extension=0.001\", \"seat-body.stops.compression=0.001\"]",
+        1,
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let p = write_spec(dir.path(), "spec.toml", &text);
+    let o = wbv(&["optimize", p.to_str().unwrap(), "--json", "--quiet"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let j: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let (n, of) = (j["nonlinear_evaluations"].as_u64().unwrap(), j["evaluations"].as_u64().unwrap());
+    assert!(n > 0 && n < of, "{n} of {of}");
+    assert_eq!(j["scenarios"][0]["nonlinear_baseline"], true);
+    let impacts = j["scenarios"][0]["metrics_baseline"].as_array().unwrap().iter().find(|m| m[0] == "endstop_impacts_per_hour").unwrap()[1].as_f64().unwrap();
+    assert!(impacts > 0.0, "the ±1 mm baseline hits its stops");
+    let notes = j["notes"].as_array().unwrap().iter().map(|n| n.as_str().unwrap().to_string()).collect::<Vec<_>>().join("\n");
+    assert!(notes.contains(&format!("{n} of {of} candidates left the linear range")), "{notes}");
+    assert!(notes.contains("The baseline leaves the linear range in scenario 'paper'"), "{notes}");
+    let t = wbv(&["optimize", p.to_str().unwrap(), "--quiet"]);
+    assert!(String::from_utf8_lossy(&t.stdout).contains(&format!("({n} simulated with end-stops and lift-off)")));
+}
