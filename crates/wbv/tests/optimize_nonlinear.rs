@@ -141,3 +141,21 @@ fn the_spec_takes_endstop_impacts_per_hour_as_objective_and_bounded_constraint()
     let e = parse_spec("stroke.toml", &bad, None).unwrap_err().to_string();
     assert!(e.contains("positive"), "{e}");
 }
+
+#[test]
+fn a_candidate_resting_on_a_stop_keeps_its_linear_answer_unless_the_impacts_are_asked_for() {
+    // Stops measured from the unloaded length, the paper's seat sagging 216 mm onto a 50 mm
+    // compression stop: no equilibrium inside the stroke to judge or simulate from.
+    let spec = stroke_spec("sine", "seat_aw");
+    let mut on_stop = spec.base.clone();
+    let seat = on_stop.links.iter_mut().find(|l| l.name() == "seat-body").unwrap();
+    seat.stops.as_mut().unwrap().from = wbv::model::StopsFrom::Unloaded;
+    // The search's evaluator of a spec on seat a_w (a report's, which wants the sag, refuses
+    // such a model as before).
+    let ev = optimize::Evaluator::new(&spec).unwrap();
+    let e = &ev.evaluate_model(&on_stop).unwrap()[0];
+    assert!(!e.nonlinear && e.metrics.get(Metric::SeatAw) > 0.0);
+    // A spec that asks for the impacts cannot evaluate it.
+    let asks = stroke_spec("sine", "endstop_impacts_per_hour");
+    assert!(optimize::Evaluator::new(&asks).unwrap().evaluate_model(&on_stop).is_err());
+}

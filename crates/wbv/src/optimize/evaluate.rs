@@ -239,6 +239,9 @@ pub struct Evaluator {
     plans: Vec<Option<Arc<SpectralPlan>>>,
     /// The frequency-domain SEAT weights of the spec's seat class, when it has one.
     seat_plan: Option<Arc<FrequencyPlan>>,
+    /// Whether the spec's objectives or constraints use `endstop_impacts_per_hour` (a report's
+    /// evaluator computes it besides, NaN for a candidate with no equilibrium to start from).
+    impacts_required: bool,
 }
 
 impl Evaluator {
@@ -290,6 +293,7 @@ impl Evaluator {
             }),
             plans,
             seat_plan: spec.seat_class.map(|c| Arc::new(FrequencyPlan::new(c))),
+            impacts_required: spec.objectives.iter().map(|o| o.metric).chain(spec.constraints.iter().map(|c| c.metric)).any(|m| m == Metric::EndstopImpactsPerHour),
         })
     }
 
@@ -374,8 +378,15 @@ impl Evaluator {
         let want = |m: Metric| self.wanted[m.index()];
         // The static equilibrium, for the metrics of the design at rest, the tyres' preloads and
         // the linear-range check of a model with unilateral tyres or stops.
-        rows.statics = if model.is_nonlinear() || want(Metric::SeatStaticSag) || want(Metric::SeatNaturalFrequency) || want(Metric::TyreLiftOffFraction) {
+        // The spec's own use of the end-stop impacts needs the equilibrium the run starts from.
+        let impacts = self.impacts_required && model.is_nonlinear();
+        rows.statics = if impacts || want(Metric::SeatStaticSag) || want(Metric::SeatNaturalFrequency) || want(Metric::TyreLiftOffFraction) {
             Some(Statics::new(model, &sys, STANDARD_GRAVITY)?)
+        } else if model.is_nonlinear() {
+            // Only for the check: a candidate whose equilibrium cannot be judged (it would rest
+            // on a stop measured from the unloaded length) keeps its linear answer, as a linear
+            // `wbv simulate` of it does.
+            Statics::new(model, &sys, STANDARD_GRAVITY).ok()
         } else {
             None
         };
@@ -552,6 +563,7 @@ impl Evaluator {
         if want_impacts {
             m[Metric::EndstopImpactsPerHour.index()] = match &run {
                 Some(run) => run.outcome.stops.iter().filter(|st| st.link == self.seat_link).map(|st| st.impacts_per_hour).sum(),
+                None if seat_stops => f64::NAN,
                 None => 0.0,
             };
         }
