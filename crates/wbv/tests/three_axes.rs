@@ -450,3 +450,85 @@ fn the_three_axis_weighted_rms_of_long_time_runs_agrees_with_the_integral() {
         assert!((mean - want).abs() < 4.0 * se + 0.01 * want, "seat {}", a.axis);
     }
 }
+
+/// The tractor without its nonlinear behaviours (no stops, two-sided tyres), so that the
+/// optimiser's evaluator stays on its linear paths.
+fn linear_tractor() -> Model {
+    let text = presets::find("saravanan-tractor")
+        .unwrap()
+        .toml
+        .replace("stops = { extension = 0.05, compression = 0.05, k = 2.0e5, c = 500.0 }\n", "")
+        .replace("contact = \"unilateral\"\n", "");
+    let m = model(&text);
+    assert!(!m.is_nonlinear());
+    m
+}
+
+const TRACTOR_SPEC: &str = r#"
+model = "saravanan-tractor"
+[[scenario]]
+name = "field"
+road = "iso8608:D,tracks=independent"
+speed = 3.0
+points_per_decade = 1000
+[[scenario]]
+name = "sine"
+road = "sine"
+speed = 2.0
+[[variable]]
+path = "seat-body.c"
+min = 50.0
+max = 3000.0
+[[objective]]
+metric = "seat_a8"
+[[constraint]]
+metric = "seat_av"
+max = 100.0
+[algorithm]
+kind = "ga"
+population = 8
+generations = 2
+seed = 1
+"#;
+
+#[test]
+fn the_optimiser_s_three_axis_metrics_equal_the_frequency_domain_and_the_standard_s_combination() {
+    use wbv_iso2631::assessment::{assess_levels, AxisLevels, Setup, VdvBasis};
+    use wbv_iso2631::Axis;
+    let spec = wbv::optimize::parse_spec("tractor.toml", TRACTOR_SPEC, None).unwrap();
+    let ev = wbv::optimize::Evaluator::new(&spec).unwrap();
+    let m = linear_tractor();
+    let got = ev.metrics(&m).unwrap();
+    let sys = LinearSystem::assemble(&m).unwrap();
+    let map = sys.outputs();
+    let axes = seat_axes(&sys, &map);
+    let weighted: Vec<WeightedRow> = axes.iter().map(|a| a.weighted()).collect();
+    let rows: Vec<usize> = axes.iter().map(|a| a.row).collect();
+    // Random road: the integral over the ISO band with exact delays, on a finer grid.
+    let road = RandomRoad { profile: Iso8608::class(RoadClass::D), speed_mps: 3.0, tracks: TrackCorrelation::Independent, spectrum: RoadSpectrum::IsoBand };
+    let grid = FrequencyGrid { points_per_decade: 1000, ..FrequencyGrid::default_for(&road, &sys) };
+    let int = random_response_integral(&sys, &map, &rows, &weighted, road, RoadGeometry::new(&m, 3.0).unwrap(), DelayModel::Exact, grid).unwrap();
+    // Sine: |Y|·|W(f)|/√2 of each axis's steady amplitude.
+    let sine = wbv::road::SineRoad::new(&m, wbv::road::SineSpec { speed_mps: 2.0, ..wbv::road::SineSpec::PAPER_DEFAULT }).unwrap();
+    let y = steady_response(&sys, &map, sine.omega(), &wbv::freq::steady::sine_amplitudes(&sine)).unwrap();
+    let f = sine.omega() / (2.0 * std::f64::consts::PI);
+    let steady: Vec<f64> = axes.iter().zip(&weighted).map(|(a, w)| y[a.row].norm() * w.weighting.analog_response(f).0 / 2f64.sqrt()).collect();
+    use wbv::optimize::Metric::*;
+    // The paper's sine runs on both tracks alike: no lateral motion, a_wy = 0 (to rounding).
+    let close = |a: f64, b: f64| (a - b).abs() <= 1e-3 * a.abs().max(b.abs()) + 1e-12;
+    for (scenario, want) in [(0, &int.weighted_rms), (1, &steady)] {
+        let g = &got[scenario];
+        for (metric, i) in [(SeatAwX, 0), (SeatAwY, 1), (SeatAw, 2)] {
+            assert!(close(g.get(metric), want[i]), "scenario {scenario} {}: {} vs {}", metric.name(), g.get(metric), want[i]);
+        }
+        // The standard's own combination of the same three levels.
+        let levels: Vec<_> = axes.iter().zip(want.iter()).map(|(a, &aw)| (a.spec(), AxisLevels { aw, basis: VdvBasis::Gaussian })).collect();
+        let iso = assess_levels(Setup::seat_health(Some(8.0)), 8.0 * 3600.0, &levels, Vec::new(), Vec::new()).unwrap();
+        assert_relative_eq!(g.get(SeatAv), iso.total_value, max_relative = 1e-3);
+        let exposure = iso.exposure.unwrap();
+        assert_relative_eq!(g.get(SeatA8), exposure.a8.unwrap(), max_relative = 1e-3);
+        if scenario == 0 {
+            assert_eq!(exposure.governing_axis, Axis::X, "on the field the tractor's fore-aft axis governs");
+        }
+    }
+}
