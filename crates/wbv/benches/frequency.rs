@@ -58,5 +58,26 @@ fn random(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, frf, random);
+/// The tractor's three seat axes on a random road (issue 13 target: under 3 ms): the seat's x, y
+/// (Wd) and z (Wk) weighted r.m.s. by the frequency integral (the optimiser's evaluator) and by
+/// the Lyapunov equation.
+fn tractor(c: &mut Criterion) {
+    let model = presets::load("saravanan-tractor", &[]).unwrap();
+    let sys = LinearSystem::assemble(&model).unwrap();
+    let map = sys.outputs();
+    let axes = wbv::seat_axes::seat_axes(&sys, &map);
+    let weighted: Vec<WeightedRow> = axes.iter().map(|a| a.weighted()).collect();
+    let rows: Vec<usize> = axes.iter().map(|a| a.row).collect();
+    let road = RandomRoad { profile: Iso8608::class(RoadClass::D), speed_mps: 3.0, tracks: TrackCorrelation::Independent, spectrum: RoadSpectrum::FirstOrder };
+    let geom = RoadGeometry::new(&model, 3.0).unwrap();
+    let grid = FrequencyGrid::default_for(&road, &sys);
+    c.bench_function("tractor, three seat axes weighted (Wd, Wd, Wk), random road by frequency integral (default grid)", |b| {
+        b.iter(|| black_box(random_response_integral(&sys, &map, &rows, &weighted, road, geom.clone(), DelayModel::Exact, grid).unwrap()))
+    });
+    c.bench_function("tractor, three seat axes weighted (Wd, Wd, Wk), random road by Lyapunov, Padé 4", |b| {
+        b.iter(|| black_box(random_response_lyapunov(&sys, &map, &rows, &weighted, road, &geom, 4).unwrap()))
+    });
+}
+
+criterion_group!(benches, frf, random, tractor);
 criterion_main!(benches);

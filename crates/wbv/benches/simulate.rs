@@ -29,7 +29,7 @@ fn half_car(c: &mut Criterion) {
             black_box((r, s))
         })
     });
-    g.bench_function("120 s, all 44 outputs stored (disp., vel., accel., link deflection, force)", |b| {
+    g.bench_function(format!("120 s, all {} outputs stored (disp., vel., accel., link deflection, force, seat axes)", all.len()), |b| {
         b.iter(|| {
             let mut road = SineRoad::new(&model, SineSpec::PAPER_DEFAULT).unwrap();
             black_box(sim.run(&mut road, samples, &all).unwrap())
@@ -55,5 +55,27 @@ fn half_car(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, half_car);
+/// The tractor (13 DOF, links along x, y, z) over the paper's sine on its four contacts: its
+/// seat's three axes stored (issue 13 target: under 5 ms). A random road's generation (1024
+/// sinusoids per track) costs more than the simulation and is left out, as for the half car.
+fn tractor(c: &mut Criterion) {
+    let model = presets::load("saravanan-tractor", &[]).unwrap();
+    let sys = LinearSystem::assemble(&model).unwrap();
+    let rate = 1000.0;
+    let sim = Simulator::new(&sys, rate);
+    let axes: Vec<usize> = sim.output_map().seat_axes().into_iter().map(|(_, r)| r).collect();
+    assert_eq!(axes.len(), 3);
+    let mut g = c.benchmark_group("simulate tractor 1 kHz");
+    g.sample_size(20);
+    let samples = (120.0 * rate) as usize;
+    g.bench_function("120 s, seat x, y, z stored", |b| {
+        b.iter(|| {
+            let mut road = SineRoad::new(&model, SineSpec::PAPER_DEFAULT).unwrap();
+            black_box(sim.run(&mut road, samples, &axes).unwrap())
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, half_car, tractor);
 criterion_main!(benches);

@@ -399,7 +399,10 @@ impl LinearSystem {
         for d in &mut self.dofs {
             let owner = clean(&d.name);
             slots.push((&mut d.symbol, owner.clone()));
-            slots.push((&mut d.inertia_symbol, owner));
+            // Surge and sway move the body's own mass: their inertia is its heave's, set below.
+            if !matches!(d.kind, DofKind::Surge | DofKind::Sway) {
+                slots.push((&mut d.inertia_symbol, owner));
+            }
         }
         for l in &mut self.links {
             let owner = clean(&l.name);
@@ -429,6 +432,14 @@ impl LinearSystem {
         for (s, owner) in &mut slots {
             if shared.contains(*s) {
                 **s = subscripted(s, owner);
+            }
+        }
+        for i in 0..self.dofs.len() {
+            if matches!(self.dofs[i].kind, DofKind::Surge | DofKind::Sway) {
+                let body = self.dofs[i].body;
+                if let Some(h) = self.dofs.iter().find(|d| d.body == body && d.kind == DofKind::Heave) {
+                    self.dofs[i].inertia_symbol = h.inertia_symbol.clone();
+                }
             }
         }
     }
