@@ -115,8 +115,8 @@ fn an_unknown_variable_or_metric_lists_the_valid_ones() {
     refused(&o, 1, &["seat-body.kk", "fields are", "k, c"]);
     let o = run_spec(&BASE.replace("seat-body.k", "seat-bod.k"), &[]);
     refused(&o, 1, &["did you mean 'seat-body'"]);
-    let o = run_spec(&BASE.replace("metric = \"seat_aw\"", "metric = \"seat_avw\""), &[]);
-    refused(&o, 1, &["unknown metric 'seat_avw'", "did you mean 'seat_aw'", "seat_travel_rms", "tyre_load_rms"]);
+    let o = run_spec(&BASE.replace("metric = \"seat_aw\"", "metric = \"seat_aww\""), &[]);
+    refused(&o, 1, &["unknown metric 'seat_aww'", "did you mean 'seat_aw'", "seat_travel_rms", "tyre_load_rms"]);
 }
 
 #[test]
