@@ -5,6 +5,7 @@ pub mod assessment;
 pub mod schematic;
 pub mod seat_test;
 pub mod simulation;
+pub mod views;
 pub mod zone_chart;
 
 use crate::plot::{svg, Chart};

@@ -112,6 +112,17 @@ pub fn simulation_report(outcome: &Outcome, facts: &ModelFacts, paper: Option<Pa
 
     rep.section("schematic", "Model schematic", format!("<figure>{}<figcaption>Drawn from the model's topology: blocks are masses, zigzags springs, pistons dampers; road contacts at the bottom.</figcaption></figure>", inline_svg(&schematic_svg(model, &facts.link_symbols))));
 
+    // Where things are, to scale, when the model says: a length (contacts at different x) or a
+    // width (right-track contacts). A quarter car has neither, and its schematic says it all.
+    if super::views::has_extent(model) {
+        let mut b = format!("<figure>{}", inline_svg(&super::views::side_view_svg(model)));
+        if super::views::has_width(model) {
+            b.push_str(&inline_svg(&super::views::rear_view_svg(model)));
+        }
+        let _ = write!(b, "<figcaption>{}</figcaption></figure>", esc(&super::views::caption(model)));
+        rep.section("views", "Geometry: side and rear views", b);
+    }
+
     let mut eq = String::from("<pre>");
     for e in &facts.equations {
         let _ = writeln!(eq, "{}", esc(e));
