@@ -171,7 +171,10 @@ pub fn geometry(model: &Model) -> Geometry {
         let name = &model.bodies[b].name;
         let mine = || model.links.iter().filter(move |l| &l.upper == name);
         // Standing on the road through a point below it: the contact is on the ground.
-        let on_road = mine().filter(|l| matches!(model.lower_end(l), Some(LowerEnd::Contact(_))) && l.upper_at.z < 0.0).map(|l| -l.upper_at.z).fold(None, |a: Option<f64>, v| Some(a.map_or(v, |a| a.max(v))));
+        let on_road = mine()
+            .filter(|l| matches!(model.lower_end(l), Some(LowerEnd::Contact(_))) && l.upper_at.z < 0.0)
+            .map(|l| -l.upper_at.z)
+            .fold(None, |a: Option<f64>, v| Some(a.map_or(v, |a| a.max(v))));
         if let Some(h) = on_road {
             z[b] = h;
             given[b] = true;
@@ -245,6 +248,8 @@ pub struct ContactMark {
     pub x: f64,
     pub y: f64,
     pub label: String,
+    /// Label rows below the first: neighbours whose labels would overlap are staggered.
+    pub label_row: usize,
 }
 
 /// How a link is drawn, px.
@@ -414,9 +419,18 @@ pub fn layout(model: &Model, view: View) -> Layout {
                 m.contacts.push(j);
                 m.label = format!("{} / {name}", m.label);
             }
-            None => contacts.push(ContactMark { contacts: vec![j], x, y, label: name.clone() }),
+            None => contacts.push(ContactMark { contacts: vec![j], x, y, label: name.clone(), label_row: 0 }),
         }
     }
+    contacts.sort_by(|a, b| a.x.total_cmp(&b.x));
+    let mut right_edge = [f64::NEG_INFINITY; 3];
+    for c in &mut contacts {
+        let half = text_w(&c.label) / 2.0 + 4.0;
+        let row = right_edge.iter().position(|&e| e < c.x - half).unwrap_or(0);
+        right_edge[row] = c.x + half;
+        c.label_row = row;
+    }
+    let label_rows = contacts.iter().map(|c| c.label_row).max().unwrap_or(0);
     let contact_at = |j: usize| rel(view.h(g.contacts[j][0], g.contacts[j][1]), 0.0);
     // Links.
     let mut arms: Vec<[(f64, f64); 2]> = Vec::new();
@@ -429,7 +443,13 @@ pub fn layout(model: &Model, view: View) -> Layout {
             return;
         }
         let x = pt.0.clamp(bx.x, bx.x + bx.w);
-        let y = if pt.1 > bx.y + bx.h { bx.y + bx.h } else if pt.1 < bx.y { bx.y } else { pt.1 };
+        let y = if pt.1 > bx.y + bx.h {
+            bx.y + bx.h
+        } else if pt.1 < bx.y {
+            bx.y
+        } else {
+            pt.1
+        };
         let seg = [(x, y), pt];
         if !arms.contains(&seg) {
             arms.push(seg);
@@ -461,7 +481,8 @@ pub fn layout(model: &Model, view: View) -> Layout {
                 LinkMark::Spring { axis: l.axis, a: (b.0, b.1 - SPRING_PX), b, leads: vec![] }
             } else {
                 let (lo_x, hi_x) = (a.0.min(b.0) - 6.0, a.0.max(b.0) + 6.0);
-                let blocking: Vec<&BoxMark> = boxes.iter().filter(|m| m.body != u && Some(m.body) != lower_box && m.y > a.1 && m.y + m.h < b.1 && m.x < hi_x && m.x + m.w > lo_x).collect();
+                let blocking: Vec<&BoxMark> =
+                    boxes.iter().filter(|m| m.body != u && Some(m.body) != lower_box && m.y > a.1 && m.y + m.h < b.1 && m.x < hi_x && m.x + m.w > lo_x).collect();
                 if blocking.is_empty() {
                     LinkMark::Spring { axis: l.axis, a, b, leads: vec![] }
                 } else {
@@ -498,8 +519,9 @@ pub fn layout(model: &Model, view: View) -> Layout {
         links.push(mark);
     }
     let seat_mark = seat.map(|(b, p)| {
-        let (sx, sz) = (g.bodies[b][0] + p.x, g.bodies[b][2] + p.z);
-        let sy = g.bodies[b][1] + p.y;
+        // The relaxed centre line may be a hair off zero: no "-0.00" in the label.
+        let clean = |v: f64| if v.abs() < 5e-4 { 0.0 } else { v };
+        let (sx, sy, sz) = (clean(g.bodies[b][0] + p.x), clean(g.bodies[b][1] + p.y), clean(g.bodies[b][2] + p.z));
         let pt = rel(view.h(sx, sy), sz);
         let label = match view {
             View::Side => format!("seat point ({sx:.2}, {sz:.2}) m"),
@@ -509,7 +531,7 @@ pub fn layout(model: &Model, view: View) -> Layout {
     });
     // Dimensions under the ground: the wheelbase from the side, each axle's track from behind.
     let mut dims = Vec::new();
-    let row = |i: usize| 44.0 + 18.0 * i as f64;
+    let row = |i: usize| 44.0 + 14.0 * label_rows as f64 + 18.0 * i as f64;
     match view {
         View::Side => {
             let xs = g.contacts.iter().map(|c| c[0]);
@@ -588,21 +610,7 @@ pub fn layout(model: &Model, view: View) -> Layout {
         View::Side => "Side view",
         View::Rear => "Rear view",
     };
-    Layout {
-        view,
-        width,
-        height,
-        scale,
-        origin_x,
-        ground_y,
-        arms,
-        boxes,
-        links,
-        contacts,
-        seat_point,
-        dims,
-        title: format!("{what} of {}", model.model.name),
-    }
+    Layout { view, width, height, scale, origin_x, ground_y, arms, boxes, links, contacts, seat_point, dims, title: format!("{what} of {}", model.model.name) }
 }
 
 fn colour(axis: Direction) -> &'static str {
@@ -635,7 +643,14 @@ fn dot(s: &mut String, (x, y): (f64, f64), stroke: &str) {
 }
 
 fn diamond(s: &mut String, (x, y): (f64, f64)) {
-    let _ = writeln!(s, "<path class=\"seat-point\" d=\"M{:.1},{y:.1} L{x:.1},{:.1} L{:.1},{y:.1} L{x:.1},{:.1} Z\" fill=\"#c0392b\" stroke=\"#fff\"/>", x - 6.0, y - 6.0, x + 6.0, y + 6.0);
+    let _ = writeln!(
+        s,
+        "<path class=\"seat-point\" d=\"M{:.1},{y:.1} L{x:.1},{:.1} L{:.1},{y:.1} L{x:.1},{:.1} Z\" fill=\"#c0392b\" stroke=\"#fff\"/>",
+        x - 6.0,
+        y - 6.0,
+        x + 6.0,
+        y + 6.0
+    );
 }
 
 /// Renders a laid-out view.
@@ -665,10 +680,14 @@ pub fn render(l: &Layout) -> String {
     diamond(&mut s, (x + 6.0, 18.0));
     let _ = writeln!(s, "<text x=\"{:.1}\" y=\"22\">seat point</text>", x + 16.0);
     // Ground.
-    let g = l.ground_y;
+    let g = l.px(0.0, 0.0).1;
     let _ = writeln!(s, "<line x1=\"8\" y1=\"{g:.1}\" x2=\"{:.1}\" y2=\"{g:.1}\" stroke=\"#888\"/>", w - 8.0);
     for a in &l.arms {
-        let _ = writeln!(s, "<line class=\"arm\" x1=\"{:.1}\" y1=\"{:.1}\" x2=\"{:.1}\" y2=\"{:.1}\" stroke=\"#999\" stroke-dasharray=\"4 3\"/>", a[0].0, a[0].1, a[1].0, a[1].1);
+        let _ = writeln!(
+            s,
+            "<line class=\"arm\" x1=\"{:.1}\" y1=\"{:.1}\" x2=\"{:.1}\" y2=\"{:.1}\" stroke=\"#999\" stroke-dasharray=\"4 3\"/>",
+            a[0].0, a[0].1, a[1].0, a[1].1
+        );
     }
     for m in &l.boxes {
         let _ = writeln!(
@@ -701,7 +720,8 @@ pub fn render(l: &Layout) -> String {
             let hx = c.x - 11.0 + k as f64 * 8.0;
             let _ = writeln!(s, "<line x1=\"{hx:.1}\" y1=\"{:.1}\" x2=\"{:.1}\" y2=\"{:.1}\" stroke=\"#333\"/>", c.y, hx - 5.0, c.y + 6.0);
         }
-        let _ = writeln!(s, "<text class=\"contact\" x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"middle\">{}</text>", c.x, c.y + 20.0, esc(&c.label));
+        let _ =
+            writeln!(s, "<text class=\"contact\" x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"middle\">{}</text>", c.x, c.y + 20.0 + 14.0 * c.label_row as f64, esc(&c.label));
     }
     if let Some((p, label)) = &l.seat_point {
         diamond(&mut s, *p);
@@ -773,11 +793,7 @@ pub fn caption(model: &Model) -> String {
     );
     if g.height_given.iter().any(|g| !g) {
         let stacked: Vec<&str> = model.bodies.iter().zip(&g.height_given).filter(|(_, g)| !**g).map(|(b, _)| b.name.as_str()).collect();
-        let _ = write!(
-            s,
-            " Heights the model does not give are drawn stacked {STACK} m above the body below, not to scale: {}.",
-            stacked.join(", ")
-        );
+        let _ = write!(s, " Heights the model does not give are drawn stacked {STACK} m above the body below, not to scale: {}.", stacked.join(", "));
     }
     s.push_str(" A link of no length in the picture (a tyre at its contact patch) is drawn as a short symbol at its point, and a body sitting on such a link is drawn resting on it.");
     s
@@ -819,7 +835,7 @@ mod tests {
             let (p, label) = l.seat_point.clone().unwrap();
             let want = l.px(view.h(-0.5, 0.0), 1.5);
             assert!((p.0 - want.0).abs() < 0.5 && (p.1 - want.1).abs() < 0.5, "{view:?}: {p:?}, want {want:?}");
-            assert!(label.contains("1.50"), "{label}");
+            assert!(label.contains("1.50") && !label.contains("-0.00"), "{label}");
         }
         assert!(layout(&m, View::Side).seat_point.unwrap().1.contains("(-0.50, 1.50)"));
     }
