@@ -6,10 +6,11 @@ use std::path::Path;
 use std::process::Command;
 
 /// The sections of `wbv run`'s page, in order: the page's structure, kept from drifting.
-const RUN_OUTLINE: [(&str, &str); 9] = [
+const RUN_OUTLINE: [(&str, &str); 10] = [
     ("verdict", "Verdict"),
     ("scenario", "Scenario and assumptions"),
     ("schematic", "Model schematic"),
+    ("views", "Geometry: side and rear views"),
     ("equations", "Equations of motion"),
     ("modes", "Modes"),
     ("time-histories", "Acceleration against time"),
