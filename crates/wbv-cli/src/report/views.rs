@@ -231,6 +231,9 @@ pub struct BoxMark {
     pub label: String,
     pub label_x: f64,
     pub label_y: f64,
+    /// Distance from the viewer, m (y from the right, x from behind): nearer boxes hide farther
+    /// ones, as a front wheel stands behind the rear one seen from behind.
+    pub depth: f64,
 }
 
 impl BoxMark {
@@ -399,6 +402,10 @@ pub fn layout(model: &Model, view: View) -> Layout {
             let label = format!("{} {} kg", body.name, body.mass);
             let (cx, cy) = centre(b);
             let (lo, hi) = extent(b);
+            let depth = match view {
+                View::Side => g.bodies[b][1],
+                View::Rear => g.bodies[b][0],
+            };
             let (mut x0, mut x1) = (cx + lo * scale, cx + hi * scale);
             // Widen about the middle until the label fits with 8 px either side.
             let need = (text_w(&label) + 16.0).max(MIN_BOX_W);
@@ -406,7 +413,7 @@ pub fn layout(model: &Model, view: View) -> Layout {
                 let mid = (x0 + x1) / 2.0;
                 (x0, x1) = (mid - need / 2.0, mid + need / 2.0);
             }
-            BoxMark { body: b, x: x0, y: cy - BOX_H / 2.0, w: x1 - x0, h: BOX_H, label, label_x: (x0 + x1) / 2.0, label_y: cy + 4.0 }
+            BoxMark { body: b, x: x0, y: cy - BOX_H / 2.0, w: x1 - x0, h: BOX_H, label, label_x: (x0 + x1) / 2.0, label_y: cy + 4.0, depth }
         })
         .collect();
     // Contacts on the ground; those on one another in this view drawn once.
@@ -522,7 +529,12 @@ pub fn layout(model: &Model, view: View) -> Layout {
         // The relaxed centre line may be a hair off zero: no "-0.00" in the label.
         let clean = |v: f64| if v.abs() < 5e-4 { 0.0 } else { v };
         let (sx, sy, sz) = (clean(g.bodies[b][0] + p.x), clean(g.bodies[b][1] + p.y), clean(g.bodies[b][2] + p.z));
-        let pt = rel(view.h(sx, sy), sz);
+        let mut pt = rel(view.h(sx, sy), sz);
+        // A seat point at a body's centre (a model giving no seat height) would hide that body's
+        // label: it is marked on the box's top edge instead, its label keeping the true numbers.
+        if let Some(m) = boxes.iter().find(|m| m.contains(pt)) {
+            pt.1 = m.y;
+        }
         let label = match view {
             View::Side => format!("seat point ({sx:.2}, {sz:.2}) m"),
             View::Rear => format!("seat point ({sy:.2}, {sz:.2}) m"),
@@ -679,6 +691,12 @@ pub fn render(l: &Layout) -> String {
     x += 28.0 + text_w(&text);
     diamond(&mut s, (x + 6.0, 18.0));
     let _ = writeln!(s, "<text x=\"{:.1}\" y=\"22\">seat point</text>", x + 16.0);
+    // Which view this is, under the legend at the right (the two share one figure).
+    let heading = match l.view {
+        View::Side => "side view, from the right: forward is to the right",
+        View::Rear => "rear view, from behind: the vehicle's left is on the left",
+    };
+    let _ = writeln!(s, "<text x=\"{:.1}\" y=\"42\" text-anchor=\"end\" font-weight=\"bold\">{}</text>", w - 12.0, esc(heading));
     // Ground.
     let g = l.px(0.0, 0.0).1;
     let _ = writeln!(s, "<line x1=\"8\" y1=\"{g:.1}\" x2=\"{:.1}\" y2=\"{g:.1}\" stroke=\"#888\"/>", w - 8.0);
@@ -689,7 +707,9 @@ pub fn render(l: &Layout) -> String {
             a[0].0, a[0].1, a[1].0, a[1].1
         );
     }
-    for m in &l.boxes {
+    let mut order: Vec<&BoxMark> = l.boxes.iter().collect();
+    order.sort_by(|a, b| b.depth.total_cmp(&a.depth));
+    for m in order {
         let _ = writeln!(
             s,
             "<rect x=\"{:.1}\" y=\"{:.1}\" width=\"{:.1}\" height=\"{:.1}\" rx=\"3\" fill=\"#dde7f3\" stroke=\"#335\"/><text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"middle\">{}</text>",
