@@ -20,6 +20,9 @@ pub mod assess;
 pub mod assessment;
 pub mod axes;
 mod complex;
+// Shared with wbv (its kernels dispatch the same way), not part of the standard's API.
+#[doc(hidden)]
+pub mod cpu;
 pub mod error;
 pub mod exposure;
 pub mod metrics;

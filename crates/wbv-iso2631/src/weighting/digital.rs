@@ -11,6 +11,7 @@ use super::fit::{fit_cascade, FitBand};
 use super::tolerance;
 use super::Weighting;
 use crate::complex::{unit, C64};
+use crate::cpu::{selected_path, Path};
 use crate::error::{check_rate, Iso2631Error};
 use std::f64::consts::PI;
 
@@ -135,17 +136,26 @@ impl DigitalWeighting {
         if !self.started {
             self.start_at(x[0]);
         }
-        #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("fma") {
-            // SAFETY: the CPU has FMA, the only feature this copy is compiled for.
-            unsafe { self.filter_block_fma(x, y) };
-            return;
-        }
-        self.filter_block_with::<false>(x, y)
+        self.filter_block_on(selected_path(), x, y)
     }
 
-    /// The same loop compiled with fused multiply-adds: each section's recurrence then costs one
-    /// FMA latency per sample instead of a multiply and a subtraction.
+    /// [`Self::filter_block`] by the copy of `path`: the copies of the vector paths fuse each
+    /// multiply-add (one FMA latency per section and sample on the recurrence instead of a
+    /// multiply and an add), the portable one rounds them separately.
+    ///
+    /// # Panics
+    /// If this CPU lacks the path (see [`Path::check`]).
+    pub(crate) fn filter_block_on(&mut self, path: Path, x: &[f64], y: &mut [f64]) {
+        match path.check() {
+            // SAFETY: both vector paths have FMA, the only feature this copy is compiled for.
+            #[cfg(target_arch = "x86_64")]
+            Path::Avx2Fma | Path::Avx512 => unsafe { self.filter_block_fma(x, y) },
+            _ => self.filter_block_with::<false>(x, y),
+        }
+    }
+
+    /// # Safety
+    /// The CPU has FMA.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "fma")]
     unsafe fn filter_block_fma(&mut self, x: &[f64], y: &mut [f64]) {
@@ -241,4 +251,61 @@ fn fit_band(w: Weighting, fs: f64) -> FitBand {
     let f_top = (2.0 * ohi).min(0.98 * nyq).max(2.0 * f_lo);
     let f_complex = (2.0 * ohi).min(complex_frac * nyq).clamp(f_lo * 1.5, f_top);
     FitBand { f_lo, f_complex, f_top, mag_weight }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::cpu::paths_under_test;
+
+    /// Every copy of the filter loop this CPU runs against the portable one, which always runs:
+    /// the FMA copies differ from it by rounding only.
+    #[test]
+    fn every_path_filters_like_the_portable_one() {
+        let fs = 1000.0;
+        let x: Vec<f64> = (0..20_000).map(|i| 0.3 + (i as f64 * 0.013).sin() + 0.5 * (i as f64 * 0.41).cos()).collect();
+        let paths = paths_under_test("digital weighting");
+        for w in [Weighting::Wk, Weighting::Wd, Weighting::Wf, Weighting::Wj] {
+            let run = |path: Path| {
+                let mut f = DigitalWeighting::new(w, fs).unwrap();
+                let mut y = vec![0.0; x.len()];
+                f.start_at(x[0]);
+                for (xc, yc) in x.chunks(997).zip(y.chunks_mut(997)) {
+                    f.filter_block_on(path, xc, yc);
+                }
+                y
+            };
+            let portable = run(Path::Portable);
+            let scale = portable.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            assert!(scale > 0.1, "{w}: no output");
+            for &path in &paths {
+                let err = run(path).iter().zip(&portable).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+                assert!(err <= 1e-10 * scale, "{w} on {path:?}: {err:e} of {scale:e}");
+            }
+        }
+    }
+
+    /// The public call runs the selected path's copy: its output equals that copy's bit for bit.
+    #[test]
+    fn filter_block_runs_the_selected_path() {
+        let x: Vec<f64> = (0..5000).map(|i| (i as f64 * 0.07).sin()).collect();
+        let mut a = DigitalWeighting::new(Weighting::Wk, 1000.0).unwrap();
+        let mut b = a.clone();
+        let (mut ya, mut yb) = (vec![0.0; x.len()], vec![0.0; x.len()]);
+        a.filter_block(&x, &mut ya);
+        b.start_at(x[0]);
+        b.filter_block_on(selected_path(), &x, &mut yb);
+        assert_eq!(ya, yb, "{:?}", selected_path());
+        if selected_path() == Path::Portable {
+            eprintln!("digital weighting: only the portable path on this CPU");
+        } else {
+            // The vector copies fuse their multiply-adds: some sample rounds differently, which
+            // shows the call did not fall back to the portable loop.
+            let mut c = DigitalWeighting::new(Weighting::Wk, 1000.0).unwrap();
+            let mut yc = vec![0.0; x.len()];
+            c.start_at(x[0]);
+            c.filter_block_on(Path::Portable, &x, &mut yc);
+            assert_ne!(ya, yc, "the {:?} call ran the portable loop", selected_path());
+        }
+    }
 }
