@@ -195,7 +195,7 @@ impl ModalFrf {
     fn eval_chunk(&mut self, omegas: &[f64], out: &mut [C64]) {
         let mut omega = [omegas[omegas.len() - 1]; LANES];
         omega[..omegas.len()].copy_from_slice(omegas);
-        modal_lanes(self, V(omega), omegas.len(), out)
+        modal_lanes(crate::cpu::selected_path(), self, V(omega), omegas.len(), out)
     }
 
     #[inline(always)]
@@ -649,7 +649,7 @@ impl HessenbergFrf {
         // Unused lanes repeat the last frequency: the same work, results not stored.
         let mut omega = [omegas[omegas.len() - 1]; LANES];
         omega[..omegas.len()].copy_from_slice(omegas);
-        hessenberg_lanes(self, V(omega), omegas.len(), out)
+        hessenberg_lanes(crate::cpu::selected_path(), self, V(omega), omegas.len(), out)
     }
 
     /// The elimination and solves on lanes of frequencies: the same operations in the same

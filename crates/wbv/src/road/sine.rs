@@ -93,7 +93,7 @@ impl RoadInput for SineRoad {
             let (s0, c0) = (self.omega * k0 as f64 * dt + ph).sin_cos();
             let (uj, vj) = (&mut u[j * len..(j + 1) * len], &mut udot[j * len..(j + 1) * len]);
             let aw = a * self.omega;
-            shifted_sine(a, aw, s0, c0, ts, tc, uj, vj);
+            shifted_sine(crate::cpu::selected_path(), a, aw, s0, c0, ts, tc, uj, vj);
         }
     }
 

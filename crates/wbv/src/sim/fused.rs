@@ -11,6 +11,7 @@
 
 use super::modal::{Lanes, ModalStepper, LANES};
 use super::outputs::{OutputWeights, GROUP};
+use crate::cpu::Path;
 use std::mem::MaybeUninit;
 
 /// Samples per tile: one 8 × 8 register transpose of eight outputs.
@@ -57,9 +58,11 @@ pub(crate) struct FusedPlan {
 }
 
 impl FusedPlan {
-    /// The plan for these outputs, or None (the two stages then do all the work).
-    pub(crate) fn new(m: &ModalStepper, weights: &OutputWeights, contacts: usize) -> Option<FusedPlan> {
-        if !avx512() {
+    /// The plan for these outputs on `path`, or None (the two stages then do all the work):
+    /// the kernels are AVX-512 code, so there is a plan only on that path (checked, see
+    /// [`Path::check`]).
+    pub(crate) fn new(path: Path, m: &ModalStepper, weights: &OutputWeights, contacts: usize) -> Option<FusedPlan> {
+        if path.check() != Path::Avx512 {
             return None;
         }
         let (width, outputs, coords) = (m.width(), weights.outputs(), weights.coords());
@@ -98,7 +101,7 @@ impl FusedPlan {
         // Whole lines only: every tile's eight samples of an output must be one line.
         let stream = stream && ld.is_multiple_of(TILE) && (dst.as_ptr() as usize).is_multiple_of(64);
         #[cfg(target_arch = "x86_64")]
-        // SAFETY: the plan exists only on AVX-512F CPUs and for a shape in SHAPES; z, u (len + 1
+        // SAFETY: a plan is made only on the (checked) AVX-512 path and for a shape in SHAPES; z, u (len + 1
         // samples per contact), the road series and dst were bounds checked above.
         return unsafe {
             dispatch((self.groups, nc, series.len()), m, z, road.u, road.stride, tiles, &self.w, &series, self.outputs, dst.as_mut_ptr().cast(), ld, stream)
@@ -111,14 +114,6 @@ impl FusedPlan {
     fn has_kernel(&self) -> bool {
         SHAPES.contains(&(self.groups, self.contacts, self.road.len()))
     }
-}
-
-/// Whether this CPU runs the AVX-512 kernels.
-fn avx512() -> bool {
-    #[cfg(target_arch = "x86_64")]
-    return std::arch::is_x86_feature_detected!("avx512f");
-    #[cfg(not(target_arch = "x86_64"))]
-    false
 }
 
 /// Compiles a kernel for each shape (lane groups, contacts, road series read) and lists them.

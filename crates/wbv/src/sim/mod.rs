@@ -20,6 +20,7 @@ pub use response::{peak, rms, RmsPeak, TimeResponse};
 use stepping::{step_dense, step_modal};
 
 use crate::assembly::{LinearSystem, OutputMap};
+use crate::cpu::{selected_path, Path};
 use crate::error::{Result, WbvError};
 use crate::road::RoadInput;
 use nalgebra::{DMatrix, DVector};
@@ -107,6 +108,8 @@ pub struct Simulator {
     /// Whether whole tiles go through the fused pass (`fused`) where it has a kernel; off
     /// only to check it against the two stages.
     fuse: bool,
+    /// The kernels' copy: [`selected_path`], or a weaker one in tests.
+    path: Path,
 }
 
 /// Samples per block: the road is filled, the state stepped and the outputs formed this many
@@ -152,7 +155,7 @@ impl Simulator {
         w.view_mut((0, 0), (width, ny)).copy_from(&coef);
         w.view_mut((width, 0), (nc, ny)).copy_from(&map.d.transpose());
         w.view_mut((width + nc, 0), (nc, ny)).copy_from(&map.e.transpose());
-        Simulator { stepper, map, bc: sys.bc.clone(), n: sys.n(), nc, dt, width, w, fuse: true }
+        Simulator { stepper, map, bc: sys.bc.clone(), n: sys.n(), nc, dt, width, w, fuse: true, path: selected_path() }
     }
 
     /// Whether the fast modal stepper is in use.
@@ -228,7 +231,7 @@ impl Simulator {
         let (nc, width) = (self.nc, self.width);
         let weights = OutputWeights::new(width + 2 * nc, rows.len(), |c, r| self.w[(c, rows[r])]);
         let plan = match &self.stepper {
-            Stepper::Modal(m) if self.fuse => FusedPlan::new(m, &weights, nc),
+            Stepper::Modal(m) if self.fuse => FusedPlan::new(self.path, m, &weights, nc),
             _ => None,
         };
         let mut block = match dest {
@@ -271,7 +274,7 @@ impl Simulator {
             if done < len {
                 self.step(&mut state, &u[done..], stride, len - done, &mut hist);
                 let h = History { state: &hist, width, u: &u[done..], ud: &ud[done..], stride, contacts: nc, len: len - done };
-                weights.apply(&h, &mut out[done..], ld);
+                weights.apply(self.path, &h, &mut out[done..], ld);
             }
             match &mut dest {
                 Destination::Whole(data, ld, stats) => {
@@ -301,7 +304,7 @@ impl Simulator {
     /// Steps the state through `len` samples of the road `u`, recording it in `hist`.
     fn step(&self, state: &mut [f64], u: &[f64], stride: usize, len: usize, hist: &mut [f64]) {
         match &self.stepper {
-            Stepper::Modal(m) => step_modal(m, state, u, stride, len, self.nc, hist),
+            Stepper::Modal(m) => step_modal(self.path, m, state, u, stride, len, self.nc, hist),
             Stepper::Dense(d) => step_dense(d, state, u, stride, len, self.nc, hist),
         }
     }
@@ -375,6 +378,9 @@ mod tests {
     /// whole tile; and one run long enough to be written with streaming stores.
     #[test]
     fn fused_pass_equals_the_two_stages() {
+        if selected_path() != Path::Avx512 {
+            eprintln!("fused pass: this CPU lacks AVX-512, so the fused kernel does not run; only the two stages compared with themselves");
+        }
         for preset in ["saravanan-half-car", "saravanan-full-car"] {
             let model = crate::presets::load(preset, &[]).unwrap();
             let sys = LinearSystem::assemble(&model).unwrap();
@@ -393,10 +399,8 @@ mod tests {
                 let run = |sim: &Simulator| sim.run(&mut SineRoad::new(&model, SineSpec::PAPER_DEFAULT).unwrap(), samples, &rows).unwrap();
                 let before = fused::kernel_runs();
                 let (a, b) = (run(&fused), run(&two_stage));
-                #[cfg(target_arch = "x86_64")]
-                if std::arch::is_x86_feature_detected!("avx512f") {
-                    assert!(fused::kernel_runs() > before, "{preset} {rows:?}: the fused kernel did not run");
-                }
+                // The fused kernel is AVX-512 code: it runs exactly when that path is selected.
+                assert_eq!(fused::kernel_runs() > before, selected_path() == Path::Avx512, "{preset} {rows:?}: fused kernel runs on {:?}", selected_path());
                 for i in 0..rows.len() {
                     let (x, y) = (a.series(i), b.series(i));
                     let scale = y.iter().fold(0.0f64, |m, v| m.max(v.abs()));
@@ -419,6 +423,44 @@ mod tests {
                 let scale = y.iter().fold(0.0f64, |m, v| m.max(v.abs()));
                 let err = x.iter().zip(&y).map(|(p, q)| (p - q).abs()).fold(0.0, f64::max);
                 assert!(x.len() == y.len() && err <= 1e-13 * scale, "{preset}, blocks: {err:e} of {scale:e}");
+            }
+        }
+    }
+    /// A whole run on every path this CPU has against the portable run, which always runs: the
+    /// vector copies fuse multiply-adds (and AVX-512 takes the fused pass), so the series agree
+    /// to rounding of the outputs of each kind. Both cars, every output, 1003 samples (a part block, a part tile), whole
+    /// and streamed.
+    #[test]
+    fn every_path_simulates_like_the_portable_one() {
+        let paths = crate::cpu::paths_under_test("simulation");
+        for preset in ["saravanan-half-car", "saravanan-full-car"] {
+            let model = crate::presets::load(preset, &[]).unwrap();
+            let sys = LinearSystem::assemble(&model).unwrap();
+            let portable = Simulator { path: Path::Portable, ..Simulator::new(&sys, 1000.0) };
+            let rows: Vec<usize> = (0..portable.output_map().names.len()).collect();
+            let run = |sim: &Simulator| sim.run(&mut SineRoad::new(&model, SineSpec::PAPER_DEFAULT).unwrap(), 1003, &rows).unwrap();
+            let want = run(&portable);
+            for &path in &paths {
+                let sim = Simulator { path, ..Simulator::new(&sys, 1000.0) };
+                let got = run(&sim);
+                let peak = |i: usize| want.series(i).iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                for i in 0..rows.len() {
+                    let (x, y) = (got.series(i), want.series(i));
+                    // Rounding relative to the outputs of this kind: a series that is zero by
+                    // symmetry (the half car's roll) is rounding alone.
+                    let scale = (0..rows.len()).filter(|&k| want.kinds[k] == want.kinds[i]).map(peak).fold(0.0, f64::max);
+                    let err = x.iter().zip(y).map(|(p, q)| (p - q).abs()).fold(0.0, f64::max);
+                    assert!(err <= 1e-11 * scale, "{preset} on {path:?}: {} {:?}: {err:e} of {scale:e}", want.names[i], want.kinds[i]);
+                }
+                let mut streamed = Vec::new();
+                sim.run_blocks(&mut SineRoad::new(&model, SineSpec::PAPER_DEFAULT).unwrap(), 1003, &rows, &mut |_, len, b| {
+                    streamed.push((0..rows.len()).map(|r| b[r * BLOCK_LEN..r * BLOCK_LEN + len].to_vec()).collect::<Vec<_>>());
+                })
+                .unwrap();
+                for i in 0..rows.len() {
+                    let series: Vec<f64> = streamed.iter().flat_map(|b| b[i].iter().copied()).collect();
+                    assert_eq!(series, got.series(i), "{preset} on {path:?}: streamed {}", want.names[i]);
+                }
             }
         }
     }

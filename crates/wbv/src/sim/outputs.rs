@@ -7,6 +7,7 @@
 //! result). Coordinates whose weight is zero for every selected output (padding modes) are
 //! never read.
 
+use crate::cpu::Path;
 use std::mem::MaybeUninit;
 
 /// Outputs are formed this many at a time (one AVX-512 register).
@@ -86,34 +87,28 @@ impl OutputWeights {
     }
 
     /// Writes output r of sample i at `dst[r·ld + i]`, i < h.len: every one of those elements
-    /// is written (so `dst` may start uninitialised), no other.
-    pub(crate) fn apply(&self, h: &History, dst: &mut [MaybeUninit<f64>], ld: usize) {
+    /// is written (so `dst` may start uninitialised), no other. By the copy of `path` (see
+    /// [`Path::check`]).
+    pub(crate) fn apply(&self, path: Path, h: &History, dst: &mut [MaybeUninit<f64>], ld: usize) {
         assert!(self.outputs == 0 || h.len == 0 || (ld >= h.len && dst.len() >= (self.outputs - 1) * ld + h.len), "destination too short");
         // Bounds checked once here for the whole block.
         let src = h.sources(&self.coords);
-        #[cfg(target_arch = "x86_64")]
-        {
-            if std::arch::is_x86_feature_detected!("avx512f") {
+        // SAFETY: `check` found the features each copy is compiled for; `src` and `dst` were
+        // bounds checked above; the fixed shape is the one matched here.
+        match path.check() {
+            #[cfg(target_arch = "x86_64")]
+            Path::Avx512 => unsafe {
                 let all_state = src.state_coords.iter().enumerate().all(|(k, &c)| k == c);
-                // SAFETY: the CPU has the features; `src` and `dst` were bounds checked above;
-                // the fixed shape is the one checked here.
-                unsafe {
-                    match (all_state, src.state_coords.len(), src.road.len()) {
-                        (true, 16, 2) => apply_avx512_fixed::<16, 2>(self, &src, h.len, dst, ld),
-                        (true, 16, 4) => apply_avx512_fixed::<16, 4>(self, &src, h.len, dst, ld),
-                        _ => apply_avx512(self, &src, h.len, dst, ld),
-                    }
+                match (all_state, src.state_coords.len(), src.road.len()) {
+                    (true, 16, 2) => apply_avx512_fixed::<16, 2>(self, &src, h.len, dst, ld),
+                    (true, 16, 4) => apply_avx512_fixed::<16, 4>(self, &src, h.len, dst, ld),
+                    _ => apply_avx512(self, &src, h.len, dst, ld),
                 }
-                return;
-            }
-            if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
-                // SAFETY: as above.
-                unsafe { apply_avx2(self, &src, h.len, dst, ld) };
-                return;
-            }
+            },
+            #[cfg(target_arch = "x86_64")]
+            Path::Avx2Fma => unsafe { apply_avx2(self, &src, h.len, dst, ld) },
+            _ => unsafe { apply_plain(self, &src, h.len, dst, ld) },
         }
-        // SAFETY: `src` and `dst` were bounds checked above.
-        unsafe { apply_plain(self, &src, h.len, dst, ld) }
     }
 
     /// Number of selected outputs.
@@ -348,28 +343,13 @@ unsafe fn apply_avx2(ow: &OutputWeights, src: &Sources, len: usize, dst: &mut [M
 mod tests {
     use super::*;
 
-    type Apply = unsafe fn(&OutputWeights, &Sources, usize, &mut [MaybeUninit<f64>], usize);
-
-    /// Every copy of the product this CPU can run.
-    fn paths() -> Vec<(&'static str, Apply)> {
-        let mut p: Vec<(&'static str, Apply)> = vec![("plain", apply_plain)];
-        #[cfg(target_arch = "x86_64")]
-        {
-            if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
-                p.push(("avx2", apply_avx2));
-            }
-            if std::arch::is_x86_feature_detected!("avx512f") {
-                p.push(("avx512", apply_avx512));
-            }
-        }
-        p
-    }
-
-    /// The tiled products against the plain double sum, for sizes that exercise every group
-    /// size, a tail of samples, state and road coordinates, a dropped all-zero coordinate, and
-    /// the half car's shape (16 state coordinates, all used) that has its own AVX-512 copy.
+    /// Every copy of the product this CPU runs (portable always) against the plain double sum,
+    /// for sizes that exercise every group size, a tail of samples, state and road
+    /// coordinates, a dropped all-zero coordinate, and the half car's shape (16 state
+    /// coordinates, all used; two road series) that has its own AVX-512 copy.
     #[test]
     fn every_path_equals_the_plain_sum() {
+        let paths = crate::cpu::paths_under_test("output product");
         for (width, dropped) in [(5, Some(3)), (16, None)] {
             let (contacts, len, stride, ld) = (2, 37, 39, 40);
             let coords = width + 2 * contacts;
@@ -382,25 +362,18 @@ mod tests {
             for outputs in 1..=19 {
                 let ow = OutputWeights::new(coords, outputs, weight);
                 assert_eq!(ow.coords, (0..coords).filter(|&c| Some(c) != dropped).collect::<Vec<_>>());
-                let src = h.sources(&ow.coords);
-                let mut copies = paths();
-                #[cfg(target_arch = "x86_64")]
-                if dropped.is_none() && std::arch::is_x86_feature_detected!("avx512f") {
-                    copies.push(("avx512 fixed 16+4", apply_avx512_fixed::<16, 4>));
-                }
-                for (path, apply) in copies {
+                for &path in &paths {
                     let mut dst = vec![MaybeUninit::new(f64::NAN); outputs * ld];
-                    // SAFETY: the features were detected; the series and dst are long enough.
-                    unsafe { apply(&ow, &src, len, &mut dst, ld) };
+                    ow.apply(path, &h, &mut dst, ld);
                     // SAFETY: initialised (NaN) from the start.
                     let dst: Vec<f64> = dst.iter().map(|x| unsafe { x.assume_init() }).collect();
                     for r in 0..outputs {
                         for i in 0..len {
                             let want: f64 = (0..coords).map(|c| weight(c, r) * value(c, i)).sum();
                             // Halves times quarters: exact in any order of summation.
-                            assert_eq!(dst[r * ld + i], want, "{path}, width {width}: output {r}, sample {i}");
+                            assert_eq!(dst[r * ld + i], want, "{path:?}, width {width}: output {r}, sample {i}");
                         }
-                        assert!(dst[r * ld + len..(r + 1) * ld].iter().all(|x| x.is_nan()), "{path}: wrote past the series");
+                        assert!(dst[r * ld + len..(r + 1) * ld].iter().all(|x| x.is_nan()), "{path:?}: wrote past the series");
                     }
                 }
             }

@@ -633,6 +633,7 @@ impl PiecewiseSimulator {
         track: &mut Tracker,
     ) -> Result<()> {
         let (nc, nc1, n) = (self.nc, self.nc + 1, self.n);
+        let path = crate::cpu::selected_path();
         let mut u = vec![0.0; nc1 * (BLOCK + 1)];
         let mut ud = vec![0.0; nc1 * (BLOCK + 1)];
         let mut slope = vec![0.0; nc * BLOCK];
@@ -675,7 +676,7 @@ impl PiecewiseSimulator {
                 let seg = seg_len.min(len - o);
                 hist.resize((seg + 1) * cfg.width, 0.0);
                 match &cfg.stepper {
-                    Stepper::Modal(m) => step_modal(m, &mut z, &u[o..], stride, seg, nc1, &mut hist),
+                    Stepper::Modal(m) => step_modal(path, m, &mut z, &u[o..], stride, seg, nc1, &mut hist),
                     Stepper::Dense(d) => step_dense(d, &mut z, &u[o..], stride, seg, nc1, &mut hist),
                 }
                 hist[seg * cfg.width..(seg + 1) * cfg.width].copy_from_slice(&z);
@@ -683,7 +684,7 @@ impl PiecewiseSimulator {
                 let steps = if k0 + o + seg == samples { seg - 1 } else { seg };
                 let event = if self.guard_rows > 0 && steps > 0 {
                     let h = History { state: &hist, width: cfg.width, u: &u[o..], ud: &ud[o..], stride, contacts: nc1, len: seg + 1 };
-                    cfg.guard_w.apply(&h, &mut gbuf, gld);
+                    cfg.guard_w.apply(path, &h, &mut gbuf, gld);
                     // SAFETY: `apply` wrote rows 0..guard_rows, samples 0..=seg of each.
                     let g = unsafe { std::slice::from_raw_parts(gbuf.as_ptr().cast::<f64>(), gbuf.len()) };
                     self.scan(&cfg, g, gld, &slope[o..], len, steps, track)
@@ -694,7 +695,7 @@ impl PiecewiseSimulator {
                 if !rows.is_empty() {
                     let w = weights.entry(cfg.mask).or_insert_with(|| OutputWeights::new(cfg.width + 2 * nc1, rows.len(), |c, r| cfg.w[(c, rows[r])]));
                     let h = History { state: &hist, width: cfg.width, u: &u[o..], ud: &ud[o..], stride, contacts: nc1, len: good };
-                    w.apply(&h, &mut data[k0 + o..], ld);
+                    w.apply(path, &h, &mut data[k0 + o..], ld);
                     for (r, s) in stats.iter_mut().enumerate() {
                         let written = &data[r * ld + k0 + o..r * ld + k0 + o + good];
                         // SAFETY: these `good` values have just been written (`apply`).

@@ -1,6 +1,7 @@
 //! Sampled outputs of a run, one series per output, with their names and SI units.
 
 use crate::assembly::OutputKind;
+use crate::cpu::{selected_path, Path};
 use std::mem::MaybeUninit;
 
 /// One cache line of samples.
@@ -130,7 +131,7 @@ pub struct RmsPeak {
 impl RmsPeak {
     /// Takes in the next samples.
     pub fn add(&mut self, x: &[f64]) {
-        let (sq, pk) = lane_sums(x);
+        let (sq, pk) = lane_sums(selected_path(), x);
         self.sum_sq += sq.iter().sum::<f64>();
         self.peak = pk.iter().fold(self.peak, |m, &p| m.max(p));
         self.n += x.len();
@@ -160,12 +161,17 @@ impl RmsPeak {
 
 /// Eight running sums of squares and maxima of |x|: eight lanes, so the loop vectorises (one
 /// sum would chain every add) and the sum is split into eight shorter ones (no less accurate).
-fn lane_sums(x: &[f64]) -> ([f64; 8], [f64; 8]) {
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx512f") {
-        // SAFETY: the CPU has AVX-512F.
-        return unsafe { lane_sums_avx512(x) };
+/// By the copy of `path` (see [`Path::check`]); only AVX-512 has its own.
+fn lane_sums(path: Path, x: &[f64]) -> ([f64; 8], [f64; 8]) {
+    match path.check() {
+        // SAFETY: `check` found AVX-512F.
+        #[cfg(target_arch = "x86_64")]
+        Path::Avx512 => unsafe { lane_sums_avx512(x) },
+        _ => lane_sums_portable(x),
     }
+}
+
+fn lane_sums_portable(x: &[f64]) -> ([f64; 8], [f64; 8]) {
     let (mut sq, mut pk) = ([0.0; 8], [0.0f64; 8]);
     for (i, v) in x.iter().enumerate() {
         sq[i % 8] += v * v;
@@ -235,5 +241,20 @@ mod tests {
         let mut y = x.clone();
         y[5] = f64::NAN;
         assert_eq!(peak(&y), 50.0);
+    }
+
+    /// Every copy of the lane sums this CPU runs against the portable one (exact squares and
+    /// sums here, so equal), with a NaN and a tail that is not a whole line.
+    #[test]
+    fn every_path_sums_like_the_portable_one() {
+        let mut x: Vec<f64> = (0..1003).map(|i| ((i * 37) % 101) as f64 * 0.5 - 25.0).collect();
+        x[9] = f64::NAN;
+        let want = lane_sums_portable(&x);
+        assert!(want.0[1].is_nan() && !want.1[1].is_nan());
+        let same = |a: [f64; 8], b: [f64; 8]| a.iter().zip(&b).all(|(p, q)| p == q || (p.is_nan() && q.is_nan()));
+        for path in crate::cpu::paths_under_test("lane sums") {
+            let got = lane_sums(path, &x);
+            assert!(same(got.0, want.0) && same(got.1, want.1), "{path:?}: {got:?} vs {want:?}");
+        }
     }
 }

@@ -3,27 +3,22 @@
 
 use super::discrete::Discrete;
 use super::modal::{Lanes, ModalStepper, LANES};
+use crate::cpu::Path;
 use nalgebra::DVector;
 
 /// Records the modal coordinates (re places of every group, then im places) as row i of `h`
 /// at each sample i < len of the block, then steps them: z ← e^{λh} z + h0·u_i + h1·u_{i+1}
-/// in the lane form of [`ModalStepper`].
+/// in the lane form of [`ModalStepper`], by the copy of `path` (see [`Path::check`]).
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn step_modal(m: &ModalStepper, z: &mut [f64], u: &[f64], stride: usize, len: usize, nc: usize, h: &mut [f64]) {
-    #[cfg(target_arch = "x86_64")]
-    {
-        if std::arch::is_x86_feature_detected!("avx512f") {
-            // SAFETY: the CPU has the features this copy of the kernel is compiled for.
-            unsafe { step_modal_avx512(m, z, u, stride, len, nc, h) };
-            return;
-        }
-        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
-            // SAFETY: as above.
-            unsafe { step_modal_avx2(m, z, u, stride, len, nc, h) };
-            return;
-        }
+pub(crate) fn step_modal(path: Path, m: &ModalStepper, z: &mut [f64], u: &[f64], stride: usize, len: usize, nc: usize, h: &mut [f64]) {
+    match path.check() {
+        // SAFETY: `check` found the features each copy is compiled for.
+        #[cfg(target_arch = "x86_64")]
+        Path::Avx512 => unsafe { step_modal_avx512(m, z, u, stride, len, nc, h) },
+        #[cfg(target_arch = "x86_64")]
+        Path::Avx2Fma => unsafe { step_modal_avx2(m, z, u, stride, len, nc, h) },
+        _ => modal_kernel::<false>(m, z, u, stride, len, nc, h),
     }
-    modal_kernel::<false>(m, z, u, stride, len, nc, h)
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -175,12 +170,13 @@ mod tests {
     use super::*;
     use crate::sim::{Discrete, Modes};
 
-    /// Every compiled copy of the modal kernel (AVX-512, AVX2, baseline; fixed sizes and the
-    /// general one) records the same history, on the half car (one group, two contacts) and
-    /// the full car (two groups, four contacts). The copies differ only in fused or separate
-    /// multiply-adds, i.e. by rounding.
+    /// Every copy of the modal kernel this CPU runs (portable always; AVX2 and AVX-512 where
+    /// present) records the same history as the general portable loop, on the half car (one
+    /// group, two contacts, a fixed-size kernel) and the full car (two groups, four contacts).
+    /// The copies differ only in fused or separate multiply-adds, i.e. by rounding.
     #[test]
     fn every_kernel_copy_steps_alike() {
+        let paths = crate::cpu::paths_under_test("modal stepping");
         for preset in ["saravanan-half-car", "saravanan-full-car"] {
             let sys = crate::LinearSystem::assemble(&crate::presets::load(preset, &[]).unwrap()).unwrap();
             let ss = sys.state_space();
@@ -199,21 +195,10 @@ mod tests {
             };
             let reference = run(&|z, h| modal_kernel_any::<false>(&m, z, &u, stride, len, nc, h));
             let scale = reference.iter().fold(0.0f64, |a, x| a.max(x.abs()));
-            let mut copies: Vec<(&str, Vec<f64>)> = vec![("baseline", run(&|z, h| modal_kernel::<false>(&m, z, &u, stride, len, nc, h)))];
-            #[cfg(target_arch = "x86_64")]
-            {
-                if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
-                    // SAFETY: the features were just detected.
-                    copies.push(("avx2", run(&|z, h| unsafe { step_modal_avx2(&m, z, &u, stride, len, nc, h) })));
-                }
-                if std::arch::is_x86_feature_detected!("avx512f") {
-                    // SAFETY: as above.
-                    copies.push(("avx512", run(&|z, h| unsafe { step_modal_avx512(&m, z, &u, stride, len, nc, h) })));
-                }
-            }
-            for (name, h) in copies {
+            for &path in &paths {
+                let h = run(&|z, h| step_modal(path, &m, z, &u, stride, len, nc, h));
                 let err = h.iter().zip(&reference).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
-                assert!(err <= 1e-12 * scale, "{preset}, {name}: {err} of {scale}");
+                assert!(err <= 1e-12 * scale, "{preset}, {path:?}: {err} of {scale}");
             }
         }
     }
