@@ -8,7 +8,6 @@
 //! never read.
 
 use crate::cpu::Path;
-use std::mem::MaybeUninit;
 
 /// Outputs are formed this many at a time (one AVX-512 register).
 pub(crate) const GROUP: usize = 8;
@@ -33,18 +32,21 @@ pub(crate) struct History<'a> {
 
 /// A block's coordinates as the kernels read them: state coordinate `state_coords[k]` of
 /// sample i at `state[i·width + state_coords[k]]`, road coordinate k of sample i at
-/// `road[k] + i`; all bounds checked when made.
+/// `road[k][i]`; all bounds checked when made, so the vector kernels may read them unchecked.
 struct Sources<'a> {
-    state: *const f64,
+    state: &'a [f64],
     width: usize,
     state_coords: &'a [usize],
-    road: Vec<*const f64>,
+    road: Vec<&'a [f64]>,
 }
 
-impl History<'_> {
+impl<'a> History<'a> {
     /// The used coordinates `coords` (ascending: state, then u, then u̇ of each contact) of
     /// this block, after checking that all `len` samples of each lie in the history.
-    fn sources<'c>(&self, coords: &'c [usize]) -> Sources<'c> {
+    fn sources<'c>(&self, coords: &'c [usize]) -> Sources<'c>
+    where
+        'a: 'c,
+    {
         let (w, nc) = (self.width, self.contacts);
         let ns = coords.partition_point(|&c| c < w);
         if let (Some(&last), true) = (coords[..ns].last(), self.len > 0) {
@@ -55,10 +57,10 @@ impl History<'_> {
             .map(|&c| {
                 let s = if c < w + nc { &self.u[(c - w) * self.stride..] } else { &self.ud[(c - w - nc) * self.stride..] };
                 assert!(s.len() >= self.len, "road series shorter than the block");
-                s.as_ptr()
+                &s[..self.len]
             })
             .collect();
-        Sources { state: self.state.as_ptr(), width: w, state_coords: &coords[..ns], road }
+        Sources { state: self.state, width: w, state_coords: &coords[..ns], road }
     }
 }
 
@@ -86,10 +88,9 @@ impl OutputWeights {
         OutputWeights { coords, w, outputs }
     }
 
-    /// Writes output r of sample i at `dst[r·ld + i]`, i < h.len: every one of those elements
-    /// is written (so `dst` may start uninitialised), no other. By the copy of `path` (see
-    /// [`Path::check`]).
-    pub(crate) fn apply(&self, path: Path, h: &History, dst: &mut [MaybeUninit<f64>], ld: usize) {
+    /// Writes output r of sample i at `dst[r·ld + i]`, i < h.len, and no other element, by the
+    /// copy of `path` (see [`Path::check`]).
+    pub(crate) fn apply(&self, path: Path, h: &History, dst: &mut [f64], ld: usize) {
         assert!(self.outputs == 0 || h.len == 0 || (ld >= h.len && dst.len() >= (self.outputs - 1) * ld + h.len), "destination too short");
         // Bounds checked once here for the whole block.
         let src = h.sources(&self.coords);
@@ -107,7 +108,7 @@ impl OutputWeights {
             },
             #[cfg(target_arch = "x86_64")]
             Path::Avx2Fma => unsafe { apply_avx2(self, &src, h.len, dst, ld) },
-            _ => unsafe { apply_plain(self, &src, h.len, dst, ld) },
+            _ => apply_plain(self, &src, h.len, dst, ld),
         }
     }
 
@@ -129,43 +130,38 @@ impl OutputWeights {
 }
 
 /// Samples from..len of the outputs of group g, one at a time: the tiles' remainder, and the
-/// whole product on CPUs without the vector extensions.
-///
-/// # Safety
-/// Every `src` series holds `len` samples; `dst` holds (outputs−1)·ld + len.
+/// whole product on the portable path. Safe slice code: the bounds checks cost little here.
 #[inline(always)]
-unsafe fn tail(ow: &OutputWeights, src: &Sources, g: usize, from: usize, len: usize, dst: &mut [MaybeUninit<f64>], ld: usize) {
+fn tail(ow: &OutputWeights, src: &Sources, g: usize, from: usize, len: usize, dst: &mut [f64], ld: usize) {
     let w = ow.group(g);
+    let ns = src.state_coords.len();
     for l in 0..GROUP.min(ow.outputs - g * GROUP) {
         let r = g * GROUP + l;
         for i in from..len {
             let mut y = 0.0;
-            let row = src.state.add(i * src.width);
             for (k, &c) in src.state_coords.iter().enumerate() {
-                y += w[k * GROUP + l] * *row.add(c);
+                y += w[k * GROUP + l] * src.state[i * src.width + c];
             }
-            let ns = src.state_coords.len();
-            for (k, &p) in src.road.iter().enumerate() {
-                y += w[(ns + k) * GROUP + l] * *p.add(i);
+            for (k, p) in src.road.iter().enumerate() {
+                y += w[(ns + k) * GROUP + l] * p[i];
             }
-            dst[r * ld + i].write(y);
+            dst[r * ld + i] = y;
         }
     }
 }
 
-/// # Safety
-/// As [`tail`].
-unsafe fn apply_plain(ow: &OutputWeights, src: &Sources, len: usize, dst: &mut [MaybeUninit<f64>], ld: usize) {
+/// The portable product: every sample by [`tail`].
+fn apply_plain(ow: &OutputWeights, src: &Sources, len: usize, dst: &mut [f64], ld: usize) {
     for g in 0..ow.outputs.div_ceil(GROUP) {
         tail(ow, src, g, 0, len, dst, ld);
     }
 }
 
 /// # Safety
-/// As [`tail`], on a CPU with AVX-512F.
+/// AVX-512F; every `src` series holds `len` samples; `dst` holds (outputs−1)·ld + len.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx2,fma")]
-unsafe fn apply_avx512(ow: &OutputWeights, src: &Sources, len: usize, dst: &mut [MaybeUninit<f64>], ld: usize) {
+unsafe fn apply_avx512(ow: &OutputWeights, src: &Sources, len: usize, dst: &mut [f64], ld: usize) {
     use std::arch::x86_64::*;
     const TILE: usize = 8;
     for g in 0..ow.outputs.div_ceil(GROUP) {
@@ -176,7 +172,7 @@ unsafe fn apply_avx512(ow: &OutputWeights, src: &Sources, len: usize, dst: &mut 
             // a[s]: the group's eight outputs at sample i + s.
             let mut a = [_mm512_setzero_pd(); TILE];
             // One pointer per sample row, so each state coordinate is one indexed load per row.
-            let rows: [*const f64; TILE] = std::array::from_fn(|s| src.state.add((i + s) * src.width));
+            let rows: [*const f64; TILE] = std::array::from_fn(|s| src.state.as_ptr().add((i + s) * src.width));
             for (k, &c) in src.state_coords.iter().enumerate() {
                 let wc = _mm512_loadu_pd(w.add(k * GROUP));
                 for (s, acc) in a.iter_mut().enumerate() {
@@ -184,14 +180,14 @@ unsafe fn apply_avx512(ow: &OutputWeights, src: &Sources, len: usize, dst: &mut 
                 }
             }
             let ns = src.state_coords.len();
-            for (k, &p) in src.road.iter().enumerate() {
+            for (k, p) in src.road.iter().enumerate() {
                 let wc = _mm512_loadu_pd(w.add((ns + k) * GROUP));
-                let q = p.add(i);
+                let q = p.as_ptr().add(i);
                 for (s, acc) in a.iter_mut().enumerate() {
                     *acc = _mm512_fmadd_pd(_mm512_set1_pd(*q.add(s)), wc, *acc);
                 }
             }
-            store_transposed::<false>(&a, dst.as_mut_ptr().add(g * GROUP * ld + i).cast(), ld, outputs);
+            store_transposed::<false>(&a, dst.as_mut_ptr().add(g * GROUP * ld + i), ld, outputs);
             i += TILE;
         }
         tail(ow, src, g, i, len, dst, ld);
@@ -249,10 +245,10 @@ pub(super) unsafe fn store_transposed<const STREAM: bool>(a: &[std::arch::x86_64
 /// As [`apply_avx512`]; `src` has exactly state coordinates 0..NS and NR road series.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx2,fma")]
-unsafe fn apply_avx512_fixed<const NS: usize, const NR: usize>(ow: &OutputWeights, src: &Sources, len: usize, dst: &mut [MaybeUninit<f64>], ld: usize) {
+unsafe fn apply_avx512_fixed<const NS: usize, const NR: usize>(ow: &OutputWeights, src: &Sources, len: usize, dst: &mut [f64], ld: usize) {
     use std::arch::x86_64::*;
     const TILE: usize = 8;
-    let road: [*const f64; NR] = std::array::from_fn(|j| src.road[j]);
+    let road: [*const f64; NR] = std::array::from_fn(|j| src.road[j].as_ptr());
     for g in 0..ow.outputs.div_ceil(GROUP) {
         let w = ow.group(g).as_ptr();
         let ws: [__m512d; NS] = std::array::from_fn(|k| _mm512_loadu_pd(w.add(k * GROUP)));
@@ -262,7 +258,7 @@ unsafe fn apply_avx512_fixed<const NS: usize, const NR: usize>(ow: &OutputWeight
         while i + TILE <= len {
             let mut a = [_mm512_setzero_pd(); TILE];
             for (s, acc) in a.iter_mut().enumerate() {
-                let row = src.state.add((i + s) * src.width);
+                let row = src.state.as_ptr().add((i + s) * src.width);
                 // Two partial sums halve the chain of dependent FMAs.
                 let (mut x, mut y) = (_mm512_setzero_pd(), _mm512_setzero_pd());
                 for k in (0..NS).step_by(2) {
@@ -276,7 +272,7 @@ unsafe fn apply_avx512_fixed<const NS: usize, const NR: usize>(ow: &OutputWeight
                 }
                 *acc = _mm512_add_pd(x, y);
             }
-            store_transposed::<false>(&a, dst.as_mut_ptr().add(g * GROUP * ld + i).cast(), ld, outputs);
+            store_transposed::<false>(&a, dst.as_mut_ptr().add(g * GROUP * ld + i), ld, outputs);
             i += TILE;
         }
         tail(ow, src, g, i, len, dst, ld);
@@ -284,10 +280,10 @@ unsafe fn apply_avx512_fixed<const NS: usize, const NR: usize>(ow: &OutputWeight
 }
 
 /// # Safety
-/// As [`tail`], on a CPU with AVX2 and FMA.
+/// AVX2 and FMA; `src` and `dst` as for [`apply_avx512`].
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-unsafe fn apply_avx2(ow: &OutputWeights, src: &Sources, len: usize, dst: &mut [MaybeUninit<f64>], ld: usize) {
+unsafe fn apply_avx2(ow: &OutputWeights, src: &Sources, len: usize, dst: &mut [f64], ld: usize) {
     use std::arch::x86_64::*;
     const TILE: usize = 4;
     for g in 0..ow.outputs.div_ceil(GROUP) {
@@ -298,7 +294,7 @@ unsafe fn apply_avx2(ow: &OutputWeights, src: &Sources, len: usize, dst: &mut [M
             // lo[s], hi[s]: the group's outputs 0–3 and 4–7 at sample i + s.
             let mut lo = [_mm256_setzero_pd(); TILE];
             let mut hi = [_mm256_setzero_pd(); TILE];
-            let rows: [*const f64; TILE] = std::array::from_fn(|s| src.state.add((i + s) * src.width));
+            let rows: [*const f64; TILE] = std::array::from_fn(|s| src.state.as_ptr().add((i + s) * src.width));
             for (k, &c) in src.state_coords.iter().enumerate() {
                 let (wl, wh) = (_mm256_loadu_pd(w.add(k * GROUP)), _mm256_loadu_pd(w.add(k * GROUP + 4)));
                 for s in 0..TILE {
@@ -308,9 +304,9 @@ unsafe fn apply_avx2(ow: &OutputWeights, src: &Sources, len: usize, dst: &mut [M
                 }
             }
             let ns = src.state_coords.len();
-            for (k, &p) in src.road.iter().enumerate() {
+            for (k, p) in src.road.iter().enumerate() {
                 let (wl, wh) = (_mm256_loadu_pd(w.add((ns + k) * GROUP)), _mm256_loadu_pd(w.add((ns + k) * GROUP + 4)));
-                let q = p.add(i);
+                let q = p.as_ptr().add(i);
                 for s in 0..TILE {
                     let x = _mm256_set1_pd(*q.add(s));
                     lo[s] = _mm256_fmadd_pd(x, wl, lo[s]);
@@ -329,7 +325,7 @@ unsafe fn apply_avx2(ow: &OutputWeights, src: &Sources, len: usize, dst: &mut [M
                 ];
                 for (l, yl) in y.iter().enumerate() {
                     if 4 * half + l < outputs {
-                        _mm256_storeu_pd(dst.as_mut_ptr().add((g * GROUP + 4 * half + l) * ld + i).cast(), *yl);
+                        _mm256_storeu_pd(dst.as_mut_ptr().add((g * GROUP + 4 * half + l) * ld + i), *yl);
                     }
                 }
             }
@@ -363,10 +359,8 @@ mod tests {
                 let ow = OutputWeights::new(coords, outputs, weight);
                 assert_eq!(ow.coords, (0..coords).filter(|&c| Some(c) != dropped).collect::<Vec<_>>());
                 for &path in &paths {
-                    let mut dst = vec![MaybeUninit::new(f64::NAN); outputs * ld];
+                    let mut dst = vec![f64::NAN; outputs * ld];
                     ow.apply(path, &h, &mut dst, ld);
-                    // SAFETY: initialised (NaN) from the start.
-                    let dst: Vec<f64> = dst.iter().map(|x| unsafe { x.assume_init() }).collect();
                     for r in 0..outputs {
                         for i in 0..len {
                             let want: f64 = (0..coords).map(|c| weight(c, r) * value(c, i)).sum();

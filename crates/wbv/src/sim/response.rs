@@ -2,22 +2,19 @@
 
 use crate::assembly::OutputKind;
 use crate::cpu::{selected_path, Path};
-use std::mem::MaybeUninit;
 
-/// One cache line of samples.
-#[derive(Debug, Clone, Copy)]
-#[repr(C, align(64))]
-pub(crate) struct Line([f64; 8]);
-
-/// Samples per [`Line`].
-pub(crate) const LINE: usize = 8;
+/// Samples per cache line.
+const LINE: usize = 8;
 
 /// Equal-length series stored one after another, each starting on a cache line (its stride
-/// rounded up to whole lines), so that the fused pass can write them a line at a time with
-/// streaming stores, which skip reading the old contents.
+/// rounded up to whole lines) where the allocator allows, so that the fused pass can write them
+/// a line at a time with streaming stores, which skip reading the old contents.
 #[derive(Debug, Clone)]
 pub(crate) struct Columns {
-    lines: Vec<Line>,
+    /// Series r at `data[start + r·ld..][..samples]`.
+    data: Vec<f64>,
+    /// Samples before the first cache line boundary (0 when not known: then no streaming).
+    start: usize,
     /// Stride between series, samples (a multiple of LINE).
     ld: usize,
     samples: usize,
@@ -26,31 +23,23 @@ pub(crate) struct Columns {
 impl Columns {
     /// Makes room for `series` series of `samples` each and has `write(buf, ld)` fill them:
     /// series r at `buf[r·ld..r·ld + samples]`.
-    ///
-    /// # Safety
-    /// When `write` returns Ok, it has written every sample of every series.
-    pub(crate) unsafe fn build<E>(series: usize, samples: usize, write: impl FnOnce(&mut [MaybeUninit<f64>], usize) -> Result<(), E>) -> Result<Columns, E> {
+    pub(crate) fn build<E>(series: usize, samples: usize, write: impl FnOnce(&mut [f64], usize) -> Result<(), E>) -> Result<Columns, E> {
         let ld = samples.div_ceil(LINE) * LINE;
-        let n = series * ld / LINE;
-        let mut lines: Vec<Line> = Vec::with_capacity(n);
-        // SAFETY: the spare capacity is n lines of 8 f64 each, viewed as n·8 uninitialised f64.
-        let buf = unsafe { std::slice::from_raw_parts_mut(lines.spare_capacity_mut().as_mut_ptr().cast::<MaybeUninit<f64>>(), n * LINE) };
-        write(buf, ld)?;
-        for r in 0..series {
-            // The padding after each series, so that every line is initialised.
-            buf[r * ld + samples..(r + 1) * ld].fill(MaybeUninit::new(0.0));
-        }
-        // SAFETY: `write` returned Ok, so it wrote every sample of every series, and the
-        // padding was written above: all n lines are initialised.
-        unsafe { lines.set_len(n) };
-        Ok(Columns { lines, ld, samples })
+        // Zeroed by the allocator: a large result comes as fresh pages, which the system
+        // hands out zeroed anyway, so this costs no pass over memory of its own. One line
+        // more, to start on a line boundary whatever the allocator's alignment.
+        let mut data = vec![0.0; series * ld + LINE];
+        let start = match data.as_ptr().align_offset(64) {
+            k if k < LINE => k,
+            _ => 0,
+        };
+        write(&mut data[start..start + series * ld], ld)?;
+        Ok(Columns { data, start, ld, samples })
     }
 
     /// Series r.
     fn series(&self, r: usize) -> &[f64] {
-        // SAFETY: the lines are initialised f64s, contiguous; the range lies within them.
-        let all = unsafe { std::slice::from_raw_parts(self.lines.as_ptr().cast::<f64>(), self.lines.len() * LINE) };
-        &all[r * self.ld..r * self.ld + self.samples]
+        &self.data[self.start + r * self.ld..][..self.samples]
     }
 }
 
@@ -223,6 +212,27 @@ pub fn peak(x: &[f64]) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Series read back as written, each on a cache line boundary (what lets the fused pass
+    /// stream them).
+    #[test]
+    fn columns_start_on_cache_lines() {
+        let c = Columns::build(3, 1003, |buf, ld| {
+            assert_eq!(ld, 1008);
+            for r in 0..3 {
+                for i in 0..1003 {
+                    buf[r * ld + i] = (r * 10_000 + i) as f64;
+                }
+            }
+            Ok::<(), ()>(())
+        })
+        .unwrap();
+        for r in 0..3 {
+            let s = c.series(r);
+            assert!((s.as_ptr() as usize).is_multiple_of(64), "series {r} not on a line");
+            assert!(s.iter().enumerate().all(|(i, &x)| x == (r * 10_000 + i) as f64), "series {r}");
+        }
+    }
 
     #[test]
     fn rms_and_peak_of_pieces_equal_those_of_the_whole() {
