@@ -12,6 +12,7 @@
 use super::modal::{Lanes, ModalStepper, LANES};
 use super::outputs::{OutputWeights, GROUP};
 use crate::cpu::Path;
+use std::mem::MaybeUninit;
 
 /// Samples per tile: one 8 × 8 register transpose of eight outputs.
 const TILE: usize = 8;
@@ -84,7 +85,7 @@ impl FusedPlan {
     /// of sample i at `dst[r·ld + i]`. `stream`: the destination is a long result that will
     /// not be read soon, written with streaming stores where its lines allow.
     #[allow(clippy::too_many_arguments)]
-    pub(crate) fn run(&self, m: &ModalStepper, z: &mut [f64], road: &RoadSeries, len: usize, dst: &mut [f64], ld: usize, stream: bool) -> FusedBlock {
+    pub(crate) fn run(&self, m: &ModalStepper, z: &mut [f64], road: &RoadSeries, len: usize, dst: &mut [MaybeUninit<f64>], ld: usize, stream: bool) -> FusedBlock {
         let (nc, tiles) = (self.contacts, len / TILE);
         if tiles == 0 {
             return FusedBlock { done: 0, sum_sq: [0.0; LANES], peak: [0.0; LANES] };
@@ -102,7 +103,9 @@ impl FusedPlan {
         #[cfg(target_arch = "x86_64")]
         // SAFETY: a plan is made only on the (checked) AVX-512 path and for a shape in SHAPES; z, u (len + 1
         // samples per contact), the road series and dst were bounds checked above.
-        return unsafe { dispatch((self.groups, nc, series.len()), m, z, road.u, road.stride, tiles, &self.w, &series, self.outputs, dst.as_mut_ptr(), ld, stream) };
+        return unsafe {
+            dispatch((self.groups, nc, series.len()), m, z, road.u, road.stride, tiles, &self.w, &series, self.outputs, dst.as_mut_ptr().cast(), ld, stream)
+        };
         #[cfg(not(target_arch = "x86_64"))]
         unreachable!("FusedPlan::new makes plans only on x86-64");
     }

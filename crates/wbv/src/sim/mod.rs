@@ -24,6 +24,7 @@ use crate::cpu::{selected_path, Path};
 use crate::error::{Result, WbvError};
 use crate::road::RoadInput;
 use nalgebra::{DMatrix, DVector};
+use std::mem::MaybeUninit;
 
 /// Length and sampling of a run.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -171,10 +172,19 @@ impl Simulator {
     /// [`Simulator::output_map`]).
     pub fn run(&self, road: &mut dyn RoadInput, samples: usize, rows: &[usize]) -> Result<TimeResponse> {
         let mut stats = vec![RmsPeak::default(); rows.len()];
-        let data = Columns::build(rows.len(), samples, |buf, ld| {
-            advise_huge_pages(buf);
-            self.drive(road, samples, rows, Destination::Whole(buf, ld, &mut stats))
-        })?;
+        // Written in place, once: the output product fills every element of every block, so
+        // the result is never zeroed first (a pass over memory as long as the run itself; a
+        // zeroed Vec made the stored 8-output run of the benchmark about twice as slow, as the
+        // allocator reuses the last run's memory and must clear it). `Columns::build` checks
+        // that every sample was written whenever debug assertions are on.
+        // SAFETY: `drive` returns Ok only after writing every sample of every output
+        // (`OutputWeights::apply` and the fused pass write every element of each block).
+        let data = unsafe {
+            Columns::build(rows.len(), samples, |buf, ld| {
+                advise_huge_pages(buf);
+                self.drive(road, samples, rows, Destination::Whole(buf, ld, &mut stats))
+            })
+        }?;
         Ok(TimeResponse::of_rows(&self.map, rows, self.dt, samples, data, stats))
     }
 
@@ -195,12 +205,17 @@ impl Simulator {
                 series.extend_from_slice(&block[r * BLOCK_LEN..r * BLOCK_LEN + len]);
             }
         })?;
-        let data = Columns::build(keep.len(), samples, |buf, ld| {
-            for (r, series) in kept.iter().enumerate() {
-                buf[r * ld..r * ld + samples].copy_from_slice(series);
-            }
-            Ok::<(), WbvError>(())
-        })?;
+        // SAFETY: every sample of every kept series is copied in below.
+        let data = unsafe {
+            Columns::build(keep.len(), samples, |buf, ld| {
+                for (r, series) in kept.iter().enumerate() {
+                    for (dst, &v) in buf[r * ld..r * ld + samples].iter_mut().zip(series) {
+                        *dst = MaybeUninit::new(v);
+                    }
+                }
+                Ok::<(), WbvError>(())
+            })
+        }?;
         let response = TimeResponse::of_rows(&self.map, keep, self.dt, samples, data, slot.iter().map(|&s| stats[s]).collect());
         Ok((response, stats))
     }
@@ -223,7 +238,7 @@ impl Simulator {
             _ => None,
         };
         let mut block = match dest {
-            Destination::Blocks(_) => vec![0.0; BLOCK * rows.len()],
+            Destination::Blocks(_) => vec![MaybeUninit::new(0.0); BLOCK * rows.len()],
             Destination::Whole(..) => Vec::new(),
         };
         let mut u = vec![0.0; nc * (BLOCK + 1)];
@@ -248,7 +263,7 @@ impl Simulator {
             // A whole result larger than the L2 cache would not be in cache when read anyway:
             // streamed past it, which saves reading each line before writing it.
             let stream = matches!(&dest, Destination::Whole(data, ..) if std::mem::size_of_val(*data) > STREAM_ABOVE_BYTES);
-            let (out, ld): (&mut [f64], usize) = match &mut dest {
+            let (out, ld): (&mut [MaybeUninit<f64>], usize) = match &mut dest {
                 Destination::Whole(data, ld, _) => (&mut data[k0..], *ld),
                 Destination::Blocks(_) => (&mut block, BLOCK),
             };
@@ -272,11 +287,17 @@ impl Simulator {
                             s.add_reduced(f.sum_sq[r], f.peak[r], done);
                         }
                         if done < len {
-                            s.add(&data[r * ld + k0 + done..r * ld + k0 + len]);
+                            let written = &data[r * ld + k0 + done..r * ld + k0 + len];
+                            // SAFETY: these len − done values have just been written (`apply`).
+                            s.add(unsafe { std::slice::from_raw_parts(written.as_ptr().cast::<f64>(), len - done) });
                         }
                     }
                 }
-                Destination::Blocks(sink) => sink(k0, len, &block),
+                Destination::Blocks(sink) => {
+                    // SAFETY: initialised when made, and only ever written with values since.
+                    let ready = unsafe { std::slice::from_raw_parts(block.as_ptr().cast::<f64>(), block.len()) };
+                    sink(k0, len, ready);
+                }
             }
             k0 += len;
         }
@@ -312,7 +333,7 @@ impl Simulator {
 /// a time costs several times the simulation itself. (A result the allocator takes from its heap
 /// instead leaves that part of the heap so advised; harmless.) Advice only: without it (other
 /// systems, or huge pages off) the run is the same, just slower.
-fn advise_huge_pages(buf: &[f64]) {
+fn advise_huge_pages(buf: &mut [MaybeUninit<f64>]) {
     #[cfg(target_os = "linux")]
     {
         const HUGE: usize = 2 << 20;
@@ -330,9 +351,9 @@ fn advise_huge_pages(buf: &[f64]) {
 
 /// Where the outputs of a run go.
 enum Destination<'a> {
-    /// The whole result (output r's series from `r·ld`), and the r.m.s. and peak of each
-    /// output, gathered as each block is written.
-    Whole(&'a mut [f64], usize, &'a mut [RmsPeak]),
+    /// The whole result, not yet initialised (output r's series from `r·ld`), and the
+    /// r.m.s. and peak of each output, gathered as each block is written.
+    Whole(&'a mut [MaybeUninit<f64>], usize, &'a mut [RmsPeak]),
     /// A block at a time, to a sink.
     Blocks(&'a mut dyn FnMut(usize, usize, &[f64])),
 }

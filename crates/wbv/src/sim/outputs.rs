@@ -8,6 +8,7 @@
 //! never read.
 
 use crate::cpu::Path;
+use std::mem::MaybeUninit;
 
 /// Outputs are formed this many at a time (one AVX-512 register).
 pub(crate) const GROUP: usize = 8;
@@ -88,9 +89,10 @@ impl OutputWeights {
         OutputWeights { coords, w, outputs }
     }
 
-    /// Writes output r of sample i at `dst[r·ld + i]`, i < h.len, and no other element, by the
-    /// copy of `path` (see [`Path::check`]).
-    pub(crate) fn apply(&self, path: Path, h: &History, dst: &mut [f64], ld: usize) {
+    /// Writes output r of sample i at `dst[r·ld + i]`, i < h.len: every one of those elements
+    /// is written (so `dst` may start uninitialised), no other. By the copy of `path` (see
+    /// [`Path::check`]).
+    pub(crate) fn apply(&self, path: Path, h: &History, dst: &mut [MaybeUninit<f64>], ld: usize) {
         assert!(self.outputs == 0 || h.len == 0 || (ld >= h.len && dst.len() >= (self.outputs - 1) * ld + h.len), "destination too short");
         // Bounds checked once here for the whole block.
         let src = h.sources(&self.coords);
@@ -132,7 +134,7 @@ impl OutputWeights {
 /// Samples from..len of the outputs of group g, one at a time: the tiles' remainder, and the
 /// whole product on the portable path. Safe slice code: the bounds checks cost little here.
 #[inline(always)]
-fn tail(ow: &OutputWeights, src: &Sources, g: usize, from: usize, len: usize, dst: &mut [f64], ld: usize) {
+fn tail(ow: &OutputWeights, src: &Sources, g: usize, from: usize, len: usize, dst: &mut [MaybeUninit<f64>], ld: usize) {
     let w = ow.group(g);
     let ns = src.state_coords.len();
     for l in 0..GROUP.min(ow.outputs - g * GROUP) {
@@ -145,13 +147,13 @@ fn tail(ow: &OutputWeights, src: &Sources, g: usize, from: usize, len: usize, ds
             for (k, p) in src.road.iter().enumerate() {
                 y += w[(ns + k) * GROUP + l] * p[i];
             }
-            dst[r * ld + i] = y;
+            dst[r * ld + i].write(y);
         }
     }
 }
 
 /// The portable product: every sample by [`tail`].
-fn apply_plain(ow: &OutputWeights, src: &Sources, len: usize, dst: &mut [f64], ld: usize) {
+fn apply_plain(ow: &OutputWeights, src: &Sources, len: usize, dst: &mut [MaybeUninit<f64>], ld: usize) {
     for g in 0..ow.outputs.div_ceil(GROUP) {
         tail(ow, src, g, 0, len, dst, ld);
     }
@@ -161,7 +163,7 @@ fn apply_plain(ow: &OutputWeights, src: &Sources, len: usize, dst: &mut [f64], l
 /// AVX-512F; every `src` series holds `len` samples; `dst` holds (outputs−1)·ld + len.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx2,fma")]
-unsafe fn apply_avx512(ow: &OutputWeights, src: &Sources, len: usize, dst: &mut [f64], ld: usize) {
+unsafe fn apply_avx512(ow: &OutputWeights, src: &Sources, len: usize, dst: &mut [MaybeUninit<f64>], ld: usize) {
     use std::arch::x86_64::*;
     const TILE: usize = 8;
     for g in 0..ow.outputs.div_ceil(GROUP) {
@@ -187,7 +189,7 @@ unsafe fn apply_avx512(ow: &OutputWeights, src: &Sources, len: usize, dst: &mut 
                     *acc = _mm512_fmadd_pd(_mm512_set1_pd(*q.add(s)), wc, *acc);
                 }
             }
-            store_transposed::<false>(&a, dst.as_mut_ptr().add(g * GROUP * ld + i), ld, outputs);
+            store_transposed::<false>(&a, dst.as_mut_ptr().add(g * GROUP * ld + i).cast(), ld, outputs);
             i += TILE;
         }
         tail(ow, src, g, i, len, dst, ld);
@@ -245,7 +247,7 @@ pub(super) unsafe fn store_transposed<const STREAM: bool>(a: &[std::arch::x86_64
 /// As [`apply_avx512`]; `src` has exactly state coordinates 0..NS and NR road series.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx2,fma")]
-unsafe fn apply_avx512_fixed<const NS: usize, const NR: usize>(ow: &OutputWeights, src: &Sources, len: usize, dst: &mut [f64], ld: usize) {
+unsafe fn apply_avx512_fixed<const NS: usize, const NR: usize>(ow: &OutputWeights, src: &Sources, len: usize, dst: &mut [MaybeUninit<f64>], ld: usize) {
     use std::arch::x86_64::*;
     const TILE: usize = 8;
     let road: [*const f64; NR] = std::array::from_fn(|j| src.road[j].as_ptr());
@@ -272,7 +274,7 @@ unsafe fn apply_avx512_fixed<const NS: usize, const NR: usize>(ow: &OutputWeight
                 }
                 *acc = _mm512_add_pd(x, y);
             }
-            store_transposed::<false>(&a, dst.as_mut_ptr().add(g * GROUP * ld + i), ld, outputs);
+            store_transposed::<false>(&a, dst.as_mut_ptr().add(g * GROUP * ld + i).cast(), ld, outputs);
             i += TILE;
         }
         tail(ow, src, g, i, len, dst, ld);
@@ -283,7 +285,7 @@ unsafe fn apply_avx512_fixed<const NS: usize, const NR: usize>(ow: &OutputWeight
 /// AVX2 and FMA; `src` and `dst` as for [`apply_avx512`].
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-unsafe fn apply_avx2(ow: &OutputWeights, src: &Sources, len: usize, dst: &mut [f64], ld: usize) {
+unsafe fn apply_avx2(ow: &OutputWeights, src: &Sources, len: usize, dst: &mut [MaybeUninit<f64>], ld: usize) {
     use std::arch::x86_64::*;
     const TILE: usize = 4;
     for g in 0..ow.outputs.div_ceil(GROUP) {
@@ -325,7 +327,7 @@ unsafe fn apply_avx2(ow: &OutputWeights, src: &Sources, len: usize, dst: &mut [f
                 ];
                 for (l, yl) in y.iter().enumerate() {
                     if 4 * half + l < outputs {
-                        _mm256_storeu_pd(dst.as_mut_ptr().add((g * GROUP + 4 * half + l) * ld + i), *yl);
+                        _mm256_storeu_pd(dst.as_mut_ptr().add((g * GROUP + 4 * half + l) * ld + i).cast(), *yl);
                     }
                 }
             }
@@ -359,8 +361,10 @@ mod tests {
                 let ow = OutputWeights::new(coords, outputs, weight);
                 assert_eq!(ow.coords, (0..coords).filter(|&c| Some(c) != dropped).collect::<Vec<_>>());
                 for &path in &paths {
-                    let mut dst = vec![f64::NAN; outputs * ld];
+                    let mut dst = vec![MaybeUninit::new(f64::NAN); outputs * ld];
                     ow.apply(path, &h, &mut dst, ld);
+                    // SAFETY: initialised (NaN) from the start.
+                    let dst: Vec<f64> = dst.iter().map(|x| unsafe { x.assume_init() }).collect();
                     for r in 0..outputs {
                         for i in 0..len {
                             let want: f64 = (0..coords).map(|c| weight(c, r) * value(c, i)).sum();

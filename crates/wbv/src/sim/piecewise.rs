@@ -48,6 +48,7 @@ use crate::road::RoadInput;
 use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
 use std::collections::HashMap;
+use std::mem::MaybeUninit;
 use std::sync::{Arc, Mutex};
 use thiserror::Error;
 
@@ -611,7 +612,9 @@ impl PiecewiseSimulator {
         }
         let mut stats = vec![RmsPeak::default(); rows.len()];
         let mut track = Tracker::new(&self.elements);
-        let data = Columns::build(rows.len(), samples, |buf, ld| self.drive(road, samples, rows, buf, ld, &mut stats, &mut track))?;
+        // SAFETY: `drive` returns Ok only after writing every sample of every output: each
+        // segment's outputs are written for all its accepted samples, and segments tile the run.
+        let data = unsafe { Columns::build(rows.len(), samples, |buf, ld| self.drive(road, samples, rows, buf, ld, &mut stats, &mut track)) }?;
         let response = TimeResponse::of_rows(&self.map, rows, self.dt, samples, data, stats);
         let end = (samples.max(1) - 1) as f64 * self.dt;
         let outcome = track.finish(&self.elements, end, self.configurations_built());
@@ -619,7 +622,16 @@ impl PiecewiseSimulator {
     }
 
     #[allow(clippy::too_many_arguments)]
-    fn drive(&self, road: &mut dyn RoadInput, samples: usize, rows: &[usize], data: &mut [f64], ld: usize, stats: &mut [RmsPeak], track: &mut Tracker) -> Result<()> {
+    fn drive(
+        &self,
+        road: &mut dyn RoadInput,
+        samples: usize,
+        rows: &[usize],
+        data: &mut [MaybeUninit<f64>],
+        ld: usize,
+        stats: &mut [RmsPeak],
+        track: &mut Tracker,
+    ) -> Result<()> {
         let (nc, nc1, n) = (self.nc, self.nc + 1, self.n);
         let path = crate::cpu::selected_path();
         let mut u = vec![0.0; nc1 * (BLOCK + 1)];
@@ -627,7 +639,7 @@ impl PiecewiseSimulator {
         let mut slope = vec![0.0; nc * BLOCK];
         let mut hist: Vec<f64> = Vec::new();
         let gld = BLOCK + 1;
-        let mut gbuf = vec![0.0; self.guard_rows.max(1) * gld];
+        let mut gbuf = vec![MaybeUninit::new(0.0); self.guard_rows.max(1) * gld];
         let mut weights: HashMap<u64, OutputWeights> = HashMap::new();
         let mut cfg = self.config(self.default_mask);
         let mut z: Vec<f64> = Vec::new();
@@ -673,7 +685,9 @@ impl PiecewiseSimulator {
                 let event = if self.guard_rows > 0 && steps > 0 {
                     let h = History { state: &hist, width: cfg.width, u: &u[o..], ud: &ud[o..], stride, contacts: nc1, len: seg + 1 };
                     cfg.guard_w.apply(path, &h, &mut gbuf, gld);
-                    self.scan(&cfg, &gbuf, gld, &slope[o..], len, steps, track)
+                    // SAFETY: `apply` wrote rows 0..guard_rows, samples 0..=seg of each.
+                    let g = unsafe { std::slice::from_raw_parts(gbuf.as_ptr().cast::<f64>(), gbuf.len()) };
+                    self.scan(&cfg, g, gld, &slope[o..], len, steps, track)
                 } else {
                     None
                 };
@@ -683,7 +697,9 @@ impl PiecewiseSimulator {
                     let h = History { state: &hist, width: cfg.width, u: &u[o..], ud: &ud[o..], stride, contacts: nc1, len: good };
                     w.apply(path, &h, &mut data[k0 + o..], ld);
                     for (r, s) in stats.iter_mut().enumerate() {
-                        s.add(&data[r * ld + k0 + o..r * ld + k0 + o + good]);
+                        let written = &data[r * ld + k0 + o..r * ld + k0 + o + good];
+                        // SAFETY: these `good` values have just been written (`apply`).
+                        s.add(unsafe { std::slice::from_raw_parts(written.as_ptr().cast::<f64>(), good) });
                     }
                 }
                 match event {

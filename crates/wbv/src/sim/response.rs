@@ -2,19 +2,27 @@
 
 use crate::assembly::OutputKind;
 use crate::cpu::{selected_path, Path};
+use std::mem::MaybeUninit;
 
-/// Samples per cache line.
-const LINE: usize = 8;
+/// One cache line of samples.
+#[derive(Debug, Clone, Copy)]
+#[repr(C, align(64))]
+pub(crate) struct Line([f64; 8]);
+
+/// Samples per [`Line`].
+pub(crate) const LINE: usize = 8;
+
+/// A quiet NaN whose payload no arithmetic produces: what an unwritten sample holds while
+/// debug assertions check [`Columns::build`]'s invariant.
+#[cfg(debug_assertions)]
+const UNWRITTEN: u64 = 0x7ff8_dead_beef_0bad;
 
 /// Equal-length series stored one after another, each starting on a cache line (its stride
-/// rounded up to whole lines) where the allocator allows, so that the fused pass can write them
-/// a line at a time with streaming stores, which skip reading the old contents.
+/// rounded up to whole lines), so that the fused pass can write them a line at a time with
+/// streaming stores, which skip reading the old contents.
 #[derive(Debug, Clone)]
 pub(crate) struct Columns {
-    /// Series r at `data[start + r·ld..][..samples]`.
-    data: Vec<f64>,
-    /// Samples before the first cache line boundary (0 when not known: then no streaming).
-    start: usize,
+    lines: Vec<Line>,
     /// Stride between series, samples (a multiple of LINE).
     ld: usize,
     samples: usize,
@@ -23,23 +31,41 @@ pub(crate) struct Columns {
 impl Columns {
     /// Makes room for `series` series of `samples` each and has `write(buf, ld)` fill them:
     /// series r at `buf[r·ld..r·ld + samples]`.
-    pub(crate) fn build<E>(series: usize, samples: usize, write: impl FnOnce(&mut [f64], usize) -> Result<(), E>) -> Result<Columns, E> {
+    ///
+    /// # Safety
+    /// When `write` returns Ok, it has written every sample of every series.
+    pub(crate) unsafe fn build<E>(series: usize, samples: usize, write: impl FnOnce(&mut [MaybeUninit<f64>], usize) -> Result<(), E>) -> Result<Columns, E> {
         let ld = samples.div_ceil(LINE) * LINE;
-        // Zeroed by the allocator: a large result comes as fresh pages, which the system
-        // hands out zeroed anyway, so this costs no pass over memory of its own. One line
-        // more, to start on a line boundary whatever the allocator's alignment.
-        let mut data = vec![0.0; series * ld + LINE];
-        let start = match data.as_ptr().align_offset(64) {
-            k if k < LINE => k,
-            _ => 0,
-        };
-        write(&mut data[start..start + series * ld], ld)?;
-        Ok(Columns { data, start, ld, samples })
+        let n = series * ld / LINE;
+        let mut lines: Vec<Line> = Vec::with_capacity(n);
+        // SAFETY: the spare capacity is n lines of 8 f64 each, viewed as n·8 uninitialised f64.
+        let buf = unsafe { std::slice::from_raw_parts_mut(lines.spare_capacity_mut().as_mut_ptr().cast::<MaybeUninit<f64>>(), n * LINE) };
+        // The invariant checked wherever debug assertions are on (every test run): each sample
+        // starts as a NaN no arithmetic makes, and none is left once `write` has returned Ok.
+        #[cfg(debug_assertions)]
+        buf.fill(MaybeUninit::new(f64::from_bits(UNWRITTEN)));
+        write(buf, ld)?;
+        #[cfg(debug_assertions)]
+        for r in 0..series {
+            // SAFETY: filled above, so initialised whether or not `write` wrote it.
+            let s = unsafe { std::slice::from_raw_parts(buf[r * ld..].as_ptr().cast::<f64>(), samples) };
+            assert!(s.iter().all(|x| x.to_bits() != UNWRITTEN), "series {r}: sample {} not written", s.iter().position(|x| x.to_bits() == UNWRITTEN).unwrap_or(0));
+        }
+        for r in 0..series {
+            // The padding after each series, so that every line is initialised.
+            buf[r * ld + samples..(r + 1) * ld].fill(MaybeUninit::new(0.0));
+        }
+        // SAFETY: `write` returned Ok, so it wrote every sample of every series, and the
+        // padding was written above: all n lines are initialised.
+        unsafe { lines.set_len(n) };
+        Ok(Columns { lines, ld, samples })
     }
 
     /// Series r.
     fn series(&self, r: usize) -> &[f64] {
-        &self.data[self.start + r * self.ld..][..self.samples]
+        // SAFETY: the lines are initialised f64s, contiguous; the range lies within them.
+        let all = unsafe { std::slice::from_raw_parts(self.lines.as_ptr().cast::<f64>(), self.lines.len() * LINE) };
+        &all[r * self.ld..r * self.ld + self.samples]
     }
 }
 
@@ -213,24 +239,32 @@ pub fn peak(x: &[f64]) -> f64 {
 mod tests {
     use super::*;
 
-    /// Series read back as written, each on a cache line boundary (what lets the fused pass
-    /// stream them).
+    /// A writer that skips a sample is caught wherever debug assertions are on; one that
+    /// writes them all passes.
     #[test]
-    fn columns_start_on_cache_lines() {
-        let c = Columns::build(3, 1003, |buf, ld| {
-            assert_eq!(ld, 1008);
-            for r in 0..3 {
-                for i in 0..1003 {
-                    buf[r * ld + i] = (r * 10_000 + i) as f64;
+    #[cfg(debug_assertions)]
+    fn columns_catch_an_unwritten_sample() {
+        let fill = |skip: Option<(usize, usize)>| {
+            std::panic::catch_unwind(|| {
+                // SAFETY: with debug assertions the buffer is filled before `write`, so a writer
+                // that skips a sample leaves nothing uninitialised, and the check panics before
+                // the lines are taken as written.
+                unsafe {
+                    Columns::build(3, 1003, |buf, ld| {
+                        for r in 0..3 {
+                            for i in (0..1003).filter(|&i| Some((r, i)) != skip) {
+                                buf[r * ld + i] = MaybeUninit::new((r * 10_000 + i) as f64);
+                            }
+                        }
+                        Ok::<(), ()>(())
+                    })
                 }
-            }
-            Ok::<(), ()>(())
-        })
-        .unwrap();
-        for r in 0..3 {
-            let s = c.series(r);
-            assert!((s.as_ptr() as usize).is_multiple_of(64), "series {r} not on a line");
-            assert!(s.iter().enumerate().all(|(i, &x)| x == (r * 10_000 + i) as f64), "series {r}");
+            })
+        };
+        let c = fill(None).unwrap().unwrap();
+        assert!((0..3).all(|r| c.series(r).iter().enumerate().all(|(i, &x)| x == (r * 10_000 + i) as f64)));
+        for skip in [(0, 0), (1, 500), (2, 1002)] {
+            assert!(fill(Some(skip)).is_err(), "missed the unwritten sample {skip:?}");
         }
     }
 
