@@ -174,8 +174,8 @@ impl Simulator {
         let mut stats = vec![RmsPeak::default(); rows.len()];
         // Written in place, once: the output product fills every element of every block, so
         // the result is never zeroed first (a pass over memory as long as the run itself; with
-        // a zeroed Vec the stored 8-output benchmark ran 1.1–1.5× slower, as the allocator
-        // reuses the last run's memory and must clear it). `Columns::build` checks
+        // a zeroed Vec the stored 8-output benchmark ran about 10 % slower at best, up to 1.5×
+        // on a busy host: the allocator reuses the last run's memory and must clear it). `Columns::build` checks
         // that every sample was written whenever debug assertions are on.
         // SAFETY: `drive` returns Ok only after writing every sample of every output
         // (`OutputWeights::apply` and the fused pass write every element of each block).
