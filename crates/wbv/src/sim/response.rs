@@ -1,6 +1,7 @@
 //! Sampled outputs of a run, one series per output, with their names and SI units.
 
 use crate::assembly::OutputKind;
+use crate::cpu::{selected_path, Path};
 use std::mem::MaybeUninit;
 
 /// One cache line of samples.
@@ -10,6 +11,11 @@ pub(crate) struct Line([f64; 8]);
 
 /// Samples per [`Line`].
 pub(crate) const LINE: usize = 8;
+
+/// A quiet NaN whose payload no arithmetic produces: what an unwritten sample holds while
+/// debug assertions check [`Columns::build`]'s invariant.
+#[cfg(debug_assertions)]
+const UNWRITTEN: u64 = 0x7ff8_dead_beef_0bad;
 
 /// Equal-length series stored one after another, each starting on a cache line (its stride
 /// rounded up to whole lines), so that the fused pass can write them a line at a time with
@@ -34,7 +40,17 @@ impl Columns {
         let mut lines: Vec<Line> = Vec::with_capacity(n);
         // SAFETY: the spare capacity is n lines of 8 f64 each, viewed as n·8 uninitialised f64.
         let buf = unsafe { std::slice::from_raw_parts_mut(lines.spare_capacity_mut().as_mut_ptr().cast::<MaybeUninit<f64>>(), n * LINE) };
+        // The invariant checked wherever debug assertions are on (every test run): each sample
+        // starts as a NaN no arithmetic makes, and none is left once `write` has returned Ok.
+        #[cfg(debug_assertions)]
+        buf.fill(MaybeUninit::new(f64::from_bits(UNWRITTEN)));
         write(buf, ld)?;
+        #[cfg(debug_assertions)]
+        for r in 0..series {
+            // SAFETY: filled above, so initialised whether or not `write` wrote it.
+            let s = unsafe { std::slice::from_raw_parts(buf[r * ld..].as_ptr().cast::<f64>(), samples) };
+            assert!(s.iter().all(|x| x.to_bits() != UNWRITTEN), "series {r}: sample {} not written", s.iter().position(|x| x.to_bits() == UNWRITTEN).unwrap_or(0));
+        }
         for r in 0..series {
             // The padding after each series, so that every line is initialised.
             buf[r * ld + samples..(r + 1) * ld].fill(MaybeUninit::new(0.0));
@@ -130,7 +146,7 @@ pub struct RmsPeak {
 impl RmsPeak {
     /// Takes in the next samples.
     pub fn add(&mut self, x: &[f64]) {
-        let (sq, pk) = lane_sums(x);
+        let (sq, pk) = lane_sums(selected_path(), x);
         self.sum_sq += sq.iter().sum::<f64>();
         self.peak = pk.iter().fold(self.peak, |m, &p| m.max(p));
         self.n += x.len();
@@ -160,12 +176,17 @@ impl RmsPeak {
 
 /// Eight running sums of squares and maxima of |x|: eight lanes, so the loop vectorises (one
 /// sum would chain every add) and the sum is split into eight shorter ones (no less accurate).
-fn lane_sums(x: &[f64]) -> ([f64; 8], [f64; 8]) {
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx512f") {
-        // SAFETY: the CPU has AVX-512F.
-        return unsafe { lane_sums_avx512(x) };
+/// By the copy of `path` (see [`Path::check`]); only AVX-512 has its own.
+fn lane_sums(path: Path, x: &[f64]) -> ([f64; 8], [f64; 8]) {
+    match path.check() {
+        // SAFETY: `check` found AVX-512F.
+        #[cfg(target_arch = "x86_64")]
+        Path::Avx512 => unsafe { lane_sums_avx512(x) },
+        _ => lane_sums_portable(x),
     }
+}
+
+fn lane_sums_portable(x: &[f64]) -> ([f64; 8], [f64; 8]) {
     let (mut sq, mut pk) = ([0.0; 8], [0.0f64; 8]);
     for (i, v) in x.iter().enumerate() {
         sq[i % 8] += v * v;
@@ -218,6 +239,35 @@ pub fn peak(x: &[f64]) -> f64 {
 mod tests {
     use super::*;
 
+    /// A writer that skips a sample is caught wherever debug assertions are on; one that
+    /// writes them all passes.
+    #[test]
+    #[cfg(debug_assertions)]
+    fn columns_catch_an_unwritten_sample() {
+        let fill = |skip: Option<(usize, usize)>| {
+            std::panic::catch_unwind(|| {
+                // SAFETY: with debug assertions the buffer is filled before `write`, so a writer
+                // that skips a sample leaves nothing uninitialised, and the check panics before
+                // the lines are taken as written.
+                unsafe {
+                    Columns::build(3, 1003, |buf, ld| {
+                        for r in 0..3 {
+                            for i in (0..1003).filter(|&i| Some((r, i)) != skip) {
+                                buf[r * ld + i] = MaybeUninit::new((r * 10_000 + i) as f64);
+                            }
+                        }
+                        Ok::<(), ()>(())
+                    })
+                }
+            })
+        };
+        let c = fill(None).unwrap().unwrap();
+        assert!((0..3).all(|r| c.series(r).iter().enumerate().all(|(i, &x)| x == (r * 10_000 + i) as f64)));
+        for skip in [(0, 0), (1, 500), (2, 1002)] {
+            assert!(fill(Some(skip)).is_err(), "missed the unwritten sample {skip:?}");
+        }
+    }
+
     #[test]
     fn rms_and_peak_of_pieces_equal_those_of_the_whole() {
         let x: Vec<f64> = (0..1003).map(|i| ((i * 37) % 101) as f64 - 50.0).collect();
@@ -235,5 +285,20 @@ mod tests {
         let mut y = x.clone();
         y[5] = f64::NAN;
         assert_eq!(peak(&y), 50.0);
+    }
+
+    /// Every copy of the lane sums this CPU runs against the portable one (exact squares and
+    /// sums here, so equal), with a NaN and a tail that is not a whole line.
+    #[test]
+    fn every_path_sums_like_the_portable_one() {
+        let mut x: Vec<f64> = (0..1003).map(|i| ((i * 37) % 101) as f64 * 0.5 - 25.0).collect();
+        x[9] = f64::NAN;
+        let want = lane_sums_portable(&x);
+        assert!(want.0[1].is_nan() && !want.1[1].is_nan());
+        let same = |a: [f64; 8], b: [f64; 8]| a.iter().zip(&b).all(|(p, q)| p == q || (p.is_nan() && q.is_nan()));
+        for path in crate::cpu::paths_under_test("lane sums") {
+            let got = lane_sums(path, &x);
+            assert!(same(got.0, want.0) && same(got.1, want.1), "{path:?}: {got:?} vs {want:?}");
+        }
     }
 }
