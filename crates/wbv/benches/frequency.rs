@@ -71,10 +71,10 @@ fn tractor(c: &mut Criterion) {
     let road = RandomRoad { profile: Iso8608::class(RoadClass::D), speed_mps: 3.0, tracks: TrackCorrelation::Independent, spectrum: RoadSpectrum::FirstOrder };
     let geom = RoadGeometry::new(&model, 3.0).unwrap();
     let grid = FrequencyGrid::default_for(&road, &sys);
-    c.bench_function("tractor, three seat axes weighted (Wd, Wd, Wk), random road by frequency integral (default grid)", |b| {
+    c.bench_function("tractor 3 seat axes (Wd Wd Wk), random road, integral", |b| {
         b.iter(|| black_box(random_response_integral(&sys, &map, &rows, &weighted, road, geom.clone(), DelayModel::Exact, grid).unwrap()))
     });
-    c.bench_function("tractor, three seat axes weighted (Wd, Wd, Wk), random road by Lyapunov, Padé 4", |b| {
+    c.bench_function("tractor 3 seat axes (Wd Wd Wk), random road, Lyapunov Pade 4", |b| {
         b.iter(|| black_box(random_response_lyapunov(&sys, &map, &rows, &weighted, road, &geom, 4).unwrap()))
     });
 }

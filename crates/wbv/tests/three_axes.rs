@@ -532,3 +532,28 @@ fn the_optimiser_s_three_axis_metrics_equal_the_frequency_domain_and_the_standar
         }
     }
 }
+
+#[test]
+fn a_stiff_bushing_leaves_the_tractor_on_the_modal_stepper_which_equals_the_dense_one() {
+    // The front pivot's 5e6 N/m bushing made the raw eigenvectors ill-conditioned (momenta and
+    // displacements orders of magnitude apart); balanced, the modes are well conditioned.
+    let m = presets::load("saravanan-tractor", &[]).unwrap();
+    let sys = LinearSystem::assemble(&m).unwrap();
+    let (modal, dense) = (Simulator::new(&sys, 1000.0), Simulator::new_dense(&sys, 1000.0));
+    assert!(modal.is_modal(), "the tractor is stepped in modal coordinates");
+    let rows: Vec<usize> = (0..modal.output_map().names.len()).collect();
+    let run = |sim: &Simulator| {
+        let random = RandomProfile::new(Iso8608::class(RoadClass::D), 3, TrackRelation::Independent, 256).unwrap();
+        let mut road = ProfileRoad::new(&m, Box::new(random), 3.0, 10.0).unwrap();
+        sim.run(&mut road as &mut dyn RoadInput, 10_000, &rows).unwrap()
+    };
+    let (a, b) = (run(&modal), run(&dense));
+    for i in 0..rows.len() {
+        let (x, y) = (a.series(i), b.series(i));
+        let scale = amax(y);
+        let err = x.iter().zip(y).map(|(p, q)| (p - q).abs()).fold(0.0, f64::max);
+        // A link between two bodies is the difference of their motions: 1e-8 of its own scale
+        // leaves room for that cancellation (the modal stepper promises 1e-6).
+        assert!(err <= 1e-8 * scale.max(1e-300), "{} {:?}: {err:e} of {scale:e}", a.names[i], a.kinds[i]);
+    }
+}

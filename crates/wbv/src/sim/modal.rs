@@ -22,29 +22,78 @@ pub struct Modes {
     pub w: DMatrix<C64>,
 }
 
+/// Diagonal scaling D (powers of two) that balances the rows and columns of A (Parlett and
+/// Reinsch, as LAPACK's gebal without permutation): D⁻¹·A·D has rows and columns of like norm.
+fn balance(a: &DMatrix<f64>) -> Vec<f64> {
+    let n = a.nrows();
+    let mut d = vec![1.0f64; n];
+    for _ in 0..32 {
+        let mut converged = true;
+        for i in 0..n {
+            let (mut c, mut r) = (0.0, 0.0);
+            for j in (0..n).filter(|&j| j != i) {
+                c += (a[(j, i)] * d[i] / d[j]).abs();
+                r += (a[(i, j)] * d[j] / d[i]).abs();
+            }
+            if c == 0.0 || r == 0.0 {
+                continue;
+            }
+            let mut f = 1.0;
+            let s = c + r;
+            let (mut c2, mut r2) = (c, r);
+            while c2 < r2 / 2.0 {
+                c2 *= 2.0;
+                r2 /= 2.0;
+                f *= 2.0;
+            }
+            while c2 >= r2 * 2.0 {
+                c2 /= 2.0;
+                r2 *= 2.0;
+                f /= 2.0;
+            }
+            if c2 + r2 < 0.95 * s {
+                converged = false;
+                d[i] *= f;
+            }
+        }
+        if converged {
+            break;
+        }
+    }
+    d
+}
+
 impl Modes {
     /// Diagonalises A. Returns None when A is defective or badly conditioned (repeated roots,
     /// critical damping), in which case the caller steps the dense form instead.
     pub fn new(a: &DMatrix<f64>) -> Option<Modes> {
         let ns = a.nrows();
-        let fa = faer::Mat::<f64>::from_fn(ns, ns, |i, j| a[(i, j)]);
+        // Balanced first (A = D·Ab·D⁻¹ with D diagonal powers of two, exact in floating point):
+        // displacements (m) and momenta (N·s) differ by orders of magnitude in a stiff mode (a
+        // 5e6 N/m bushing), which makes V ill-conditioned in the raw state without any physical
+        // near-defect. The condition test below is on the balanced eigenvectors, where rounding
+        // acts; V = D·Vb and V⁻¹ = Vb⁻¹·D⁻¹ carry the scaling exactly.
+        let d = balance(a);
+        let fa = faer::Mat::<f64>::from_fn(ns, ns, |i, j| a[(i, j)] * d[j] / d[i]);
         let eig = fa.eigen().ok()?;
         let (u, s) = (eig.U(), eig.S());
         let s = s.column_vector();
         let lam: Vec<C64> = (0..ns).map(|j| C64::new(s[j].re, s[j].im)).collect();
-        let v = DMatrix::<C64>::from_fn(ns, ns, |i, j| {
+        let vb = DMatrix::<C64>::from_fn(ns, ns, |i, j| {
             let x = u[(i, j)];
             C64::new(x.re, x.im)
         });
-        let vinv = v.clone().try_inverse()?;
+        let vbinv = vb.clone().try_inverse()?;
         // A defective or nearly defective A (repeated roots, critical damping) shows as a
         // nearly singular V: refuse when its condition number (Frobenius) passes 1e8, so that
         // rounding amplified by it stays far below the accuracy the tests ask (1e-6).
         let norm = |m: &DMatrix<C64>| m.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
-        let cond = norm(&v) * norm(&vinv);
+        let cond = norm(&vb) * norm(&vbinv);
         if !(cond.is_finite() && cond < 1e8) {
             return None;
         }
+        let v = DMatrix::<C64>::from_fn(ns, ns, |i, j| vb[(i, j)] * d[i]);
+        let vinv = DMatrix::<C64>::from_fn(ns, ns, |i, j| vbinv[(i, j)] / d[j]);
         let scale: f64 = lam.iter().map(|l| l.norm()).fold(0.0, f64::max).max(1.0);
         let mut keep = Vec::new();
         let mut weight = Vec::new();
