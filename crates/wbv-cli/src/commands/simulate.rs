@@ -78,7 +78,13 @@ impl RoadArgs {
             let summary = RoadSummary {
                 kind: "sine",
                 description: road.describe(),
-                spec: format!("sine:amplitude={},wavelength={},phase=0,right_phase={}", spec.amplitude_m, spec.wavelength_m, self.right_phase),
+                spec: wbv::road::SineProfile {
+                    amplitude_m: spec.amplitude_m,
+                    wavelength_m: spec.wavelength_m,
+                    left_phase_rad: 0.0,
+                    right_phase_rad: spec.right_phase_rad,
+                }
+                .canonical(),
                 amplitude_m: Some(spec.amplitude_m),
                 wavelength_m: Some(spec.wavelength_m),
                 speed_mps: spec.speed_mps,

@@ -2,11 +2,12 @@
 //!
 //! A path is `ITEM.FIELD`, where ITEM is the name of a body, link or contact (a link without an
 //! explicit name is `upper-lower`), e.g. `seat-body.k=3000`, `head.mass=4.5`,
-//! `body.pitch_inertia=3500`, `front.x=1.2`. Values are SI numbers, or text for text fields.
+//! `body.pitch_inertia=3500`, `front.x=1.2`, `seat-body.lower_at.z=0.7`, `body.sway=true`.
+//! Values are SI numbers, `true`/`false` for freedoms, or text for text fields.
 
 use crate::error::{Result, WbvError};
 
-const BODY_FIELDS: &[&str] = &["mass", "pitch_inertia", "roll_inertia", "symbol", "coordinate", "note"];
+const BODY_FIELDS: &[&str] = &["mass", "pitch_inertia", "roll_inertia", "yaw_inertia", "surge", "sway", "symbol", "coordinate", "note"];
 const LINK_FIELDS: &[&str] = &[
     "k",
     "c",
@@ -15,10 +16,13 @@ const LINK_FIELDS: &[&str] = &[
     "k_symbol",
     "c_symbol",
     "note",
+    "axis",
     "upper_at.x",
     "upper_at.y",
+    "upper_at.z",
     "lower_at.x",
     "lower_at.y",
+    "lower_at.z",
     "contact",
     "stops.extension",
     "stops.compression",
@@ -39,9 +43,11 @@ pub fn apply(table: &mut toml::Table, set: &str) -> Result<String> {
     let Some((item, field)) = path.split_once('.') else {
         return Err(err(path, "expected ITEM.FIELD, e.g. seat-body.k".into()));
     };
-    let value = match value.parse::<f64>() {
-        Ok(v) => toml::Value::Float(v),
-        Err(_) => toml::Value::String(value.to_string()),
+    let value = match (value.parse::<f64>(), value) {
+        (Ok(v), _) => toml::Value::Float(v),
+        (Err(_), "true") => toml::Value::Boolean(true),
+        (Err(_), "false") => toml::Value::Boolean(false),
+        (Err(_), _) => toml::Value::String(value.to_string()),
     };
     let mut names = Vec::new();
     for (array, fields) in [("body", BODY_FIELDS), ("link", LINK_FIELDS), ("contact", CONTACT_FIELDS)] {

@@ -144,6 +144,18 @@ pub struct SineProfile {
 }
 
 impl SineProfile {
+    /// The inline road form with every parameter written out, phases in degrees:
+    /// `sine:amplitude=A,wavelength=L,phase=P,right_phase=R`.
+    pub fn canonical(&self) -> String {
+        format!(
+            "sine:amplitude={},wavelength={},phase={},right_phase={}",
+            self.amplitude_m,
+            self.wavelength_m,
+            self.left_phase_rad.to_degrees(),
+            self.right_phase_rad.to_degrees()
+        )
+    }
+
     /// This profile driven at `speed_mps` in the paper's sine form: the right track's phase
     /// relative to the left (the left track's own phase only moves the time origin).
     pub fn at_speed(&self, speed_mps: f64) -> SineSpec {

@@ -86,13 +86,7 @@ impl Term {
     /// The term in inline form with every parameter written out.
     pub fn canonical(&self) -> String {
         match self {
-            Term::Sine(s) => format!(
-                "sine:amplitude={},wavelength={},phase={},right_phase={}",
-                s.amplitude_m,
-                s.wavelength_m,
-                s.left_phase_rad.to_degrees(),
-                s.right_phase_rad.to_degrees()
-            ),
+            Term::Sine(s) => s.canonical(),
             Term::Chirp(c) => format!(
                 "chirp:amplitude={},from={},to={},length={},right_phase={}",
                 c.amplitude_m,
