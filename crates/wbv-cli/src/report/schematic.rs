@@ -24,18 +24,7 @@ struct Place {
 pub fn schematic_svg(model: &Model, link_symbols: &[String]) -> String {
     let nb = model.bodies.len();
     let nc = model.contacts.len();
-    // Levels: contacts 0, a body one above the highest thing it rests on.
-    let mut level = vec![1usize; nb];
-    for _ in 0..nb + 1 {
-        for l in &model.links {
-            let Some(u) = model.body_index(&l.upper) else { continue };
-            let below = match model.lower_end(l) {
-                Some(LowerEnd::Body(b)) => level[b],
-                _ => 0,
-            };
-            level[u] = level[u].max(below + 1).min(nb + 1);
-        }
-    }
+    let level = super::views::levels(model);
     // Horizontal positions: contacts where they are; a body where its links put it.
     let cx: Vec<f64> = model.contacts.iter().enumerate().map(|(i, c)| c.x.unwrap_or(i as f64 * 1.0)).collect();
     let track_y = |j: usize| if model.contacts[j].track == wbv::model::Track::Right { -1.0 } else { 1.0 };

@@ -76,7 +76,7 @@ pub struct Geometry {
 
 /// Levels in the network, as the schematic counts them: contacts 0, a body one above the highest
 /// thing it rests on (capped, so a loop of links cannot run away).
-fn levels(model: &Model) -> Vec<usize> {
+pub(super) fn levels(model: &Model) -> Vec<usize> {
     let nb = model.bodies.len();
     let mut level = vec![1usize; nb];
     for _ in 0..nb + 1 {
