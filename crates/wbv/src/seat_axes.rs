@@ -54,9 +54,9 @@ pub fn seat_axes(sys: &LinearSystem, map: &OutputMap) -> Vec<SeatAxis> {
 pub fn seat_axes_note(sys: &LinearSystem) -> Option<String> {
     let s: &SeatAxesMap = sys.seat_axes.as_ref()?;
     let still: Vec<&str> = ["x", "y"].iter().enumerate().filter(|(i, _)| !s.moves(*i)).map(|(_, a)| *a).collect();
-    let missing = match still.len() {
-        0 => String::new(),
-        _ => format!("; the seat cannot move along {} in this model, so {} not assessed", still.join(" or "), if still.len() == 1 { "it is" } else { "they are" }),
-    };
-    Some(format!("Seat axes: {}{missing}.", s.basis))
+    Some(match still.len() {
+        0 => format!("Seat axes: {}.", s.basis),
+        1 => format!("Seat axes: {}; the seat cannot move along {} in this model, so it is not assessed.", s.basis, still[0]),
+        _ => "Seat axes: z only: nothing under the seat pitches, rolls, surges or sways in this model, so its x and y are not assessed.".to_string(),
+    })
 }
