@@ -4,6 +4,7 @@
 //! formats, tables, JSON and output folders live here; physics does not.
 
 mod commands;
+mod outcome;
 mod output;
 mod plot;
 mod render;

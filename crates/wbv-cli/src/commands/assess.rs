@@ -2,14 +2,14 @@
 //! [--position P] [--purpose health|comfort] [--weighting z=Wk]… [--hours H] [--json] [--out DIR]`:
 //! ISO 2631-1 assessment of a measured record, streamed block by block (constant memory).
 
+pub use crate::outcome::assess::Summary;
 use crate::output::{create_file, out_help, print_json, print_written, with_output, write_json, OutputArgs};
 use crate::render::assessment::assessment_text;
 use anyhow::{bail, Context, Result};
 use clap::Args;
-use serde::Serialize;
 use std::io::Write;
 use std::path::{Path, PathBuf};
-use wbv_iso2631::assessment::{Assessment, Assessor, AxisSpec, AxisTrace, DeclaredUnits, Setup, ShockRequest};
+use wbv_iso2631::assessment::{Assessor, AxisSpec, DeclaredUnits, Setup, ShockRequest};
 use wbv_iso2631::record::{parse_mapping, CsvOptions, CsvRecord, RecordSource, TimeUnit, Units, WavOptions, WavRecord, TIME_COLUMN_NAMES};
 use wbv_iso2631::{Axis, Position, Purpose, Weighting};
 
@@ -88,24 +88,6 @@ pub struct AssessArgs {
     pub days_per_year: Option<f64>,
     #[command(flatten)]
     pub output: OutputArgs,
-}
-
-/// Everything `wbv assess` reports: the record, and its assessment at the top level
-/// (docs/assessment.md).
-#[derive(Serialize)]
-pub struct Summary {
-    /// The record's path as given.
-    pub file: String,
-    /// "csv" or "wav".
-    pub format: &'static str,
-    /// Samples per axis.
-    pub samples: u64,
-    /// The assessment, its fields at the top level.
-    #[serde(flatten)]
-    pub assessment: Assessment,
-    /// What the report draws of each axis (gathered only with --out).
-    #[serde(skip)]
-    pub traces: Vec<AxisTrace>,
 }
 
 fn is_wav(path: &Path) -> bool {

@@ -1,12 +1,11 @@
 //! `wbv simulate MODEL [road] [--duration S] [--rate HZ] [--set P=V]… [--nonlinear] [--out DIR] [--json]`.
 
-use super::nonlinear::NonlinearSummary;
+pub use crate::outcome::simulation::{DofSummary, LinkSummary, Outcome, RoadSummary, Summary};
 use crate::output::{out_help, print_json, print_written, with_output, write_json, OutputArgs};
+pub use crate::render::simulation::{dof_table, iso_text, ExtraColumn};
 use crate::report::simulation::{simulation_report, PaperTable};
-use crate::table::Table;
 use anyhow::{Context, Result};
 use clap::Args;
-use serde::Serialize;
 use std::io::Write;
 use std::path::Path;
 use wbv::assembly::OutputKind;
@@ -173,96 +172,6 @@ pub struct SimulateArgs {
     /// With --out, also write PNG copies of the plots.
     #[arg(long, requires = "out")]
     pub png: bool,
-}
-
-/// r.m.s. and peak of one DOF, SI units.
-#[derive(Serialize)]
-pub struct DofSummary {
-    pub name: String,
-    /// Unit of the acceleration figures (m/s² or rad/s²).
-    pub acceleration_unit: &'static str,
-    pub rms_acceleration: f64,
-    pub peak_acceleration: f64,
-    pub rms_velocity: f64,
-    pub rms_displacement: f64,
-    pub peak_displacement: f64,
-}
-
-/// r.m.s. and peak of one link's deflection (m) and force (N).
-#[derive(Serialize)]
-pub struct LinkSummary {
-    pub name: String,
-    pub rms_deflection: f64,
-    pub peak_deflection: f64,
-    pub rms_force: f64,
-    pub peak_force: f64,
-}
-
-/// The road as used, SI units.
-#[derive(Serialize)]
-pub struct RoadSummary {
-    /// sine, chirp, iso8608, bump, pothole, step, csv, or sum (several terms).
-    pub kind: &'static str,
-    pub description: String,
-    /// The road in `--road` form with every parameter written out (seed, tracks, …).
-    pub spec: String,
-    /// Sine roads only.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub amplitude_m: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub wavelength_m: Option<f64>,
-    pub speed_mps: f64,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub frequency_hz: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub right_phase_deg: Option<f64>,
-    /// Delay of each contact behind the front one, s.
-    pub contact_delays_s: Vec<(String, f64)>,
-    /// Track of each contact (left or right).
-    pub contact_tracks: Vec<(String, String)>,
-    /// How the run starts on this road, for the notes.
-    #[serde(skip)]
-    pub start_note: String,
-    /// Whether this is wbv's default excitation (an assumption: the paper gives none).
-    pub is_wbv_default: bool,
-}
-
-/// Everything `wbv simulate` reports.
-#[derive(Serialize)]
-pub struct Summary {
-    pub model: String,
-    pub duration_s: f64,
-    pub rate_hz: f64,
-    /// How the state was stepped: "modal" or "dense" exact discretisation.
-    pub stepper: &'static str,
-    pub road: RoadSummary,
-    pub dofs: Vec<DofSummary>,
-    pub links: Vec<LinkSummary>,
-    /// The body whose surface ISO 2631 judges (model.seat), if any.
-    pub seat: Option<String>,
-    /// The ISO 2631 assessment of the seat surface (docs/assessment.md); null when the model
-    /// has no seat or the run cannot be assessed (see `notes`). Its findings of kind `model`
-    /// say where the linear answer stops holding.
-    pub iso2631: Option<Assessment>,
-    /// A `--nonlinear` run's tyre flights and end-stop impacts (docs/nonlinear.md); absent from
-    /// linear runs.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub nonlinear: Option<NonlinearSummary>,
-    /// Whether a linear answer holds: smallest total tyre loads, largest travels of links with
-    /// stops, and the warnings (docs/nonlinear.md); absent from `--nonlinear` runs and when the
-    /// model has no static equilibrium to judge from.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub linear_validity: Option<LinearValidity>,
-    /// Sources, corrections and assumptions of the model and the run.
-    pub notes: Vec<String>,
-}
-
-/// A finished simulation with its summary.
-pub struct Outcome {
-    /// The model as simulated (after --set).
-    pub model: Model,
-    pub response: TimeResponse,
-    pub summary: Summary,
 }
 
 /// Validates, simulates and summarises: the part shared by `wbv simulate` and `wbv run`. With
@@ -443,49 +352,6 @@ fn model_notes(model: &Model, road_args: &RoadArgs, road: &str) -> Vec<String> {
         notes.push(format!("Assumption (wbv): {why}; wbv's default road (docs/models.md §6) is used: {road}."));
     }
     notes
-}
-
-/// An extra column of the per-DOF table: its heading and its cell for a DOF name (`None`: –);
-/// `wbv run` puts the paper's Table 2 beside wbv's figures.
-pub type ExtraColumn<'a> = (&'a str, &'a dyn Fn(&str) -> Option<String>);
-
-/// The columns of a DOF's row, for the terminal and the report.
-pub const DOF_COLUMNS: [&str; 5] = ["DOF", "r.m.s. acceleration", "peak acceleration", "unit", "r.m.s. displacement (m or rad)"];
-
-/// A DOF's row under [`DOF_COLUMNS`]: one formatting for the terminal and the report.
-pub fn dof_cells(d: &DofSummary) -> Vec<String> {
-    vec![
-        d.name.clone(),
-        format!("{:.4}", d.rms_acceleration),
-        format!("{:.4}", d.peak_acceleration),
-        d.acceleration_unit.to_string(),
-        format!("{:.3e}", d.rms_displacement),
-    ]
-}
-
-/// The per-DOF table (the paper's Table 2 form), with an optional extra column.
-pub fn dof_table(summary: &Summary, extra: Option<ExtraColumn>) -> String {
-    let mut header: Vec<String> = DOF_COLUMNS.iter().map(|c| c.to_string()).collect();
-    if let Some((h, _)) = extra {
-        header.push(h.to_string());
-    }
-    let mut t = Table::new(header);
-    for d in &summary.dofs {
-        let mut row = dof_cells(d);
-        if let Some((_, f)) = extra {
-            row.push(f(&d.name).unwrap_or_else(|| "–".into()));
-        }
-        t.row(row);
-    }
-    t.render()
-}
-
-/// The ISO 2631-1 block for people.
-pub fn iso_text(summary: &Summary) -> String {
-    match &summary.iso2631 {
-        None => "ISO 2631-1: not assessed (see notes).\n".into(),
-        Some(a) => crate::render::assessment::assessment_text(a, &format!("Seat surface ('{}')", summary.seat.as_deref().unwrap_or("seat"))),
-    }
 }
 
 /// Writes summary.json, the SVG plots and report.html into `dir`, timeseries.csv with `series`
@@ -711,13 +577,13 @@ pub fn print_human(summary: &Summary, extra: Option<ExtraColumn>) {
     print!("{}", dof_table(summary, extra));
     println!();
     if let Some(n) = &summary.nonlinear {
-        print!("{}", super::nonlinear::outcome_text(n));
+        print!("{}", crate::render::nonlinear::outcome_text(n));
         println!();
     }
     // With an assessment the model's findings come with it, before the verdict.
     if summary.iso2631.is_none() {
         if let Some(v) = &summary.linear_validity {
-            print!("{}", super::nonlinear::validity_text(v));
+            print!("{}", crate::render::nonlinear::validity_text(v));
         }
         for w in summary.nonlinear.iter().flat_map(|n| &n.sag_warnings) {
             println!("warning: {}", w.message());

@@ -2,3 +2,6 @@
 
 pub mod assessment;
 pub mod modes;
+pub mod nonlinear;
+pub mod seat_test;
+pub mod simulation;

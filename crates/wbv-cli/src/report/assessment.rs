@@ -3,7 +3,7 @@
 //! report of a measured record and of a simulation; they render only the data they are given.
 
 use super::{esc, table, zone_chart, Figures, Report};
-use crate::commands::assess::Summary;
+use crate::outcome::assess::Summary;
 use crate::plot::{Chart, Scale, Series};
 use crate::render::assessment::{axis_cells, hours, AXIS_COLUMNS};
 use anyhow::Result;

@@ -3,8 +3,9 @@
 //! the damping test. It renders only what the outcome holds.
 
 use super::{esc, table, Figures, Report};
-use crate::commands::seat_test::{crop, target_on, SeatTestOutcome};
+use crate::outcome::seat_test::SeatTestOutcome;
 use crate::plot::{Chart, Scale, Series};
+use crate::render::seat_test::{crop, target_on};
 use anyhow::Result;
 use std::fmt::Write;
 

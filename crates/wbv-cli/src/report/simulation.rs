@@ -2,7 +2,7 @@
 
 pub use super::Figure;
 use super::{esc, inline_svg, schematic::schematic_svg, table, Figures, Report};
-use crate::commands::simulate::Outcome;
+use crate::outcome::simulation::Outcome;
 use crate::plot::{Chart, Scale, Series};
 use anyhow::Result;
 use std::fmt::Write;
@@ -177,7 +177,7 @@ pub fn simulation_report(outcome: &Outcome, facts: &ModelFacts, paper: Option<Pa
     rep.section("time-histories", "Acceleration against time", b);
 
     // r.m.s. table, beside Table 2 for the paper's presets.
-    let mut header = crate::commands::simulate::DOF_COLUMNS.to_vec();
+    let mut header = crate::render::simulation::DOF_COLUMNS.to_vec();
     if paper.is_some() {
         header.push("paper Table 2 r.m.s. (m/s²)");
     }
@@ -185,7 +185,7 @@ pub fn simulation_report(outcome: &Outcome, facts: &ModelFacts, paper: Option<Pa
         .dofs
         .iter()
         .map(|d| {
-            let mut row = crate::commands::simulate::dof_cells(d);
+            let mut row = crate::render::simulation::dof_cells(d);
             if let Some(p) = &paper {
                 row.push(p.rows.iter().find(|(n, _)| *n == d.name).map(|(_, a)| format!("{a:.2}")).unwrap_or_else(|| "–".into()));
             }
@@ -201,7 +201,7 @@ pub fn simulation_report(outcome: &Outcome, facts: &ModelFacts, paper: Option<Pa
     // Tyres in the air and end-stop impacts (a nonlinear run), or where the linear answer
     // stops holding when no assessment carries it as findings.
     let validity = if sum.iso2631.is_none() { sum.linear_validity.as_ref() } else { None };
-    if let Some((title, b)) = crate::commands::nonlinear::report_section(sum.nonlinear.as_ref(), validity) {
+    if let Some((title, b)) = crate::render::nonlinear::report_section(sum.nonlinear.as_ref(), validity) {
         rep.section("nonlinear", title, b);
     }
 
