@@ -751,27 +751,44 @@ impl PiecewiseSimulator {
             let (d0, d1) = (&g[r0 * gld..], &g[(r0 + 1) * gld..]);
             let d2 = if e.c > 0.0 { &g[(r0 + 2) * gld..] } else { d1 };
             let (rc1, rc2) = (&cfg.guard_r[r0 + 1], &cfg.guard_r[(r0 + 2).min(cfg.guard_r.len() - 1)]);
-            let rterm = |rc: &[f64], i: usize| -> f64 { rc.iter().enumerate().map(|(j, c)| c * slope[j * slope_ld + i]).sum() };
+            // A link off the road (the seat's) has no weight on the slopes: its terms are zero,
+            // not summed.
+            let (z1, z2) = (rc1.iter().all(|&c| c == 0.0), rc2.iter().all(|&c| c == 0.0));
+            let rterm = |rc: &[f64], zero: bool, i: usize| -> f64 {
+                if zero {
+                    0.0
+                } else {
+                    rc.iter().enumerate().map(|(j, c)| c * slope[j * slope_ld + i]).sum()
+                }
+            };
             let (sg, off) = (e.sign, e.offset);
             let tol = 1e-12 * (off.abs() + 1e-6);
             let ftol = tol * e.k;
             let mut peak = 0.0f64;
             for i in 0..first {
-                let r1 = rterm(rc1, i);
+                let r1 = rterm(rc1, z1, i);
                 let (sa, sb) = (sg * d0[i] + off, sg * d0[i + 1] + off);
                 let (va, vb) = (sg * (d1[i] + r1), sg * (d1[i + 1] + r1));
                 let suspect = if e.c > 0.0 {
-                    let r2 = rterm(rc2, i);
-                    let (aa, ab) = (sg * (d2[i] + r2), sg * (d2[i + 1] + r2));
-                    let (fa, fb) = (e.k * sa + e.c * va, e.k * sb + e.c * vb);
-                    let (fva, fvb) = (e.k * va + e.c * aa, e.k * vb + e.c * ab);
+                    // The force's values and slopes, formed only where they are read.
+                    let force = || {
+                        let r2 = rterm(rc2, z2, i);
+                        let (aa, ab) = (sg * (d2[i] + r2), sg * (d2[i + 1] + r2));
+                        let (fa, fb) = (e.k * sa + e.c * va, e.k * sb + e.c * vb);
+                        let (fva, fvb) = (e.k * va + e.c * aa, e.k * vb + e.c * ab);
+                        (fa, fva, fb, fvb)
+                    };
                     if engaged {
+                        let (fa, fva, fb, fvb) = force();
                         peak = peak.max(-fa);
                         // Leaves when its gap opens or its force turns round.
                         exceeds(sa, va, sb, vb, h, tol) || exceeds(fa, fva, fb, fvb, h, ftol)
                     } else {
                         // Engages when both gap and force are negative.
-                        exceeds(-sa, -va, -sb, -vb, h, tol) && exceeds(-fa, -fva, -fb, -fvb, h, ftol)
+                        exceeds(-sa, -va, -sb, -vb, h, tol) && {
+                            let (fa, fva, fb, fvb) = force();
+                            exceeds(-fa, -fva, -fb, -fvb, h, ftol)
+                        }
                     }
                 } else if engaged {
                     peak = peak.max(-e.k * sa);
@@ -965,6 +982,11 @@ impl PiecewiseSimulator {
             for (e, fs) in self.elements.iter().zip(&polys) {
                 for (k, f) in fs.iter().enumerate() {
                     let tol = 1e-12 * (e.offset.abs() + 1e-6) * if k == 1 { e.k } else { 1.0 };
+                    // A gap or force that provably stays clear of zero over the whole span has
+                    // no root for the search to find: skip the search (its answer is None).
+                    if clear_of_zero(f, span, tol) {
+                        continue;
+                    }
                     if let Some(t) = first_root(f, start, best.unwrap_or(span), tol) {
                         best = Some(best.map_or(t, |b: f64| b.min(t)));
                     }
@@ -1049,6 +1071,29 @@ fn eval_d(p: &[f64], t: f64) -> f64 {
     p.iter().enumerate().skip(1).rev().fold(0.0, |acc, (j, c)| acc * t + j as f64 * c)
 }
 
+/// Whether polynomial p (in τ ≥ 0) keeps the sign of p(0), more than `tol` from zero, at every
+/// τ in [0, span] as [`eval`] computes it: |p₀| exceeds Σ_{j≥1}|p_j|·span^j (the most the other
+/// terms can move it, span widened by 1e-12 for the rounding of the search's abscissae), the
+/// tolerance, and a margin of 1e-10 of Σ|p_j|·span^j for Horner's rounding (at most about
+/// 2·degree·ε of it). Then every value a search in [0, span] computes has p₀'s sign and exceeds
+/// the tolerance, so [`first_root`] over any part of the span finds nothing: skipping it changes
+/// no answer.
+fn clear_of_zero(p: &[f64], span: f64, tol: f64) -> bool {
+    let Some((&p0, rest)) = p.split_first() else {
+        return false;
+    };
+    let s = span * (1.0 + 1e-12);
+    // A span beyond 1 s would let Horner's underflow grow; no step is that long in practice.
+    if s.is_nan() || s > 1.0 {
+        return false;
+    }
+    // Σ_{j≥1}|p_j|·s^j by Horner on the magnitudes (relative rounding within the margin,
+    // underflow only ever below 1e-300 absolute).
+    let moved = s * rest.iter().rev().fold(0.0, |acc, c| acc * s + c.abs());
+    // NaN or infinite terms compare false: no skip.
+    p0.abs() - moved > tol + 1e-10 * (p0.abs() + moved)
+}
+
 /// The sign of p just after t: of p(t), or where |p(t)| ≤ tol of its first derivative that
 /// is not negligible.
 fn sign_after(p: &[f64], t: f64, tol: f64) -> f64 {
@@ -1058,13 +1103,28 @@ fn sign_after(p: &[f64], t: f64, tol: f64) -> f64 {
     }
     // Derivatives of increasing order, each scaled by a step's worth of time so they compare
     // with the value's tolerance.
-    let mut d: Vec<f64> = p.to_vec();
+    // Each derivative in place on a copy (on the stack for the usual lengths): the same
+    // coefficients, j·d_j, as a derivative formed anew.
+    let mut store = [0.0f64; 48];
+    let mut heap = Vec::new();
+    let d: &mut [f64] = if p.len() <= store.len() {
+        let d = &mut store[..p.len()];
+        d.copy_from_slice(p);
+        d
+    } else {
+        heap.extend_from_slice(p);
+        &mut heap
+    };
+    let mut len = d.len();
     for _ in 0..4 {
-        d = d.iter().enumerate().skip(1).map(|(j, c)| j as f64 * c).collect();
-        if d.is_empty() {
+        if len <= 1 {
             break;
         }
-        let dv = eval(&d, t);
+        for j in 1..len {
+            d[j - 1] = j as f64 * d[j];
+        }
+        len -= 1;
+        let dv = eval(&d[..len], t);
         if dv != 0.0 {
             return dv.signum();
         }

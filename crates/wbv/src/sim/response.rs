@@ -182,6 +182,9 @@ fn lane_sums(path: Path, x: &[f64]) -> ([f64; 8], [f64; 8]) {
         // SAFETY: `check` found AVX-512F.
         #[cfg(target_arch = "x86_64")]
         Path::Avx512 => unsafe { lane_sums_avx512(x) },
+        // SAFETY: `check` found AVX2 (and FMA).
+        #[cfg(target_arch = "x86_64")]
+        Path::Avx2Fma => unsafe { lane_sums_avx2(x) },
         _ => lane_sums_portable(x),
     }
 }
@@ -193,6 +196,40 @@ fn lane_sums_portable(x: &[f64]) -> ([f64; 8], [f64; 8]) {
         pk[i % 8] = pk[i % 8].max(v.abs());
     }
     (sq, pk)
+}
+
+/// The same sums as [`lane_sums_portable`], bit for bit (a multiply then an add, no fused
+/// multiply-add; the same maximum), by AVX2: lanes 0–3 and 4–7 in two registers. The plain
+/// loop does not vectorise (`f64::max` is not a vector maximum), and costs as much as the
+/// output product in a nonlinear run.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn lane_sums_avx2(x: &[f64]) -> ([f64; 8], [f64; 8]) {
+    use std::arch::x86_64::*;
+    let (mut s0, mut s1, mut p0, mut p1) = (_mm256_setzero_pd(), _mm256_setzero_pd(), _mm256_setzero_pd(), _mm256_setzero_pd());
+    // |v|: the sign bit cleared.
+    let mask = _mm256_castsi256_pd(_mm256_set1_epi64x(i64::MAX));
+    let chunks = x.chunks_exact(8);
+    let rest = chunks.remainder();
+    for c in chunks {
+        // SAFETY: c holds 8 values.
+        let (v0, v1) = (_mm256_loadu_pd(c.as_ptr()), _mm256_loadu_pd(c.as_ptr().add(4)));
+        s0 = _mm256_add_pd(s0, _mm256_mul_pd(v0, v0));
+        s1 = _mm256_add_pd(s1, _mm256_mul_pd(v1, v1));
+        // max(a, b) returns b when a is NaN, as `f64::max` keeps the peak.
+        p0 = _mm256_max_pd(_mm256_and_pd(v0, mask), p0);
+        p1 = _mm256_max_pd(_mm256_and_pd(v1, mask), p1);
+    }
+    let (mut s, mut p) = ([0.0; 8], [0.0; 8]);
+    _mm256_storeu_pd(s.as_mut_ptr(), s0);
+    _mm256_storeu_pd(s.as_mut_ptr().add(4), s1);
+    _mm256_storeu_pd(p.as_mut_ptr(), p0);
+    _mm256_storeu_pd(p.as_mut_ptr().add(4), p1);
+    for (l, v) in rest.iter().enumerate() {
+        s[l] += v * v;
+        p[l] = p[l].max(v.abs());
+    }
+    (s, p)
 }
 
 /// The same sums, lane i % 8 for sample i, by AVX-512 (the compiler's own vectorisation of
@@ -299,6 +336,15 @@ mod tests {
         for path in crate::cpu::paths_under_test("lane sums") {
             let got = lane_sums(path, &x);
             assert!(same(got.0, want.0) && same(got.1, want.1), "{path:?}: {got:?} vs {want:?}");
+        }
+        // Values whose squares round: the AVX2 copy (multiply, then add) is the portable one
+        // bit for bit; only AVX-512 fuses.
+        let z: Vec<f64> = (0..1003).map(|i| (i as f64 * 0.7311).sin() * 1.37e-2).collect();
+        let want = lane_sums_portable(&z);
+        for path in crate::cpu::paths_under_test("lane sums") {
+            if path != Path::Avx512 {
+                assert_eq!(lane_sums(path, &z), want, "{path:?}");
+            }
         }
     }
 }
