@@ -56,6 +56,10 @@ pub enum WbvError {
     #[error("{0}")]
     Option(String),
 
+    /// A road that cannot be parsed, read or run (a `--road` spec, a road or profile file).
+    #[error(transparent)]
+    Road(#[from] crate::road::RoadError),
+
     /// A model without a usable static equilibrium (nonlinear links need its preloads).
     #[error(transparent)]
     Statics(#[from] crate::model::statics::StaticsError),

@@ -2,7 +2,7 @@
 //! 1/λ_to over a length D, so at speed v the excitation sweeps v/λ_from → v/λ_to Hz.
 
 use super::profile::Profile;
-use crate::error::{Result, WbvError};
+use super::RoadError;
 use crate::model::Track;
 use std::f64::consts::PI;
 
@@ -24,14 +24,14 @@ pub struct ChirpProfile {
 
 impl ChirpProfile {
     /// Checks the numbers, naming the one at fault.
-    pub fn check(&self) -> Result<()> {
+    pub fn check(&self) -> std::result::Result<(), RoadError> {
         for (what, v) in [("from", self.from_wavelength_m), ("to", self.to_wavelength_m), ("length", self.length_m)] {
             if !(v.is_finite() && v > 0.0) {
-                return Err(WbvError::Option(format!("chirp: {what} must be positive and finite, got {v} m")));
+                return Err(RoadError::range(format!("chirp: {what}"), "be positive and finite", format!("{v} m")));
             }
         }
         if !(self.amplitude_m.is_finite() && self.amplitude_m >= 0.0) {
-            return Err(WbvError::Option(format!("chirp: amplitude must be non-negative and finite, got {} m", self.amplitude_m)));
+            return Err(RoadError::range("chirp: amplitude", "be non-negative and finite", format!("{} m", self.amplitude_m)));
         }
         Ok(())
     }

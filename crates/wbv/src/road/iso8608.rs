@@ -3,7 +3,7 @@
 //! Gd(n) = Gd(n0)·(n/n0)^−w, n0 = 0.1 cycles/m, with Gd(n0) the class's geometric mean (not its
 //! upper bound). At speed v the temporal PSD is G(f) = Gd(f/v)/v.
 
-use crate::error::WbvError;
+use super::RoadError;
 use std::str::FromStr;
 
 /// Reference spatial frequency n0 of ISO 8608, cycles/m.
@@ -53,16 +53,17 @@ impl std::fmt::Display for RoadClass {
 }
 
 impl FromStr for RoadClass {
-    type Err = WbvError;
+    type Err = RoadError;
 
     /// One letter, A to H, either case.
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         let t = s.trim();
-        RoadClass::ALL
-            .iter()
-            .copied()
-            .find(|c| t.len() == 1 && t.eq_ignore_ascii_case(&c.letter().to_string()))
-            .ok_or_else(|| WbvError::Option(format!("unknown ISO 8608 road class '{s}'; known classes: A, B, C, D, E, F, G, H")))
+        RoadClass::ALL.iter().copied().find(|c| t.len() == 1 && t.eq_ignore_ascii_case(&c.letter().to_string())).ok_or_else(|| RoadError::Unknown {
+            what: "ISO 8608 road class",
+            given: s.to_string(),
+            suggestion: String::new(),
+            known: "known classes: A, B, C, D, E, F, G, H".into(),
+        })
     }
 }
 
@@ -108,15 +109,15 @@ impl Iso8608 {
     }
 
     /// Checks the numbers, naming the one at fault.
-    pub fn check(&self) -> crate::Result<()> {
+    pub fn check(&self) -> Result<(), RoadError> {
         if !(self.gd_n0_m3.is_finite() && self.gd_n0_m3 > 0.0) {
-            return Err(WbvError::Option(format!("ISO 8608 Gd(n0) must be positive and finite, got {} m³", self.gd_n0_m3)));
+            return Err(RoadError::range("ISO 8608 Gd(n0)", "be positive and finite", format!("{} m³", self.gd_n0_m3)));
         }
         if !(self.n_min.is_finite() && self.n_min > 0.0 && self.n_max.is_finite() && self.n_max > self.n_min) {
-            return Err(WbvError::Option(format!("ISO 8608 band must satisfy 0 < n_min < n_max, got n_min = {} and n_max = {} cycles/m", self.n_min, self.n_max)));
+            return Err(RoadError::range("ISO 8608 band", "satisfy 0 < n_min < n_max", format!("n_min = {} and n_max = {} cycles/m", self.n_min, self.n_max)));
         }
         if !self.waviness.is_finite() {
-            return Err(WbvError::Option(format!("ISO 8608 waviness must be finite, got {}", self.waviness)));
+            return Err(RoadError::range("ISO 8608 waviness", "be finite", self.waviness));
         }
         Ok(())
     }

@@ -9,7 +9,8 @@
 //! of T seconds at v needs v·T plus the wheelbase of profile.
 
 use super::profile::Profile;
-use crate::error::{Result, WbvError};
+use super::{RoadError, RowProblem};
+use crate::error::Result;
 use crate::model::Track;
 use std::path::Path;
 
@@ -28,14 +29,14 @@ pub struct MeasuredProfile {
 impl MeasuredProfile {
     /// Reads and checks a CSV profile.
     pub fn load(path: &Path) -> Result<MeasuredProfile> {
-        let text = std::fs::read_to_string(path).map_err(|e| WbvError::Option(format!("cannot read profile file '{}': {e}", path.display())))?;
+        let text = std::fs::read_to_string(path).map_err(|e| RoadError::Unreadable { kind: "profile", path: path.display().to_string(), reason: e.to_string() })?;
         MeasuredProfile::parse(&path.display().to_string(), &text)
     }
 
     /// Parses CSV text; `source` names it in messages, with the line (1-based, counting
     /// comments and blank lines) and the field at fault.
     pub fn parse(source: &str, text: &str) -> Result<MeasuredProfile> {
-        let err = |line: u64, m: String| WbvError::Option(format!("profile file '{source}', line {line}: {m}"));
+        let err = |line: u64, problem: RowProblem| RoadError::BadRow { path: source.to_string(), line, problem };
         // No header handling by the reader: a first row that is not numeric is taken as the
         // header below. Flexible, so that a short or long row gets our message, not the crate's.
         let mut reader = csv::ReaderBuilder::new().has_headers(false).flexible(true).trim(csv::Trim::All).comment(Some(b'#')).from_reader(text.as_bytes());
@@ -47,8 +48,8 @@ impl MeasuredProfile {
             // From a `&str` with flexible rows the reader has no error left to report (no I/O,
             // no invalid UTF-8, no row-length rule), but it is typed as fallible.
             let more = reader.read_record(&mut record).map_err(|e| match e.position() {
-                Some(p) => err(p.line(), format!("not readable as CSV: {e}")),
-                None => WbvError::Option(format!("profile file '{source}': not readable as CSV: {e}")),
+                Some(p) => err(p.line(), RowProblem::NotCsv(e.to_string())),
+                None => RoadError::NotCsv { path: source.to_string(), reason: e.to_string() },
             })?;
             if !more {
                 break;
@@ -67,23 +68,23 @@ impl MeasuredProfile {
                 }
                 Err(_) => {
                     let (k, bad) = record.iter().enumerate().find(|(_, c)| c.parse::<f64>().is_err()).unwrap_or((0, ""));
-                    return Err(err(line, format!("field {} '{bad}' is not a number (columns: distance m, left height m, right height m)", k + 1)));
+                    return Err(err(line, RowProblem::NotANumber { field: k + 1, given: bad.to_string() }).into());
                 }
             };
             first = false;
             let n = *columns.get_or_insert(values.len());
             if !(n == 2 || n == 3) {
-                return Err(err(line, format!("expected 2 columns (distance, height) or 3 (distance, left, right), found {n}")));
+                return Err(err(line, RowProblem::Columns(n)).into());
             }
             if values.len() != n {
-                return Err(err(line, format!("expected {n} columns like the first row, found {}", values.len())));
+                return Err(err(line, RowProblem::Ragged { expected: n, found: values.len() }).into());
             }
             if let Some(v) = values.iter().find(|v| !v.is_finite()) {
-                return Err(err(line, format!("value {v} is not finite")));
+                return Err(err(line, RowProblem::NotFinite(*v)).into());
             }
             if let Some(&prev) = distance.last() {
                 if values[0] <= prev {
-                    return Err(err(line, format!("distance {} m is not greater than the previous row's {prev} m (the distance column must increase)", values[0])));
+                    return Err(err(line, RowProblem::NotIncreasing { distance: values[0], previous: prev }).into());
                 }
             }
             distance.push(values[0]);
@@ -91,7 +92,7 @@ impl MeasuredProfile {
             right.push(if n == 3 { values[2] } else { values[1] });
         }
         if distance.len() < 2 {
-            return Err(WbvError::Option(format!("profile file '{source}': needs at least two rows of distance and height, found {}", distance.len())));
+            return Err(RoadError::TooFewRows { path: source.to_string(), found: distance.len() }.into());
         }
         Ok(MeasuredProfile { source: source.to_string(), distance, left, right, origin_m: 0.0 })
     }
@@ -138,7 +139,7 @@ impl Profile for MeasuredProfile {
             } else {
                 format!("{} m are asked for", metres(need))
             };
-            return Err(WbvError::Option(format!("profile file '{}' covers {} m but {why}", self.source, metres(self.length_m()))));
+            return Err(RoadError::ProfileTooShort { path: self.source.clone(), covers: metres(self.length_m()), needs: why }.into());
         }
         Ok(())
     }

@@ -9,6 +9,7 @@
 //! usually built from a [`RoadSpec`] string.
 
 pub mod chirp;
+mod error;
 pub mod iso8608;
 pub mod measured;
 pub mod obstacle;
@@ -18,12 +19,13 @@ mod sine;
 pub mod spec;
 pub mod spectrum;
 
+pub use error::{RoadError, RowProblem};
 pub use profile::{Profile, ProfileRoad, SumProfile, Tracks};
 pub use random::{RandomProfile, TrackRelation};
 pub use sine::{SineProfile, SineRoad, SineSpec};
 pub use spec::{RoadDefaults, RoadSpec, Term};
 
-use crate::error::{Result, WbvError};
+use crate::error::Result;
 use crate::model::Model;
 
 /// Road displacement and velocity at every contact, generated block by block so that long
@@ -44,7 +46,7 @@ pub trait RoadInput {
 pub fn contact_delays(model: &Model, speed_mps: f64) -> Result<Vec<f64>> {
     let placed: Vec<f64> = model.contacts.iter().filter_map(|c| c.x).collect();
     if !placed.is_empty() && (!speed_mps.is_finite() || speed_mps <= 0.0) {
-        return Err(WbvError::Option(format!("speed must be positive and finite, got {speed_mps} m/s")));
+        return Err(RoadError::range("speed", "be positive and finite", format!("{speed_mps} m/s")).into());
     }
     let front = placed.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
     Ok(model

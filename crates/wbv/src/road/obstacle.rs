@@ -8,7 +8,8 @@
 //! - step: h = H·(1 − cos πξ)/2 over the ramp length L, then H for good.
 
 use super::profile::{Profile, Tracks};
-use crate::error::{Result, WbvError};
+use super::RoadError;
+use crate::error::Result;
 use crate::model::Track;
 use std::f64::consts::PI;
 
@@ -51,7 +52,7 @@ pub struct Obstacle {
 
 impl Obstacle {
     /// Checks the numbers, naming the one at fault.
-    pub fn check(&self) -> Result<()> {
+    pub fn check(&self) -> std::result::Result<(), RoadError> {
         let name = self.shape.name();
         let ok_height = match self.shape {
             Shape::Step => self.height_m.is_finite(),
@@ -59,17 +60,17 @@ impl Obstacle {
         };
         if !ok_height {
             let what = if self.shape == Shape::Pothole { "depth" } else { "height" };
-            return Err(WbvError::Option(format!(
-                "{name}: {what} must be {} finite, got {} m",
-                if self.shape == Shape::Step { "" } else { "non-negative and" },
-                self.height_m
-            )));
+            return Err(RoadError::range(
+                format!("{name}: {what}"),
+                if self.shape == Shape::Step { "be  finite" } else { "be non-negative and finite" },
+                format!("{} m", self.height_m),
+            ));
         }
         if !(self.length_m.is_finite() && self.length_m > 0.0) {
-            return Err(WbvError::Option(format!("{name}: length must be positive and finite, got {} m", self.length_m)));
+            return Err(RoadError::range(format!("{name}: length"), "be positive and finite", format!("{} m", self.length_m)));
         }
         if !(self.at_m.is_finite() && self.at_m >= 0.0) {
-            return Err(WbvError::Option(format!("{name}: at must be finite and not negative (metres ahead of the front contact), got {} m", self.at_m)));
+            return Err(RoadError::range(format!("{name}: at"), "be finite and not negative (metres ahead of the front contact)", format!("{} m", self.at_m)));
         }
         Ok(())
     }
@@ -116,15 +117,14 @@ impl Profile for Obstacle {
     fn check_span(&self, _s_min: f64, _s_max: f64, front_travel: f64) -> Result<()> {
         let end = self.at_m + self.length_m;
         if end > front_travel {
-            return Err(WbvError::Option(format!(
-                "{} at {} m with length {} m ends at {} m, beyond the {} m the front contact travels in the run: \
-                 lengthen --duration, raise --speed, or move the obstacle nearer",
-                self.shape.name(),
-                self.at_m,
-                self.length_m,
-                super::measured::metres(end),
-                super::measured::metres(front_travel)
-            )));
+            return Err(RoadError::ObstacleBeyondRun {
+                shape: self.shape.name(),
+                at_m: self.at_m,
+                length_m: self.length_m,
+                end: super::measured::metres(end),
+                travel: super::measured::metres(front_travel),
+            }
+            .into());
         }
         Ok(())
     }

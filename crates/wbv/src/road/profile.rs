@@ -9,8 +9,9 @@
 //! Distance origin: at t = 0 the foremost contact stands at s = 0 and the others behind it at
 //! negative s. Obstacles are placed by their distance ahead of the front contact at t = 0.
 
+use super::RoadError;
 use super::{contact_delays, RoadInput};
-use crate::error::{Result, WbvError};
+use crate::error::Result;
 use crate::model::{Model, Track};
 
 /// A road profile along distance, per track.
@@ -92,10 +93,10 @@ impl ProfileRoad {
     /// checking that the profile covers every distance the contacts will reach.
     pub fn new(model: &Model, mut profile: Box<dyn Profile>, speed_mps: f64, duration_s: f64) -> Result<ProfileRoad> {
         if !(speed_mps.is_finite() && speed_mps > 0.0) {
-            return Err(WbvError::Option(format!("speed must be positive and finite, got {speed_mps} m/s")));
+            return Err(RoadError::range("speed", "be positive and finite", format!("{speed_mps} m/s")).into());
         }
         if model.contacts.is_empty() {
-            return Err(WbvError::Option("the model has no road contact to drive".into()));
+            return Err(RoadError::NoContact.into());
         }
         let delays = contact_delays(model, speed_mps)?;
         let start_m: Vec<f64> = delays.iter().map(|d| -speed_mps * d).collect();
@@ -160,13 +161,13 @@ impl Tracks {
 }
 
 impl std::str::FromStr for Tracks {
-    type Err = WbvError;
-    fn from_str(s: &str) -> Result<Tracks> {
+    type Err = RoadError;
+    fn from_str(s: &str) -> std::result::Result<Tracks, RoadError> {
         match s.trim().to_ascii_lowercase().as_str() {
             "left" => Ok(Tracks::Left),
             "right" => Ok(Tracks::Right),
             "both" => Ok(Tracks::Both),
-            _ => Err(WbvError::Option(format!("unknown track '{s}'; known: left, right, both"))),
+            _ => Err(RoadError::Unknown { what: "track", given: s.to_string(), suggestion: String::new(), known: "known: left, right, both".into() }),
         }
     }
 }

@@ -28,7 +28,8 @@
 
 use super::iso8608::Iso8608;
 use super::profile::Profile;
-use crate::error::{Result, WbvError};
+use super::RoadError;
+use crate::error::Result;
 use crate::model::Track;
 use rand_chacha::rand_core::{RngCore, SeedableRng};
 use rand_chacha::ChaCha20Rng;
@@ -68,13 +69,13 @@ impl TrackRelation {
     }
 
     /// Checks the parameters, naming the one at fault.
-    pub fn check(&self) -> Result<()> {
+    pub fn check(&self) -> std::result::Result<(), RoadError> {
         if let TrackRelation::Exponential { rho, width_m } = *self {
             if !(rho.is_finite() && rho >= 0.0) {
-                return Err(WbvError::Option(format!("tracks=exponential: rho must be finite and not negative, got {rho}")));
+                return Err(RoadError::range("tracks=exponential: rho", "be finite and not negative", rho));
             }
             if !(width_m.is_finite() && width_m > 0.0) {
-                return Err(WbvError::Option(format!("tracks=exponential: width must be positive and finite, got {width_m} m")));
+                return Err(RoadError::range("tracks=exponential: width", "be positive and finite", format!("{width_m} m")));
             }
         }
         Ok(())
@@ -120,7 +121,7 @@ impl RandomProfile {
         psd.check()?;
         relation.check()?;
         if components == 0 || components > 1_000_000 {
-            return Err(WbvError::Option(format!("iso8608: components must be between 1 and 1000000, got {components}")));
+            return Err(RoadError::range("iso8608: components", "be between 1 and 1000000", components).into());
         }
         let mut rng = ChaCha20Rng::seed_from_u64(seed);
         let ratio = (psd.n_max / psd.n_min).ln() / components as f64;
@@ -146,7 +147,7 @@ impl RandomProfile {
     /// height from s = 0 on, a step there). Without it the profile is stationary everywhere.
     pub fn with_start(mut self, fade_m: f64) -> Result<RandomProfile> {
         if !(fade_m.is_finite() && fade_m >= 0.0) {
-            return Err(WbvError::Option(format!("iso8608: fade must be finite and not negative, got {fade_m} m")));
+            return Err(RoadError::range("iso8608: fade", "be finite and not negative", format!("{fade_m} m")).into());
         }
         self.fade_m = Some(fade_m);
         Ok(self)

@@ -1,7 +1,8 @@
 //! Sinusoidal field profile: h(s) = A·sin(2π s/λ + φ_track), the paper's excitation.
 
+use super::RoadError;
 use super::{contact_delays, RoadInput};
-use crate::error::{Result, WbvError};
+use crate::error::Result;
 use crate::model::{Model, Track};
 use std::f64::consts::PI;
 
@@ -47,11 +48,13 @@ impl SineRoad {
         for (what, v, unit) in [("amplitude", spec.amplitude_m, "m"), ("wavelength", spec.wavelength_m, "m"), ("speed", spec.speed_mps, "m/s")] {
             let ok = if what == "amplitude" { v.is_finite() && v >= 0.0 } else { v.is_finite() && v > 0.0 };
             if !ok {
-                return Err(WbvError::Option(format!("{what} must be {} and finite, got {v} {unit}", if what == "amplitude" { "non-negative" } else { "positive" })));
+                return Err(
+                    RoadError::range(what, if what == "amplitude" { "be non-negative and finite" } else { "be positive and finite" }, format!("{v} {unit}")).into()
+                );
             }
         }
         if !spec.right_phase_rad.is_finite() {
-            return Err(WbvError::Option(format!("right-track phase must be finite, got {} rad", spec.right_phase_rad)));
+            return Err(RoadError::range("right-track phase", "be finite", format!("{} rad", spec.right_phase_rad)).into());
         }
         let omega = 2.0 * PI * spec.frequency_hz();
         let delays = contact_delays(model, spec.speed_mps)?;
@@ -151,15 +154,15 @@ impl SineProfile {
     }
 
     /// Checks the numbers, naming the one at fault.
-    pub fn check(&self) -> Result<()> {
+    pub fn check(&self) -> std::result::Result<(), RoadError> {
         if !(self.amplitude_m.is_finite() && self.amplitude_m >= 0.0) {
-            return Err(WbvError::Option(format!("sine: amplitude must be non-negative and finite, got {} m", self.amplitude_m)));
+            return Err(RoadError::range("sine: amplitude", "be non-negative and finite", format!("{} m", self.amplitude_m)));
         }
         if !(self.wavelength_m.is_finite() && self.wavelength_m > 0.0) {
-            return Err(WbvError::Option(format!("sine: wavelength must be positive and finite, got {} m", self.wavelength_m)));
+            return Err(RoadError::range("sine: wavelength", "be positive and finite", format!("{} m", self.wavelength_m)));
         }
         if !(self.left_phase_rad.is_finite() && self.right_phase_rad.is_finite()) {
-            return Err(WbvError::Option("sine: phases must be finite".into()));
+            return Err(RoadError::Rule { what: "sine: phases", rule: "be finite" });
         }
         Ok(())
     }

@@ -24,7 +24,8 @@ use super::obstacle::{Obstacle, Shape};
 use super::profile::{Profile, ProfileRoad, SumProfile, Tracks};
 use super::random::{RandomProfile, TrackRelation, DEFAULT_COMPONENTS, DEFAULT_FADE_M};
 use super::sine::SineProfile;
-use crate::error::{Result, WbvError};
+use super::RoadError;
+use crate::error::Result;
 use crate::model::Model;
 use std::path::{Path, PathBuf};
 
@@ -159,47 +160,47 @@ impl RoadSpec {
     pub fn parse(text: &str, defaults: &RoadDefaults) -> Result<RoadSpec> {
         let t = text.trim();
         if t.is_empty() {
-            return Err(WbvError::Option(format!("empty road spec; known kinds: {KINDS}")));
+            return Err(RoadError::EmptySpec { known: KINDS }.into());
         }
         if t.ends_with(".toml") {
             return RoadSpec::from_file(Path::new(t), defaults);
         }
-        let terms = split_terms(t).into_iter().map(|term| parse_term(term, defaults, None)).collect::<Result<Vec<_>>>()?;
+        let terms = split_terms(t).into_iter().map(|term| parse_term(term, defaults, None)).collect::<std::result::Result<Vec<_>, RoadError>>()?;
         Ok(RoadSpec { text: t.to_string(), terms })
     }
 
     /// Reads a road TOML file (`[[profile]]` tables).
     pub fn from_file(path: &Path, defaults: &RoadDefaults) -> Result<RoadSpec> {
         let name = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| WbvError::Option(format!("cannot read road file '{name}': {e}")))?;
-        let table: toml::Table = toml::from_str(&text).map_err(|e| WbvError::Option(format!("road file '{name}': {}", e.message().trim())))?;
+        let text = std::fs::read_to_string(path).map_err(|e| RoadError::Unreadable { kind: "road", path: name.clone(), reason: e.to_string() })?;
+        let table: toml::Table = toml::from_str(&text).map_err(|e| RoadError::RoadFileSyntax { path: name.clone(), message: e.message().trim().to_string() })?;
         if let Some(k) = table.keys().find(|k| *k != "profile") {
-            return Err(WbvError::Option(format!("road file '{name}': unknown table '{k}'; a road file holds [[profile]] tables")));
+            return Err(RoadError::RoadFileTable { path: name, table: k.clone() }.into());
         }
         let Some(toml::Value::Array(items)) = table.get("profile") else {
-            return Err(WbvError::Option(format!("road file '{name}': no [[profile]] table")));
+            return Err(RoadError::NoProfile { path: name }.into());
         };
         let dir = path.parent().map(Path::to_path_buf);
         let mut terms = Vec::new();
         for (i, item) in items.iter().enumerate() {
-            let what = format!("road file '{name}', profile {}", i + 1);
-            let t = item.as_table().ok_or_else(|| WbvError::Option(format!("{what}: not a table")))?;
-            let kind = t.get("kind").and_then(|v| v.as_str()).ok_or_else(|| WbvError::Option(format!("{what}: needs kind = \"…\" (one of {KINDS})")))?;
+            let at = |problem: RoadError| RoadError::InProfile { path: name.clone(), index: i + 1, problem: Box::new(problem) };
+            let t = item.as_table().ok_or_else(|| at(RoadError::NotATable))?;
+            let kind = t.get("kind").and_then(|v| v.as_str()).ok_or_else(|| at(RoadError::NeedsKind { known: KINDS }))?;
             let mut args = Vec::new();
             for (k, v) in t.iter().filter(|(k, _)| *k != "kind") {
                 let v = match v {
                     toml::Value::String(s) => s.clone(),
                     toml::Value::Integer(i) => i.to_string(),
                     toml::Value::Float(f) => f.to_string(),
-                    other => return Err(WbvError::Option(format!("{what}: {k} must be a number or text, got {other}"))),
+                    other => return Err(at(RoadError::range(k.as_str(), "be a number or text", other)).into()),
                 };
                 args.push(format!("{k}={v}"));
             }
             let inline = if args.is_empty() { kind.to_string() } else { format!("{kind}:{}", args.join(",")) };
-            terms.push(parse_term(&inline, defaults, dir.as_deref()).map_err(|e| WbvError::Option(format!("{what}: {e}")))?);
+            terms.push(parse_term(&inline, defaults, dir.as_deref()).map_err(at)?);
         }
         if terms.is_empty() {
-            return Err(WbvError::Option(format!("road file '{name}': no [[profile]] table")));
+            return Err(RoadError::NoProfile { path: name }.into());
         }
         Ok(RoadSpec { text: name, terms })
     }
@@ -251,15 +252,31 @@ fn split_terms(t: &str) -> Vec<&str> {
 
 /// Parses the value of `--tracks` (or `tracks=` with `rho=`/`width=` beside it).
 pub fn parse_tracks(text: &str, rho: Option<f64>, width: Option<f64>) -> Result<TrackRelation> {
+    Ok(tracks_relation(text, rho, width)?)
+}
+
+/// "tracks: …": a problem with the value of `tracks`.
+fn tracks_err(problem: RoadError) -> RoadError {
+    RoadError::InParameter { parameter: "tracks", problem: Box::new(problem) }
+}
+
+fn tracks_relation(text: &str, rho: Option<f64>, width: Option<f64>) -> std::result::Result<TrackRelation, RoadError> {
     let (name, args) = text.trim().split_once(':').unwrap_or((text.trim(), ""));
     let (mut rho, mut width) = (rho, width);
     for kv in args.split(',').filter(|s| !s.trim().is_empty()) {
-        let (k, v) = kv.split_once('=').ok_or_else(|| WbvError::Option(format!("tracks: expected key=value, got '{kv}'")))?;
+        let (k, v) = kv.split_once('=').ok_or_else(|| tracks_err(RoadError::NotKeyValue { given: kv.to_string(), takes: String::new() }))?;
         let x = number(&format!("tracks {}", k.trim()), v)?;
         match k.trim() {
             "rho" => rho = Some(x),
             "width" => width = Some(x),
-            other => return Err(WbvError::Option(format!("tracks: unknown parameter '{other}'; exponential coherence takes rho and width"))),
+            other => {
+                return Err(tracks_err(RoadError::Unknown {
+                    what: "parameter",
+                    given: other.to_string(),
+                    suggestion: String::new(),
+                    known: "exponential coherence takes rho and width".into(),
+                }))
+            }
         }
     }
     let r = match name.to_ascii_lowercase().as_str() {
@@ -268,32 +285,38 @@ pub fn parse_tracks(text: &str, rho: Option<f64>, width: Option<f64>) -> Result<
         "exponential" | "coherent" => match (rho, width) {
             (Some(rho), Some(width_m)) => TrackRelation::Exponential { rho, width_m },
             _ => {
-                return Err(WbvError::Option(format!(
-                    "tracks=exponential needs both parameters of its coherence γ(n) = exp(−rho·n·width): missing {}",
-                    [("rho", rho.is_none()), ("width (m)", width.is_none())].iter().filter(|x| x.1).map(|x| x.0).collect::<Vec<_>>().join(" and ")
-                )))
+                return Err(RoadError::CoherenceIncomplete {
+                    missing: [("rho", rho.is_none()), ("width (m)", width.is_none())].iter().filter(|x| x.1).map(|x| x.0).collect::<Vec<_>>().join(" and "),
+                })
             }
         },
-        _ => return Err(WbvError::Option(format!("unknown track relation '{name}'; known: identical, independent, exponential (with rho and width)"))),
+        _ => {
+            return Err(RoadError::Unknown {
+                what: "track relation",
+                given: name.to_string(),
+                suggestion: String::new(),
+                known: "known: identical, independent, exponential (with rho and width)".into(),
+            })
+        }
     };
     r.check()?;
     Ok(r)
 }
 
-fn number(what: &str, v: &str) -> Result<f64> {
-    v.trim().parse::<f64>().map_err(|_| WbvError::Option(format!("{what}: '{}' is not a number", v.trim())))
+fn number(what: &str, v: &str) -> std::result::Result<f64, RoadError> {
+    v.trim().parse::<f64>().map_err(|_| RoadError::NotANumber { what: what.to_string(), given: v.trim().to_string() })
 }
 
 /// Parses one inline term.
-fn parse_term(term: &str, defaults: &RoadDefaults, dir: Option<&Path>) -> Result<Term> {
+fn parse_term(term: &str, defaults: &RoadDefaults, dir: Option<&Path>) -> std::result::Result<Term, RoadError> {
     let (kind, args) = term.split_once(':').unwrap_or((term, ""));
     let kind = kind.trim().to_ascii_lowercase();
-    let ctx = |m: String| WbvError::Option(format!("road '{term}': {m}"));
+    let ctx = |problem: RoadError| RoadError::InTerm { term: term.to_string(), problem: Box::new(problem) };
     // csv takes the rest as a path (which may hold '=' or ',').
     if kind == "csv" || kind == "measured" {
         let p = args.trim().strip_prefix("file=").unwrap_or(args.trim());
         if p.is_empty() {
-            return Err(ctx("give the profile file, e.g. csv:profile.csv".into()));
+            return Err(ctx(RoadError::Needs { what: "the profile file, e.g. csv:profile.csv" }));
         }
         let path = match dir {
             Some(d) if Path::new(p).is_relative() => d.join(p),
@@ -308,7 +331,12 @@ fn parse_term(term: &str, defaults: &RoadDefaults, dir: Option<&Path>) -> Result
         "bump" | "step" => &["height", "length", "at", "track"],
         "pothole" => &["depth", "height", "length", "at", "track"],
         other => {
-            return Err(ctx(format!("unknown road kind '{other}'{}; known kinds: {KINDS}", crate::names::did_you_mean(other, KINDS.split(", ")))));
+            return Err(ctx(RoadError::Unknown {
+                what: "road kind",
+                given: other.to_string(),
+                suggestion: crate::names::did_you_mean(other, KINDS.split(", ")),
+                known: format!("known kinds: {KINDS}"),
+            }));
         }
     };
     let mut kv: Vec<(String, String)> = Vec::new();
@@ -317,23 +345,28 @@ fn parse_term(term: &str, defaults: &RoadDefaults, dir: Option<&Path>) -> Result
             Some((k, v)) => {
                 let k = k.trim().to_string();
                 if !known.contains(&k.as_str()) {
-                    return Err(ctx(format!("unknown parameter '{k}'{}; {kind} takes {}", crate::names::did_you_mean(&k, known.iter().copied()), known.join(", "))));
+                    return Err(ctx(RoadError::Unknown {
+                        what: "parameter",
+                        suggestion: crate::names::did_you_mean(&k, known.iter().copied()),
+                        given: k,
+                        known: format!("{kind} takes {}", known.join(", ")),
+                    }));
                 }
                 if kv.iter().any(|(x, _)| *x == k) {
-                    return Err(ctx(format!("parameter '{k}' is given twice")));
+                    return Err(ctx(RoadError::GivenTwice { parameter: k }));
                 }
                 kv.push((k, v.trim().to_string()));
             }
             // `iso8608:D`: the class may come first without its key.
             None if i == 0 && known.contains(&"class") => kv.push(("class".into(), a.to_string())),
-            None => return Err(ctx(format!("expected key=value, got '{a}'; {kind} takes {}", known.join(", ")))),
+            None => return Err(ctx(RoadError::NotKeyValue { given: a.to_string(), takes: format!("; {kind} takes {}", known.join(", ")) })),
         }
     }
     let get = |k: &str| kv.iter().find(|(x, _)| x == k).map(|(_, v)| v.as_str());
-    let num = |k: &str, default: Option<f64>| -> Result<f64> {
+    let num = |k: &str, default: Option<f64>| -> std::result::Result<f64, RoadError> {
         match get(k) {
-            Some(v) => number(k, v).map_err(|e| ctx(e.to_string())),
-            None => default.ok_or_else(|| ctx(format!("missing parameter '{k}'; {kind} takes {}", known.join(", ")))),
+            Some(v) => number(k, v).map_err(ctx),
+            None => default.ok_or_else(|| ctx(RoadError::MissingParameter { parameter: k.to_string(), kind: kind.clone(), takes: known.join(", ") })),
         }
     };
     let t = match kind.as_str() {
@@ -344,7 +377,7 @@ fn parse_term(term: &str, defaults: &RoadDefaults, dir: Option<&Path>) -> Result
                 left_phase_rad: num("phase", Some(0.0))?.to_radians(),
                 right_phase_rad: (num("phase", Some(0.0))? + num("right_phase", Some(0.0))?).to_radians(),
             };
-            s.check().map_err(|e| ctx(e.to_string()))?;
+            s.check().map_err(ctx)?;
             Term::Sine(s)
         }
         "chirp" => {
@@ -355,41 +388,43 @@ fn parse_term(term: &str, defaults: &RoadDefaults, dir: Option<&Path>) -> Result
                 length_m: num("length", None)?,
                 right_phase_rad: num("right_phase", Some(0.0))?.to_radians(),
             };
-            c.check().map_err(|e| ctx(e.to_string()))?;
+            c.check().map_err(ctx)?;
             Term::Chirp(c)
         }
         "iso8608" | "iso" => {
-            let class = get("class").map(|c| c.parse::<RoadClass>()).transpose().map_err(|e| ctx(e.to_string()))?;
+            let class = get("class").map(|c| c.parse::<RoadClass>()).transpose().map_err(ctx)?;
             let gd = match (class, get("gd")) {
-                (Some(_), Some(_)) => return Err(ctx("give a class or gd (Gd(n0) in m³), not both".into())),
+                (Some(_), Some(_)) => return Err(ctx(RoadError::BothGiven { one: "a class", other: "gd (Gd(n0) in m³)" })),
                 (Some(c), None) => c.gd_n0(),
                 (None, Some(_)) => num("gd", None)?,
-                (None, None) => return Err(ctx("give a class (A–H, e.g. iso8608:D) or gd (Gd(n0) in m³, e.g. gd=1.024e-3)".into())),
+                (None, None) => return Err(ctx(RoadError::Needs { what: "a class (A–H, e.g. iso8608:D) or gd (Gd(n0) in m³, e.g. gd=1.024e-3)" })),
             };
             let base = Iso8608::class(RoadClass::A);
             let psd = Iso8608 { gd_n0_m3: gd, waviness: num("w", Some(2.0))?, n_min: num("n_min", Some(base.n_min))?, n_max: num("n_max", Some(base.n_max))? };
-            psd.check().map_err(|e| ctx(e.to_string()))?;
+            psd.check().map_err(ctx)?;
             let seed = match get("seed") {
-                Some(s) => s.parse::<u64>().map_err(|_| ctx(format!("seed must be a whole number from 0 to {}, got '{s}'", u64::MAX)))?,
+                Some(s) => {
+                    s.parse::<u64>().map_err(|_| ctx(RoadError::NotWholeNumber { what: "seed", range: format!(" from 0 to {}", u64::MAX), given: s.to_string() }))?
+                }
                 None => defaults.seed,
             };
-            let rho = get("rho").map(|v| number("rho", v)).transpose().map_err(|e| ctx(e.to_string()))?;
-            let width = get("width").map(|v| number("width", v)).transpose().map_err(|e| ctx(e.to_string()))?;
+            let rho = get("rho").map(|v| number("rho", v)).transpose().map_err(ctx)?;
+            let width = get("width").map(|v| number("width", v)).transpose().map_err(ctx)?;
             let tracks = match get("tracks") {
-                Some(t) => parse_tracks(t, rho, width).map_err(|e| ctx(e.to_string()))?,
-                None if rho.is_some() || width.is_some() => parse_tracks("exponential", rho, width).map_err(|e| ctx(e.to_string()))?,
+                Some(t) => tracks_relation(t, rho, width).map_err(ctx)?,
+                None if rho.is_some() || width.is_some() => tracks_relation("exponential", rho, width).map_err(ctx)?,
                 None => defaults.tracks,
             };
             let components = match get("components") {
-                Some(s) => s.parse::<usize>().map_err(|_| ctx(format!("components must be a whole number, got '{s}'")))?,
+                Some(s) => s.parse::<usize>().map_err(|_| ctx(RoadError::NotWholeNumber { what: "components", range: String::new(), given: s.to_string() }))?,
                 None => DEFAULT_COMPONENTS,
             };
             if components == 0 || components > 1_000_000 {
-                return Err(ctx(format!("components must be between 1 and 1000000, got {components}")));
+                return Err(ctx(RoadError::range("components", "be between 1 and 1000000", components)));
             }
             let fade_m = num("fade", Some(DEFAULT_FADE_M))?;
             if !(fade_m.is_finite() && fade_m >= 0.0) {
-                return Err(ctx(format!("fade must be finite and not negative, got {fade_m} m")));
+                return Err(ctx(RoadError::range("fade", "be finite and not negative", format!("{fade_m} m"))));
             }
             Term::Iso8608 { psd, class, seed, tracks, components, fade_m }
         }
@@ -401,16 +436,16 @@ fn parse_term(term: &str, defaults: &RoadDefaults, dir: Option<&Path>) -> Result
             };
             let height = if shape == Shape::Pothole {
                 match (get("depth"), get("height")) {
-                    (Some(_), Some(_)) => return Err(ctx("give depth or height, not both".into())),
+                    (Some(_), Some(_)) => return Err(ctx(RoadError::BothGiven { one: "depth", other: "height" })),
                     (_, Some(_)) => num("height", None)?.abs(),
                     _ => num("depth", None)?,
                 }
             } else {
                 num("height", None)?
             };
-            let tracks = get("track").map(|t| t.parse::<Tracks>()).transpose().map_err(|e| ctx(e.to_string()))?.unwrap_or(Tracks::Both);
+            let tracks = get("track").map(|t| t.parse::<Tracks>()).transpose().map_err(ctx)?.unwrap_or(Tracks::Both);
             let o = Obstacle { shape, height_m: height, length_m: num("length", None)?, at_m: num("at", None)?, tracks };
-            o.check().map_err(|e| ctx(e.to_string()))?;
+            o.check().map_err(ctx)?;
             Term::Obstacle(o)
         }
     };

@@ -4,7 +4,8 @@
 //! (m³ when the profile is in m and Δs in m), so that Σ P·Δn equals the mean square.
 //! A small in-place radix-2 FFT is enough here (lengths are powers of two).
 
-use crate::error::{Result, WbvError};
+use super::RoadError;
+use crate::error::Result;
 use std::f64::consts::PI;
 
 /// In-place radix-2 FFT of (re, im); `re.len()` must be a power of two.
@@ -56,7 +57,7 @@ pub struct Psd {
 /// at most x.len()). The mean of each segment is removed first.
 pub fn welch(x: &[f64], step: f64, segment: usize) -> Result<Psd> {
     if !segment.is_power_of_two() || segment < 8 || segment > x.len() {
-        return Err(WbvError::Option(format!("Welch segment must be a power of two between 8 and the {} samples, got {segment}", x.len())));
+        return Err(RoadError::range("Welch segment", format!("be a power of two between 8 and the {} samples", x.len()), segment).into());
     }
     let w: Vec<f64> = (0..segment).map(|i| 0.5 - 0.5 * (2.0 * PI * i as f64 / segment as f64).cos()).collect();
     let wss: f64 = w.iter().map(|v| v * v).sum();
