@@ -20,7 +20,7 @@
 
 use super::C64;
 use crate::assembly::{LinearSystem, OutputMap};
-use crate::error::{Result, WbvError};
+use crate::error::{AnalysisError, Result, WbvError};
 
 /// Preallocated evaluator of H(iω) for `rows` of an [`OutputMap`].
 #[derive(Debug, Clone)]
@@ -348,7 +348,7 @@ impl FrfEvaluator {
 
 /// The error of an exactly singular iωI − A (or dynamic stiffness) at `omega` (rad/s).
 fn singular(omega: f64) -> WbvError {
-    WbvError::Option(format!("the dynamic stiffness is singular at {:.6} Hz (an undamped resonance hit exactly)", omega / (2.0 * std::f64::consts::PI)))
+    AnalysisError::SingularAt { freq_hz: omega / (2.0 * std::f64::consts::PI) }.into()
 }
 
 impl DirectFrf {
@@ -856,13 +856,18 @@ fn lu_solve(a: &[C64], n: usize, piv: &[usize], b: &mut [C64]) {
 /// A log-spaced frequency grid from `fmin_hz` to `fmax_hz` (both included), `points` ≥ 2, Hz.
 pub fn log_grid(fmin_hz: f64, fmax_hz: f64, points: usize) -> Result<Vec<f64>> {
     if !(fmin_hz.is_finite() && fmin_hz > 0.0) {
-        return Err(WbvError::Option(format!("the lowest frequency must be positive and finite, got {fmin_hz} Hz")));
+        return Err(AnalysisError::OutOfRange { what: "the lowest frequency", rule: "be positive and finite".into(), got: format!("{fmin_hz} Hz") }.into());
     }
     if !(fmax_hz.is_finite() && fmax_hz > fmin_hz) {
-        return Err(WbvError::Option(format!("the highest frequency must be finite and above the lowest ({fmin_hz} Hz), got {fmax_hz} Hz")));
+        return Err(AnalysisError::OutOfRange {
+            what: "the highest frequency",
+            rule: format!("be finite and above the lowest ({fmin_hz} Hz)"),
+            got: format!("{fmax_hz} Hz"),
+        }
+        .into());
     }
     if points < 2 {
-        return Err(WbvError::Option(format!("a frequency sweep needs at least 2 points, got {points}")));
+        return Err(AnalysisError::TooFewPoints { what: "a frequency sweep", points_are: "points", points }.into());
     }
     let r = (fmax_hz / fmin_hz).ln();
     Ok((0..points).map(|i| if i + 1 == points { fmax_hz } else { fmin_hz * (r * i as f64 / (points - 1) as f64).exp() }).collect())

@@ -9,7 +9,7 @@
 // Block indices into T, Y and the small Kronecker systems read best as explicit ranges.
 #![allow(clippy::needless_range_loop)]
 
-use crate::error::{Result, WbvError};
+use crate::error::{AnalysisError, Result};
 use nalgebra::DMatrix;
 
 /// Solves A X + X Aᵀ + Q = 0 for X (symmetric when Q is). A must be stable (every eigenvalue
@@ -25,7 +25,7 @@ pub fn lyapunov(a: &DMatrix<f64>, q: &DMatrix<f64>) -> Result<DMatrix<f64>> {
     let mut ab = a.clone();
     let d = balance(&mut ab);
     let qb = DMatrix::from_fn(n, n, |i, j| q[(i, j)] / (d[i] * d[j]));
-    let schur = nalgebra::Schur::try_new(ab, f64::EPSILON, 0).ok_or_else(|| WbvError::Option("the Schur decomposition of the state matrix did not converge".into()))?;
+    let schur = nalgebra::Schur::try_new(ab, f64::EPSILON, 0).ok_or(AnalysisError::SchurDiverged)?;
     let (u, t) = schur.unpack();
     let f = u.transpose() * qb * &u;
     let y = solve_quasi_triangular(&t, &f)?;
@@ -152,13 +152,7 @@ fn solve_quasi_triangular(t: &DMatrix<f64>, f: &DMatrix<f64>) -> Result<DMatrix<
                     k[row][4] = r[a][b];
                 }
             }
-            let sol = solve_small(&mut k, m, scale).ok_or_else(|| {
-                WbvError::Option(
-                    "the Lyapunov equation is singular: the system has an undamped or unstable mode \
-                     (λ_i + λ_j = 0), so its random response has no steady variance"
-                        .into(),
-                )
-            })?;
+            let sol = solve_small(&mut k, m, scale).ok_or_else(|| AnalysisError::LyapunovSingular)?;
             for b in 0..q {
                 for a in 0..p {
                     y[(i0 + a, j0 + b)] = sol[a + p * b];

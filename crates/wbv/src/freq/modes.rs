@@ -9,7 +9,7 @@
 
 use super::C64;
 use crate::assembly::{DofKind, LinearSystem};
-use crate::error::{Result, WbvError};
+use crate::error::{AnalysisError, Result};
 use crate::model::{LowerEnd, Model, Track};
 use std::f64::consts::PI;
 
@@ -71,7 +71,7 @@ pub fn modal_analysis(sys: &LinearSystem) -> Result<ModalAnalysis> {
     let a = sys.state_space().a;
     let ns = a.nrows();
     let fa = faer::Mat::<f64>::from_fn(ns, ns, |i, j| a[(i, j)]);
-    let eig = fa.eigen().map_err(|_| WbvError::Option("the eigenvalues of the state matrix could not be computed".into()))?;
+    let eig = fa.eigen().map_err(|_| AnalysisError::EigenFailed)?;
     let (u, s) = (eig.U(), eig.S());
     let s = s.column_vector();
     let scale = (0..ns).map(|j| C64::new(s[j].re, s[j].im).norm()).fold(0.0, f64::max).max(1.0);
@@ -396,8 +396,8 @@ fn describe(model: &Model, sys: &LinearSystem, shape: &[ShapeEntry], roles: &[Ro
 /// Undamped natural frequencies, Hz: ω² = eig(M^{-1/2} K M^{-1/2}) (M = LLᵀ by Cholesky, which is
 /// M^{1/2} for the diagonal mass matrix of lumped bodies), ascending.
 pub fn undamped_frequencies(sys: &LinearSystem) -> Result<Vec<f64>> {
-    let chol = sys.m.clone().cholesky().ok_or_else(|| WbvError::Option("the mass matrix is not positive definite".into()))?;
-    let linv = chol.l().try_inverse().ok_or_else(|| WbvError::Option("the mass matrix is singular".into()))?;
+    let chol = sys.m.clone().cholesky().ok_or(AnalysisError::MassNotPositiveDefinite)?;
+    let linv = chol.l().try_inverse().ok_or(AnalysisError::MassSingular)?;
     let mut s = &linv * &sys.k * linv.transpose();
     s = (&s + s.transpose()) * 0.5;
     let ev = nalgebra::SymmetricEigen::new(s).eigenvalues;

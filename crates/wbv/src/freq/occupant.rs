@@ -12,7 +12,7 @@
 use super::frf::FrfEvaluator;
 use super::C64;
 use crate::assembly::{LinearSystem, OutputKind};
-use crate::error::{Result, WbvError};
+use crate::error::{AnalysisError, Result};
 use crate::model::{Contact, Link, Model, ModelInfo, Track};
 use std::f64::consts::PI;
 
@@ -42,16 +42,9 @@ pub fn occupant_on_rigid_seat(model: &Model) -> Result<OccupantModel> {
             return Ok(OccupantModel { model: sub, seat, seat_links });
         }
     }
-    let seat = model
-        .seat_body()
-        .ok_or_else(|| {
-            WbvError::Option(
-                "the model names no seat (model.seat, or a body named 'seat') and is not an occupant part on one contact: the occupant cannot be found".into(),
-            )
-        })?
-        .to_string();
+    let seat = model.seat_body().ok_or(AnalysisError::NoSeat)?.to_string();
     if model.body_index(&seat).is_none() {
-        return Err(WbvError::Option(format!("the seat '{seat}' is not a body of the model")));
+        return Err(AnalysisError::SeatNotBody { seat }.into());
     }
     // Bodies reached upward from the seat.
     let mut occ: Vec<String> = Vec::new();
@@ -65,7 +58,7 @@ pub fn occupant_on_rigid_seat(model: &Model) -> Result<OccupantModel> {
         }
     }
     if occ.is_empty() {
-        return Err(WbvError::Option(format!("no body sits on the seat '{seat}' (no link has it as its lower end)")));
+        return Err(AnalysisError::NothingOnSeat { seat }.into());
     }
     let mut links = Vec::new();
     let mut seat_links = Vec::new();
@@ -78,22 +71,8 @@ pub fn occupant_on_rigid_seat(model: &Model) -> Result<OccupantModel> {
                 seat_links.push(l.name());
                 links.push(Link { name: Some(l.name()), ..l.clone() });
             }
-            (true, false, false) => {
-                return Err(WbvError::Option(format!(
-                    "occupant body '{}' also rests on '{}' through link '{}': the rigid-seat sub-model needs the occupant to rest on the seat '{seat}' alone",
-                    l.upper,
-                    l.lower,
-                    l.name()
-                )))
-            }
-            (false, true, _) => {
-                return Err(WbvError::Option(format!(
-                    "body '{}' hangs from occupant body '{}' through link '{}' but is not part of the occupant",
-                    l.upper,
-                    l.lower,
-                    l.name()
-                )))
-            }
+            (true, false, false) => return Err(AnalysisError::RestsElsewhere { body: l.upper.clone(), on: l.lower.clone(), link: l.name(), seat }.into()),
+            (false, true, _) => return Err(AnalysisError::HangsFromOccupant { body: l.upper.clone(), from: l.lower.clone(), link: l.name() }.into()),
             _ => {}
         }
     }
@@ -128,12 +107,9 @@ pub fn occupant_response(model: &Model, head: &str, freq_hz: &[f64]) -> Result<O
     let occ = occupant_on_rigid_seat(model)?;
     let sys = LinearSystem::assemble(&occ.model)?;
     let map = sys.outputs();
-    let head_row = map.row(head, OutputKind::Acceleration).ok_or_else(|| {
-        WbvError::Option(format!(
-            "no occupant body named '{head}' for the seat-to-head transmissibility; the occupant's bodies are: {}",
-            occ.model.bodies.iter().map(|b| b.name.as_str()).collect::<Vec<_>>().join(", ")
-        ))
-    })?;
+    let head_row = map
+        .row(head, OutputKind::Acceleration)
+        .ok_or_else(|| AnalysisError::NoSuchHead { head: head.to_string(), bodies: occ.model.bodies.iter().map(|b| b.name.as_str()).collect::<Vec<_>>().join(", ") })?;
     let mut rows = vec![head_row];
     for l in &occ.seat_links {
         rows.push(map.row(l, OutputKind::Force).expect("seat link is a link"));
@@ -206,12 +182,7 @@ impl OccupantModel {
 /// occupant's bodies.
 pub fn occupant_head(model: &Model) -> Result<String> {
     let occ = occupant_on_rigid_seat(model)?;
-    occ.head().ok_or_else(|| {
-        WbvError::Option(format!(
-            "cannot tell which occupant body is the head (none is named 'head'); the occupant's bodies are: {}",
-            occ.model.bodies.iter().map(|b| b.name.as_str()).collect::<Vec<_>>().join(", ")
-        ))
-    })
+    occ.head().ok_or_else(|| AnalysisError::HeadUnknown { bodies: occ.model.bodies.iter().map(|b| b.name.as_str()).collect::<Vec<_>>().join(", ") }.into())
 }
 
 /// Frequency range of ISO 5982:2001's idealised values, Hz.
@@ -264,7 +235,7 @@ pub struct Iso5982Comparison {
 /// the comparison reports differences and judges nothing.
 pub fn compare_with_iso5982(model: &Model, head: Option<&str>, points: usize) -> Result<Iso5982Comparison> {
     if points < 2 {
-        return Err(WbvError::Option(format!("the ISO 5982 comparison needs at least 2 frequencies, got {points}")));
+        return Err(AnalysisError::TooFewPoints { what: "the ISO 5982 comparison", points_are: "frequencies", points }.into());
     }
     let head = match head {
         Some(h) => h.to_string(),

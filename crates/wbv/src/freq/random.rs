@@ -19,7 +19,7 @@ use super::ss::Siso;
 use super::weighting::weighting_filter;
 use super::C64;
 use crate::assembly::{LinearSystem, OutputKind, OutputMap};
-use crate::error::{Result, WbvError};
+use crate::error::{AnalysisError, Result};
 use crate::model::{Model, Track};
 use crate::road::contact_delays;
 use crate::road::iso8608::{Iso8608, N0};
@@ -103,7 +103,7 @@ impl RandomRoad {
     fn check(&self) -> Result<()> {
         self.profile.check()?;
         if !(self.speed_mps.is_finite() && self.speed_mps > 0.0) {
-            return Err(WbvError::Option(format!("speed must be positive and finite, got {} m/s", self.speed_mps)));
+            return Err(AnalysisError::OutOfRange { what: "speed", rule: "be positive and finite".into(), got: format!("{} m/s", self.speed_mps) }.into());
         }
         Ok(())
     }
@@ -341,12 +341,12 @@ impl SpectralEvaluator {
     pub fn with_plan(sys: &LinearSystem, map: &OutputMap, rows: &[usize], weighted: &[WeightedRow], plan: Arc<SpectralPlan>) -> Result<SpectralEvaluator> {
         let nc = sys.contacts.len();
         if plan.geometry.delays_s.len() != nc {
-            return Err(WbvError::Option(format!("road geometry has {} contacts, the model {}", plan.geometry.delays_s.len(), nc)));
+            return Err(AnalysisError::GeometryContacts { road: plan.geometry.delays_s.len(), model: nc }.into());
         }
         let weighted = weighted
             .iter()
             .map(|w| {
-                let i = rows.iter().position(|&x| x == w.row).ok_or_else(|| WbvError::Option("the weighted output must be one of the selected outputs".into()))?;
+                let i = rows.iter().position(|&x| x == w.row).ok_or(AnalysisError::WeightedNotSelected)?;
                 Ok((i, plan.weighting_squared(w.weighting)))
             })
             .collect::<Result<Vec<_>>>()?;
@@ -532,13 +532,10 @@ pub fn augment(
 ) -> Result<AugmentedSystem> {
     road.check()?;
     if (road.profile.waviness - 2.0).abs() > 1e-12 {
-        return Err(WbvError::Option(format!(
-            "the Lyapunov method needs waviness w = 2 (a white road velocity), got {}; use the frequency integral",
-            road.profile.waviness
-        )));
+        return Err(AnalysisError::LyapunovWaviness { waviness: road.profile.waviness }.into());
     }
     if road.spectrum != RoadSpectrum::FirstOrder {
-        return Err(WbvError::Option("the Lyapunov method realises the first-order (rational) road spectrum only".into()));
+        return Err(AnalysisError::LyapunovSpectrum.into());
     }
     let nc = sys.contacts.len();
     let any_right = geometry.right.iter().any(|&r| r);
@@ -551,7 +548,7 @@ pub fn augment(
                 1
             }
         }
-        TrackCorrelation::Coherence(_) => return Err(WbvError::Option("a coherence function between tracks is not rational: use the frequency integral".into())),
+        TrackCorrelation::Coherence(_) => return Err(AnalysisError::CoherenceNotRational.into()),
     };
     let track_of = |j: usize| if tracks == 2 && geometry.right[j] { 1 } else { 0 };
     let alpha = 2.0 * PI * road.profile.n_min * road.speed_mps;
@@ -609,7 +606,7 @@ pub fn augment(
         row.columns_mut(nr, nx).copy_from(&(&cy_x * wf.d));
         row.columns_mut(o, nw).copy_from(&wf.c);
         if wf.d != 0.0 && dy.iter().any(|&x| x != 0.0) {
-            return Err(WbvError::Option("the weighted output has white-noise feed-through".into()));
+            return Err(AnalysisError::WhiteFeedThrough.into());
         }
         cw.push(row);
         o += nw;

@@ -5,7 +5,7 @@
 use super::frf::FrfEvaluator;
 use super::C64;
 use crate::assembly::{LinearSystem, OutputKind, OutputMap};
-use crate::error::{Result, WbvError};
+use crate::error::{AnalysisError, Result, WbvError};
 use crate::road::SineRoad;
 use std::f64::consts::PI;
 use wbv_iso2631::Weighting;
@@ -14,7 +14,7 @@ use wbv_iso2631::Weighting;
 /// contact) at `omega` (rad/s); the time signal is Im(Y e^{iωt}), in each row's unit.
 pub fn steady_response(sys: &LinearSystem, map: &OutputMap, omega: f64, u: &[C64]) -> Result<Vec<C64>> {
     if u.len() != sys.contacts.len() {
-        return Err(WbvError::Option(format!("{} road amplitudes given for {} contacts", u.len(), sys.contacts.len())));
+        return Err(AnalysisError::AmplitudeCount { given: u.len(), contacts: sys.contacts.len() }.into());
     }
     let rows: Vec<usize> = (0..map.names.len()).collect();
     let mut ev = FrfEvaluator::new(sys, map, &rows);
@@ -59,17 +59,17 @@ fn steady_amplitude(sys: &LinearSystem, dof: &str, road: &SineRoad) -> Result<C6
 /// is off by at most half a sample; ask for several periods to make that negligible.
 pub fn steady_acceleration_series(sys: &LinearSystem, dof: &str, road: &SineRoad, rate_hz: f64, periods: usize) -> Result<Vec<f64>> {
     if !(rate_hz.is_finite() && rate_hz > 0.0) {
-        return Err(WbvError::Option(format!("rate must be positive and finite, got {rate_hz} Hz")));
+        return Err(AnalysisError::OutOfRange { what: "rate", rule: "be positive and finite".into(), got: format!("{rate_hz} Hz") }.into());
     }
     let y = steady_amplitude(sys, dof, road)?;
     let w = road.omega();
     if w <= 0.0 {
-        return Err(WbvError::Option("a steady period needs a positive excitation frequency".into()));
+        return Err(AnalysisError::NoExcitation.into());
     }
     let samples = ((periods.max(1) as f64) * 2.0 * PI / w * rate_hz).round().max(1.0) as usize;
     Ok((0..samples).map(|k| (y * C64::from_polar(1.0, w * k as f64 / rate_hz)).im).collect())
 }
 
 pub(crate) fn unknown_dof(sys: &LinearSystem, name: &str) -> WbvError {
-    WbvError::Option(format!("unknown DOF '{name}'; the model's DOFs are: {}", sys.dofs.iter().map(|d| d.name.as_str()).collect::<Vec<_>>().join(", ")))
+    AnalysisError::UnknownDof { name: name.to_string(), known: sys.dofs.iter().map(|d| d.name.as_str()).collect::<Vec<_>>().join(", ") }.into()
 }

@@ -20,7 +20,7 @@ pub use response::{peak, rms, RmsPeak, TimeResponse};
 use stepping::{step_dense, step_modal};
 
 use crate::assembly::{LinearSystem, OutputMap};
-use crate::error::{Result, WbvError};
+use crate::error::{AnalysisError, Result, WbvError};
 use crate::road::RoadInput;
 use nalgebra::{DMatrix, DVector};
 use std::mem::MaybeUninit;
@@ -54,29 +54,22 @@ pub fn highest_mode_hz(sys: &LinearSystem) -> f64 {
 /// Checks duration and rate against each other and the model.
 pub fn check_options(sys: &LinearSystem, opts: &SimOptions) -> Result<()> {
     if !(opts.duration_s.is_finite() && opts.duration_s > 0.0) {
-        return Err(WbvError::Option(format!("duration must be positive and finite, got {} s", opts.duration_s)));
+        return Err(AnalysisError::OutOfRange { what: "duration", rule: "be positive and finite".into(), got: format!("{} s", opts.duration_s) }.into());
     }
     if !(opts.rate_hz.is_finite() && opts.rate_hz > 0.0) {
-        return Err(WbvError::Option(format!("rate must be positive and finite, got {} Hz", opts.rate_hz)));
+        return Err(AnalysisError::OutOfRange { what: "rate", rule: "be positive and finite".into(), got: format!("{} Hz", opts.rate_hz) }.into());
     }
     let fmax = highest_mode_hz(sys);
     let need = SAMPLES_PER_HIGHEST_MODE * fmax;
     if opts.rate_hz < need {
-        return Err(WbvError::Option(format!(
-            "rate {} Hz is too low for this model: its highest mode is at {:.1} Hz and wbv needs {} samples per period, \
-             i.e. at least {:.0} Hz",
-            opts.rate_hz,
-            fmax,
-            SAMPLES_PER_HIGHEST_MODE,
-            need.ceil()
-        )));
+        return Err(AnalysisError::RateTooLow { rate_hz: opts.rate_hz, highest_mode_hz: fmax, per_period: SAMPLES_PER_HIGHEST_MODE, need_hz: need.ceil() }.into());
     }
     let samples = opts.duration_s * opts.rate_hz;
     if samples < 2.0 {
-        return Err(WbvError::Option(format!("{} s at {} Hz is fewer than 2 samples", opts.duration_s, opts.rate_hz)));
+        return Err(AnalysisError::TooFewSamples { duration_s: opts.duration_s, rate_hz: opts.rate_hz }.into());
     }
     if samples > 2e9 {
-        return Err(WbvError::Option(format!("{samples:.0} samples is more than wbv holds in one run (2e9)")));
+        return Err(AnalysisError::TooManySamples { samples }.into());
     }
     Ok(())
 }
@@ -188,7 +181,7 @@ impl Simulator {
     /// Returns the kept series (their stats included) and the stats of `rows`, in its order.
     pub fn run_keeping(&self, road: &mut dyn RoadInput, samples: usize, rows: &[usize], keep: &[usize]) -> Result<(TimeResponse, Vec<RmsPeak>)> {
         let slot: Vec<usize> =
-            keep.iter().map(|k| rows.iter().position(|r| r == k).ok_or_else(|| WbvError::Option(format!("output {k} is kept but not run")))).collect::<Result<_>>()?;
+            keep.iter().map(|k| rows.iter().position(|r| r == k).ok_or(AnalysisError::KeptNotRun { output: *k })).collect::<std::result::Result<_, _>>()?;
         let mut stats = vec![RmsPeak::default(); rows.len()];
         let mut kept: Vec<Vec<f64>> = keep.iter().map(|_| Vec::with_capacity(samples)).collect();
         self.run_blocks(road, samples, rows, &mut |_, len, block| {
@@ -223,7 +216,7 @@ impl Simulator {
 
     fn drive(&self, road: &mut dyn RoadInput, samples: usize, rows: &[usize], mut dest: Destination) -> Result<()> {
         if road.contacts() != self.nc {
-            return Err(WbvError::Option(format!("the road drives {} contacts but the model has {}", road.contacts(), self.nc)));
+            return Err(AnalysisError::ContactCount { road: road.contacts(), model: self.nc }.into());
         }
         let (nc, width) = (self.nc, self.width);
         let weights = OutputWeights::new(width + 2 * nc, rows.len(), |c, r| self.w[(c, rows[r])]);
