@@ -52,10 +52,6 @@ pub enum WbvError {
         message: String,
     },
 
-    /// A simulation or analysis option that is out of range.
-    #[error("{0}")]
-    Option(String),
-
     /// A road that cannot be parsed, read or run (a `--road` spec, a road or profile file).
     #[error(transparent)]
     Road(#[from] crate::road::RoadError),
@@ -63,6 +59,21 @@ pub enum WbvError {
     /// A frequency-domain analysis or a simulation that cannot run on this model with these options.
     #[error(transparent)]
     Analysis(#[from] AnalysisError),
+
+    /// An optimisation that cannot run: its spec, a candidate or a scenario.
+    #[error(transparent)]
+    Optimize(#[from] crate::optimize::OptimizeError),
+
+    /// A `--mount BODY[:X[,Y[,Z]]]` that cannot be read.
+    #[error("mount '{given}': expected BODY[:X[,Y[,Z]]] with X, Y, Z in m, e.g. body:-0.3,0,1.1")]
+    Mount {
+        /// The mount as given.
+        given: String,
+    },
+
+    /// A simulation or analysis option that is out of range.
+    #[error("{0}")]
+    Option(String),
 
     /// A model without a usable static equilibrium (nonlinear links need its preloads).
     #[error(transparent)]

@@ -57,7 +57,7 @@ impl std::str::FromStr for Mount {
 
     /// `BODY`, `BODY:X`, `BODY:X,Y` or `BODY:X,Y,Z` (m), e.g. `body:-0.3,0,1.1`.
     fn from_str(s: &str) -> Result<Mount> {
-        let bad = || WbvError::Option(format!("mount '{s}': expected BODY[:X[,Y[,Z]]] with X, Y, Z in m, e.g. body:-0.3,0,1.1"));
+        let bad = || WbvError::Mount { given: s.to_string() };
         let (body, at) = s.split_once(':').unwrap_or((s, ""));
         if body.trim().is_empty() {
             return Err(bad());

@@ -8,7 +8,7 @@
 
 use super::{LinkContact, Model, StopsFrom};
 use crate::assembly::{DofKind, LinearSystem};
-use crate::error::{Result, WbvError};
+use crate::error::Result;
 use nalgebra::DVector;
 use serde::Serialize;
 use thiserror::Error;
@@ -34,6 +34,9 @@ pub enum StaticsError {
         /// The DOF that moves most in the free motion.
         dof: String,
     },
+    /// The stiffness matrix is not positive definite (the plain static deflection, without naming a DOF).
+    #[error("the stiffness matrix is not positive definite: the model has no static equilibrium")]
+    NotPositiveDefinite,
     /// A unilateral link would pull at rest: its wheel could not stand on the road.
     #[error("link '{link}' is unilateral (it can only push on the road) but at rest it would pull with {force_n:.1} N: the model cannot stand on its tyres; check the masses and which way the link points (upper = the body it carries)")]
     UnilateralPulls {
@@ -234,9 +237,9 @@ fn solve(sys: &LinearSystem, g: f64) -> std::result::Result<DVector<f64>, Static
 /// body's centre of gravity). The road is flat (u = 0).
 pub fn static_deflection(sys: &LinearSystem, g: f64) -> Result<DVector<f64>> {
     if !g.is_finite() {
-        return Err(WbvError::Option(format!("gravity must be finite, got {g} m/s²")));
+        return Err(StaticsError::Gravity(g).into());
     }
-    solve(sys, g).map_err(|_| WbvError::Option("the stiffness matrix is not positive definite: the model has no static equilibrium".into()))
+    Ok(solve(sys, g).map_err(|_| StaticsError::NotPositiveDefinite)?)
 }
 
 /// Static deflection of every link under gravity, m (upper point minus lower point: negative

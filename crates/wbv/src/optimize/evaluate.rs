@@ -25,6 +25,7 @@
 
 use super::objective::{Metric, ScenarioMetrics, METRIC_COUNT};
 use super::spec::{Method, Scenario, Spec};
+use super::OptimizeError;
 use crate::assembly::{LinearSystem, OutputKind, OutputMap};
 use crate::error::{Result, WbvError};
 use crate::freq::frf::FrfEvaluator;
@@ -267,7 +268,7 @@ impl Evaluator {
         let targets = spec
             .variables
             .iter()
-            .map(|v| Target::resolve(&spec.base, &v.path).ok_or_else(|| WbvError::Option(format!("variable '{}' is not a number of the model", v.path))))
+            .map(|v| Target::resolve(&spec.base, &v.path).ok_or_else(|| OptimizeError::NotAModelNumber { path: v.path.clone() }.into()))
             .collect::<Result<Vec<_>>>()?;
         // A base that cannot be planned (it fails to assemble) leaves each candidate to plan
         // its own, and to report the error.
@@ -316,7 +317,7 @@ impl Evaluator {
     }
 
     fn rows(&self, model: &Model, sys: &LinearSystem, map: &OutputMap) -> Result<Rows> {
-        let missing = |what: &str| WbvError::Option(format!("the candidate model has no output for {what}"));
+        let missing = |what: &'static str| OptimizeError::NoOutput { what };
         let seat_acc = map.row(&self.seat, OutputKind::Acceleration).ok_or_else(|| missing("the seat acceleration"))?;
         let want = |m: Metric| self.wanted[m.index()];
         let head_acc = if want(Metric::HeadRms) { self.head.as_ref().and_then(|h| map.row(h, OutputKind::Acceleration)) } else { None };
@@ -443,7 +444,7 @@ impl Evaluator {
     /// The seat link's static sag, m, and the natural frequency of what it carries, Hz:
     /// √(k/m)/(2π) with m = |F_static|/g, i.e. √(g/δ)/(2π).
     fn static_metrics(&self, model: &Model, statics: &Statics) -> Result<(f64, f64)> {
-        let missing = || WbvError::Option(format!("the candidate model has no seat link '{}'", self.seat_link));
+        let missing = || OptimizeError::NoSeatLink { link: self.seat_link.clone() };
         let st = statics.link(&self.seat_link).ok_or_else(missing)?;
         let link = model.links.iter().find(|l| l.name() == self.seat_link).ok_or_else(missing)?;
         let sag = st.deflection_m.abs();
@@ -609,12 +610,12 @@ impl Evaluator {
     /// `None` for a row not recorded): seat a_w and VDV, head r.m.s., seat travel, tyre load.
     fn series_metrics<'a>(&self, rows: &Rows, s: &Scenario, series: &dyn Fn(usize) -> Option<&'a [f64]>, m: &mut [f64; METRIC_COUNT]) -> Result<()> {
         let seat = series(rows.seat_acc).expect("the seat acceleration is recorded");
-        let w = wbv_iso2631::weighted_metrics(seat, s.rate_hz, Weighting::Wk).map_err(|e| WbvError::Option(format!("scenario '{}': {e}", s.name)))?;
+        let w = wbv_iso2631::weighted_metrics(seat, s.rate_hz, Weighting::Wk).map_err(|e| scenario_err(s, e))?;
         m[Metric::SeatAw.index()] = w.aw;
         m[Metric::SeatVdv.index()] = w.vdv;
         for (row, metric) in [(rows.seat_x, Metric::SeatAwX), (rows.seat_y, Metric::SeatAwY)] {
             m[metric.index()] = match row.and_then(series) {
-                Some(x) => wbv_iso2631::weighted_metrics(x, s.rate_hz, Weighting::Wd).map_err(|e| WbvError::Option(format!("scenario '{}': {e}", s.name)))?.aw,
+                Some(x) => wbv_iso2631::weighted_metrics(x, s.rate_hz, Weighting::Wd).map_err(|e| scenario_err(s, e))?.aw,
                 None => 0.0,
             };
         }
@@ -647,7 +648,12 @@ fn samples_of(s: &Scenario) -> usize {
 
 /// A seat-test error as the optimiser's.
 fn seat_err(e: crate::seat_test::SeatTestError) -> WbvError {
-    WbvError::Option(format!("seat test of the candidate's seat part: {e}"))
+    OptimizeError::SeatTest(Box::new(e)).into()
+}
+
+/// An ISO 2631 evaluation error of scenario `s`.
+fn scenario_err(s: &Scenario, e: impl std::fmt::Display) -> OptimizeError {
+    OptimizeError::Scenario { scenario: s.name.clone(), reason: e.to_string() }
 }
 
 /// The seat part of `model` for the seat test: `model` itself when it is one (one base
@@ -693,7 +699,7 @@ pub fn damping_transmissibility(part: &Model) -> Result<f64> {
 /// on it, and the integration grid.
 fn random_setup(model: &Model, sys: &LinearSystem, s: &Scenario) -> Result<(RandomRoad, RoadGeometry, FrequencyGrid)> {
     let Method::Random { psd, independent, points_per_decade } = &s.method else {
-        return Err(WbvError::Option(format!("scenario '{}' is not a random road", s.name)));
+        return Err(OptimizeError::NotRandom { scenario: s.name.clone() }.into());
     };
     let road = RandomRoad {
         profile: *psd,
@@ -724,7 +730,7 @@ pub fn seat_assessment(model: &Model, seat: &str, s: &Scenario, hours: Option<f6
     // Every axis the seat moves along, as `wbv simulate` judges them.
     let axes = crate::seat_axes::seat_axes(&sys, &sys.outputs());
     if axes.is_empty() {
-        return Err(WbvError::Option(format!("no seat '{seat}'")));
+        return Err(OptimizeError::NoSeat { seat: seat.to_string() }.into());
     }
     let rows: Vec<usize> = axes.iter().map(|a| a.row).collect();
     let mut road = time_road(model, s)?;
@@ -737,5 +743,5 @@ pub fn seat_assessment(model: &Model, seat: &str, s: &Scenario, hours: Option<f6
     };
     use wbv_iso2631::assessment::{assess_series, Setup};
     let series: Vec<_> = axes.iter().enumerate().map(|(i, a)| (a.spec(), r.series(i))).collect();
-    assess_series(Setup::seat_health(hours), s.rate_hz, &series, Vec::new(), Vec::new(), 0.0).map_err(|e| WbvError::Option(format!("scenario '{}': {e}", s.name)))
+    assess_series(Setup::seat_health(hours), s.rate_hz, &series, Vec::new(), Vec::new(), 0.0).map_err(|e| scenario_err(s, e).into())
 }

@@ -14,6 +14,7 @@
 //! The base design is put into the initial population (clamped into the bounds), so the
 //! optimum is never worse than the baseline when the baseline lies within the bounds.
 
+mod error;
 pub mod evaluate;
 pub mod ga;
 pub mod nsga2;
@@ -22,12 +23,13 @@ pub mod operators;
 pub mod search;
 pub mod spec;
 
+pub use error::OptimizeError;
 pub use evaluate::Evaluator;
 pub use objective::{Bound, Constraint, Metric, Objective, ScenarioMetrics, METRIC_COUNT};
 pub use search::{Fitness, GenerationInfo, Individual, Settings};
 pub use spec::{load_spec, load_spec_with, parse_spec, parse_spec_with, Algorithm, Method, Scenario, Spec, Variable};
 
-use crate::error::{Result, WbvError};
+use crate::error::Result;
 use crate::model::{parse_model, Model, ModelSource};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
@@ -138,7 +140,7 @@ pub fn optimize(spec: &Spec, stop: &AtomicBool, on_generation: &mut dyn FnMut(&G
     // The search computes only the metrics it uses; the reported designs get all of them.
     let full = Evaluator::full(spec)?;
     let base_values = ev.baseline_values();
-    let baseline = evaluate(spec, &full, &base_values).map_err(|e| WbvError::Option(format!("the base model cannot be evaluated: {e}")))?;
+    let baseline = evaluate(spec, &full, &base_values).map_err(|e| OptimizeError::Base(Box::new(e)))?;
     let dim = spec.variables.len();
     let nobj = spec.objectives.len();
     let to_values = |genes: &[f64]| -> Vec<f64> { spec.variables.iter().zip(genes).map(|(v, &g)| v.value(g)).collect() };

@@ -5,7 +5,8 @@
 //! `weight`), or the metric of one named scenario. A constraint must hold in every scenario
 //! (its worst scenario counts), or in the one it names.
 
-use crate::error::{Result, WbvError};
+use super::OptimizeError;
+use crate::error::Result;
 
 /// A scalar figure of the response in one scenario.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -189,11 +190,12 @@ impl Metric {
     /// Parses a spec name, listing the valid ones when it is unknown.
     pub fn parse(s: &str) -> Result<Metric> {
         Metric::ALL.iter().copied().find(|m| m.name() == s.trim()).ok_or_else(|| {
-            WbvError::Option(format!(
-                "unknown metric '{s}'{}; valid metrics: {}",
-                crate::names::did_you_mean(s.trim(), Metric::ALL.iter().map(|m| m.name())),
-                Metric::ALL.iter().map(|m| format!("{} ({}, {})", m.name(), m.describe(), m.unit())).collect::<Vec<_>>().join(", ")
-            ))
+            OptimizeError::UnknownMetric {
+                given: s.to_string(),
+                suggestion: crate::names::did_you_mean(s.trim(), Metric::ALL.iter().map(|m| m.name())),
+                valid: Metric::ALL.iter().map(|m| format!("{} ({}, {})", m.name(), m.describe(), m.unit())).collect::<Vec<_>>().join(", "),
+            }
+            .into()
         })
     }
 }

@@ -3,7 +3,8 @@
 //! itself ([`evolve`]); an algorithm is its [`Strategy`] of selection and survival.
 
 use super::operators::{mutate, sbx, Variation};
-use crate::error::{Result, WbvError};
+use super::OptimizeError;
+use crate::error::Result;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
@@ -85,10 +86,10 @@ impl Settings {
     /// Checks the sizes against the minima, in the user's words.
     pub fn check(&self) -> Result<()> {
         if self.population < MIN_POPULATION {
-            return Err(WbvError::Option(format!("population {} is too small to mean anything: use at least {MIN_POPULATION}", self.population)));
+            return Err(OptimizeError::PopulationTooSmall { population: self.population, min: MIN_POPULATION }.into());
         }
         if self.generations < MIN_GENERATIONS {
-            return Err(WbvError::Option(format!("generations {} is too few to mean anything: use at least {MIN_GENERATIONS}", self.generations)));
+            return Err(OptimizeError::TooFewGenerations { generations: self.generations, min: MIN_GENERATIONS }.into());
         }
         Ok(())
     }
@@ -126,7 +127,7 @@ pub struct Runner<'a> {
 impl<'a> Runner<'a> {
     /// A runner with its own pool of `threads` workers (0: one per core).
     pub fn new(threads: usize, eval: &'a (dyn Fn(&[f64]) -> Fitness + Sync), stop: &'a AtomicBool) -> Result<Runner<'a>> {
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().map_err(|e| WbvError::Option(format!("cannot start {threads} worker threads: {e}")))?;
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().map_err(|e| OptimizeError::Threads { threads, reason: e.to_string() })?;
         Ok(Runner { pool, eval, stop, evaluations: 0 })
     }
 
