@@ -71,10 +71,6 @@ pub enum WbvError {
         given: String,
     },
 
-    /// A simulation or analysis option that is out of range.
-    #[error("{0}")]
-    Option(String),
-
     /// A model without a usable static equilibrium (nonlinear links need its preloads).
     #[error(transparent)]
     Statics(#[from] crate::model::statics::StaticsError),
