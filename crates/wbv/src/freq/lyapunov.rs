@@ -152,7 +152,7 @@ fn solve_quasi_triangular(t: &DMatrix<f64>, f: &DMatrix<f64>) -> Result<DMatrix<
                     k[row][4] = r[a][b];
                 }
             }
-            let sol = solve_small(&mut k, m, scale).ok_or_else(|| AnalysisError::LyapunovSingular)?;
+            let sol = solve_small(&mut k, m, scale).ok_or(AnalysisError::LyapunovSingular)?;
             for b in 0..q {
                 for a in 0..p {
                     y[(i0 + a, j0 + b)] = sol[a + p * b];
