@@ -7,6 +7,7 @@
 //! result is one ordinary [`Model`]. [`statics`] gives the deflections under gravity.
 
 pub mod file;
+pub mod number;
 pub mod overrides;
 pub mod parts;
 pub mod statics;

@@ -40,7 +40,7 @@ pub fn apply(table: &mut toml::Table, set: &str) -> Result<String> {
         return Err(err(set, "expected PATH=VALUE, e.g. seat-body.k=3000".into()));
     };
     let (path, value) = (path.trim(), value.trim());
-    let Some((item, field)) = path.split_once('.') else {
+    let Some((item, field)) = split_path(path) else {
         return Err(err(path, "expected ITEM.FIELD, e.g. seat-body.k".into()));
     };
     let value = match (value.parse::<f64>(), value) {
@@ -81,6 +81,13 @@ pub fn apply(table: &mut toml::Table, set: &str) -> Result<String> {
         }
     }
     Err(err(path, format!("no body, link or contact is named '{item}'{}", crate::names::did_you_mean(item, names.iter().map(|n| n.as_str())))))
+}
+
+/// A path's item and field: `ITEM.FIELD` at the first dot (`seat-body.lower_at.z` →
+/// `seat-body`, `lower_at.z`); item names never hold a dot. The one grammar of `--set` paths,
+/// for the TOML ([`apply`]) and for a built model ([`super::number::Target::resolve`]).
+pub fn split_path(path: &str) -> Option<(&str, &str)> {
+    path.split_once('.')
 }
 
 fn item_name(array: &str, t: &toml::Table) -> String {

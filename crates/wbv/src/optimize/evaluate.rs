@@ -31,6 +31,7 @@ use crate::error::{Result, WbvError};
 use crate::freq::frf::FrfEvaluator;
 use crate::freq::random::{DelayModel, FrequencyGrid, RandomRoad, RoadGeometry, RoadSpectrum, SpectralEvaluator, SpectralPlan, TrackCorrelation, WeightedRow};
 use crate::freq::C64;
+pub use crate::model::number::{Coordinate, StopField, Target};
 use crate::model::{Model, Statics, STANDARD_GRAVITY};
 use crate::road::{RoadInput, SineRoad, Term};
 use crate::seat_test::run::FrequencyPlan;
@@ -40,136 +41,6 @@ use crate::sim::{peak, rms, NonlinearRun, PiecewiseSimulator, Simulator};
 use std::f64::consts::PI;
 use std::sync::Arc;
 use wbv_iso2631::Weighting;
-
-/// A number of the model a design variable sets, resolved once to an index.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Target {
-    /// Body mass, kg.
-    Mass(usize),
-    /// Body pitch inertia, kg·m².
-    PitchInertia(usize),
-    /// Body roll inertia, kg·m².
-    RollInertia(usize),
-    /// Link stiffness, N/m.
-    K(usize),
-    /// Link damping, N·s/m.
-    C(usize),
-    /// Link attachment coordinate, m: (link, upper?, x?).
-    At(usize, bool, bool),
-    /// Contact position x, m.
-    ContactX(usize),
-    /// Contact delay, s.
-    ContactDelay(usize),
-    /// A link's end-stops: (link, which) — the free travel in extension or compression from
-    /// its origin, m, or the bumpers' stiffness (N/m) or damping (N·s/m). The stroke a seat
-    /// designer chooses.
-    Stop(usize, StopField),
-}
-
-/// Which number of a link's end-stops a [`Target::Stop`] sets.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum StopField {
-    /// Free travel in extension, m.
-    Extension,
-    /// Free travel in compression, m.
-    Compression,
-    /// Bumper stiffness, N/m.
-    K,
-    /// Bumper damping, N·s/m.
-    C,
-}
-
-impl Target {
-    /// Resolves `ITEM.FIELD` (the `--set` path) on `model`; `None` for a path that is not a
-    /// number.
-    pub fn resolve(model: &Model, path: &str) -> Option<Target> {
-        let (item, field) = path.split_once('.')?;
-        if let Some(b) = model.body_index(item) {
-            return match field {
-                "mass" => Some(Target::Mass(b)),
-                "pitch_inertia" => Some(Target::PitchInertia(b)),
-                "roll_inertia" => Some(Target::RollInertia(b)),
-                _ => None,
-            };
-        }
-        if let Some(l) = model.links.iter().position(|l| l.name() == item) {
-            return match field {
-                "k" => Some(Target::K(l)),
-                "c" => Some(Target::C(l)),
-                "upper_at.x" => Some(Target::At(l, true, true)),
-                "upper_at.y" => Some(Target::At(l, true, false)),
-                "lower_at.x" => Some(Target::At(l, false, true)),
-                "lower_at.y" => Some(Target::At(l, false, false)),
-                // Only a link that declares stops has their numbers to vary.
-                "stops.extension" if model.links[l].stops.is_some() => Some(Target::Stop(l, StopField::Extension)),
-                "stops.compression" if model.links[l].stops.is_some() => Some(Target::Stop(l, StopField::Compression)),
-                "stops.k" if model.links[l].stops.is_some() => Some(Target::Stop(l, StopField::K)),
-                "stops.c" if model.links[l].stops.is_some() => Some(Target::Stop(l, StopField::C)),
-                _ => None,
-            };
-        }
-        let c = model.contact_index(item)?;
-        match field {
-            "x" => Some(Target::ContactX(c)),
-            "delay" => Some(Target::ContactDelay(c)),
-            _ => None,
-        }
-    }
-
-    /// Sets the number in `model`.
-    pub fn set(self, model: &mut Model, v: f64) {
-        match self {
-            Target::Mass(b) => model.bodies[b].mass = v,
-            Target::PitchInertia(b) => model.bodies[b].pitch_inertia = Some(v),
-            Target::RollInertia(b) => model.bodies[b].roll_inertia = Some(v),
-            Target::K(l) => model.links[l].k = v,
-            Target::C(l) => model.links[l].c = v,
-            Target::At(l, upper, x) => {
-                let p = if upper { &mut model.links[l].upper_at } else { &mut model.links[l].lower_at };
-                if x {
-                    p.x = v
-                } else {
-                    p.y = v
-                }
-            }
-            Target::ContactX(c) => model.contacts[c].x = Some(v),
-            Target::ContactDelay(c) => model.contacts[c].delay = Some(v),
-            Target::Stop(l, f) => {
-                if let Some(s) = model.links[l].stops.as_mut() {
-                    match f {
-                        StopField::Extension => s.extension = Some(v),
-                        StopField::Compression => s.compression = Some(v),
-                        StopField::K => s.k = v,
-                        StopField::C => s.c = v,
-                    }
-                }
-            }
-        }
-    }
-
-    /// The number in `model`, when set.
-    pub fn get(self, model: &Model) -> Option<f64> {
-        match self {
-            Target::Mass(b) => Some(model.bodies[b].mass),
-            Target::PitchInertia(b) => model.bodies[b].pitch_inertia,
-            Target::RollInertia(b) => model.bodies[b].roll_inertia,
-            Target::K(l) => Some(model.links[l].k),
-            Target::C(l) => Some(model.links[l].c),
-            Target::At(l, upper, x) => {
-                let p = if upper { model.links[l].upper_at } else { model.links[l].lower_at };
-                Some(if x { p.x } else { p.y })
-            }
-            Target::ContactX(c) => model.contacts[c].x,
-            Target::ContactDelay(c) => model.contacts[c].delay,
-            Target::Stop(l, f) => model.links[l].stops.and_then(|s| match f {
-                StopField::Extension => s.extension,
-                StopField::Compression => s.compression,
-                StopField::K => Some(s.k),
-                StopField::C => Some(s.c),
-            }),
-        }
-    }
-}
 
 /// A tyre the metrics and the validity checks read.
 struct TyreRow {
@@ -656,14 +527,10 @@ fn scenario_err(s: &Scenario, e: impl std::fmt::Display) -> OptimizeError {
     OptimizeError::Scenario { scenario: s.name.clone(), reason: e.to_string() }
 }
 
-/// The seat part of `model` for the seat test: `model` itself when it is one (one base
-/// contact and a seat body), else the seat split from the vehicle and occupant by
-/// [`crate::model::parts::split`] (its seat body and the links it stands on, over a base).
+/// The seat part of `model` for the seat test ([`crate::seat_test::rig::seat_part`]), its
+/// error as the optimiser's.
 pub fn seat_part(model: &Model) -> Result<Model> {
-    let name = model.model.name.clone();
-    let part = if model.contacts.len() == 1 && model.seat_body().is_some() { model.clone() } else { crate::model::parts::split(model)?.1 };
-    crate::seat_test::rig::check_seat(&part, &name).map_err(seat_err)?;
-    Ok(part)
+    crate::seat_test::rig::seat_part(model).map_err(seat_err)
 }
 
 /// The `seat_factor` metric of the seat part `part` for `plan`'s class: the mean of the

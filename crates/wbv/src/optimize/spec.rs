@@ -418,7 +418,7 @@ pub fn parse_spec_with(source: &str, text: &str, dir: Option<&Path>, swaps: &Swa
             ));
         }
         if m.is_seat_test() {
-            super::evaluate::seat_part(&base).map_err(|e| err(&format!("\"{}\"", m.name()), format!("{}: {e}", m.name())))?;
+            crate::seat_test::rig::seat_part(&base).map_err(|e| err(&format!("\"{}\"", m.name()), format!("{}: {e}", m.name())))?;
         }
     }
 
@@ -496,7 +496,7 @@ pub fn parse_spec_with(source: &str, text: &str, dir: Option<&Path>, swaps: &Swa
         }
         let probe: Vec<String> = file.set.iter().cloned().chain([format!("{}={}", v.path, v.min)]).collect();
         parse_model_with(&base_text, &probe, swaps).map_err(|e| err(&here, format!("{what}: {e}")))?;
-        if super::evaluate::Target::resolve(&base, &v.path).is_none() {
+        if crate::model::number::Target::resolve(&base, &v.path).is_none() {
             return Err(err(
                 &here,
                 format!("{what}: not a number of the model that can be optimised (a body's mass or inertia, a link's k, c or attachment, a contact's x or delay)"),

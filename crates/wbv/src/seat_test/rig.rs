@@ -205,3 +205,13 @@ fn scale_occupant(occ: &Model, name: &str, mass_kg: f64) -> Result<Model, SeatTe
     }
     Ok(m)
 }
+
+/// The seat part of `model` for the seat test: `model` itself when it is one (one base
+/// contact and a seat body), else the seat split from the vehicle and occupant by
+/// [`crate::model::parts::split`] (its seat body and the links it stands on, over a base).
+pub fn seat_part(model: &Model) -> Result<Model, SeatTestError> {
+    let name = model.model.name.clone();
+    let part = if model.contacts.len() == 1 && model.seat_body().is_some() { model.clone() } else { crate::model::parts::split(model).map_err(SeatTestError::from)?.1 };
+    check_seat(&part, &name)?;
+    Ok(part)
+}
