@@ -147,7 +147,7 @@ pub struct RunOptions {
 /// ISO 2631-1 assessment of the seat.
 #[derive(Args)]
 #[command(
-    after_help = "Examples:\n  wbv simulate saravanan-half-car\n  wbv simulate my-tractor.toml --speed 3 --wavelength 2 --duration 60 --json\n  wbv simulate saravanan-half-car --set seat-body.k=3000 --out results/\n  wbv simulate saravanan-full-car --road iso8608:D --speed 3 --tracks independent --seed 7\n  wbv simulate saravanan-full-car --occupant boileau-rakheja-4dof --road bump:height=0.05,length=0.5,at=10 --duration 20\n  wbv simulate saravanan-full-car --road iso8608:D --tracks exponential:rho=2,width=1.8\n  wbv simulate saravanan-half-car --road iso8608:E --speed 5 --nonlinear   # tyres that fly, a seat that hits its stops"
+    after_help = "Examples:\n  wbv simulate saravanan-half-car\n  wbv simulate my-tractor.toml --speed 3 --wavelength 2 --duration 60 --json\n  wbv simulate saravanan-half-car --set seat-body.k=3000 --out results/\n  wbv simulate saravanan-full-car --road iso8608:D --speed 3 --tracks independent --seed 7\n  wbv simulate saravanan-full-car --occupant boileau-rakheja-4dof --road bump:height=0.05,length=0.5,at=10 --duration 20\n  wbv simulate saravanan-full-car --road iso8608:D --tracks exponential:rho=2,width=1.8\n  wbv simulate saravanan-half-car --road iso8608:E --speed 5 --nonlinear   # tyres that fly, a seat that hits its stops\n  wbv simulate saravanan-tractor --road iso8608:D --speed 3 --tracks independent   # the seat judged on x, y and z\n  wbv simulate saravanan-tractor --mount body:-0.5,0,0.9 --seat-inertial   # a higher seat, without gravity's tilt"
 )]
 #[command(mut_arg("out", out_help("Write timeseries.csv, summary.json and plots to this folder")))]
 pub struct SimulateArgs {
