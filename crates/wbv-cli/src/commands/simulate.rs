@@ -190,6 +190,9 @@ pub fn simulate(model: Model, road_args: &RoadArgs, opts: &RunOptions, nonlinear
     // The preloads of the tyres and the origin of the stops' travel; a nonlinear run cannot go
     // without them, a linear one says why it cannot judge its own validity.
     let statics = Statics::new(&model, &sys, STANDARD_GRAVITY);
+    // The seat's axes: the rows the run keeps and the assessment judges (the simulators' output
+    // maps share this row order).
+    let seat_axes = wbv::seat_axes::seat_axes(&sys, &sys.outputs());
     let (mut road, road_summary) = road_args.build(&model, opts.duration)?;
     let samples = (opts.duration * opts.rate).round() as usize;
     let mut model_findings = Vec::new();
@@ -207,7 +210,7 @@ pub fn simulate(model: Model, road_args: &RoadArgs, opts: &RunOptions, nonlinear
             (sim.run(road.as_mut(), samples, &rows)?, None)
         } else {
             let mut wanted: Vec<(String, OutputKind)> = model.seat_body().map(|s| (s.to_string(), OutputKind::Acceleration)).into_iter().collect();
-            wanted.extend(wbv::seat_axes::seat_axes(&sys, map).iter().map(|a| (map.names[a.row].clone(), OutputKind::SeatAxis)));
+            wanted.extend(seat_axes.iter().map(|a| (a.name.clone(), OutputKind::SeatAxis)));
             if let Ok(st) = &statics {
                 wanted.extend(LinearValidity::time_run_outputs(&model, st));
             }
@@ -243,7 +246,6 @@ pub fn simulate(model: Model, road_args: &RoadArgs, opts: &RunOptions, nonlinear
                 .into(),
         );
     }
-    let seat_axes = wbv::seat_axes::seat_axes(&sys, &sys.outputs());
     notes.extend(wbv::seat_axes::seat_axes_note(&sys));
     let iso2631 = match model.seat_body() {
         None => {

@@ -187,6 +187,11 @@ impl Evaluator {
         m
     }
 
+    /// Whether the spec asks for a metric of the seat's horizontal axes.
+    fn wants_horizontal(&self) -> bool {
+        Metric::ALL.iter().any(|&m| m.is_seat_horizontal() && self.wanted[m.index()])
+    }
+
     fn rows(&self, model: &Model, sys: &LinearSystem, map: &OutputMap) -> Result<Rows> {
         let missing = |what: &'static str| OptimizeError::NoOutput { what };
         let seat_acc = map.row(&self.seat, OutputKind::Acceleration).ok_or_else(|| missing("the seat acceleration"))?;
@@ -236,7 +241,7 @@ impl Evaluator {
         head_acc.into_iter().for_each(&mut add);
         tyres.iter().for_each(|t| add(t.row));
         stop_links.iter().for_each(|t| add(t.1));
-        let horizontal = [Metric::SeatAwX, Metric::SeatAwY, Metric::SeatAv, Metric::SeatA8].iter().any(|&m| want(m));
+        let horizontal = self.wants_horizontal();
         let axis_row = |name: &str| if horizontal { map.row(name, OutputKind::SeatAxis) } else { None };
         let (seat_x, seat_y) = (axis_row("seat_x"), axis_row("seat_y"));
         seat_x.into_iter().chain(seat_y).for_each(&mut add);
@@ -464,8 +469,7 @@ impl Evaluator {
         }
         // The seat's combined figures, ISO 2631-1 Annex B's k on a seat: 1.4 on x and y. Not
         // computed (NaN) unless a horizontal metric is asked for: the rows were not evaluated.
-        let horizontal = [Metric::SeatAwX, Metric::SeatAwY, Metric::SeatAv, Metric::SeatA8].iter().any(|&k| self.wanted[k.index()]);
-        if horizontal {
+        if self.wants_horizontal() {
             let (x, y, z) = (1.4 * m[Metric::SeatAwX.index()], 1.4 * m[Metric::SeatAwY.index()], m[Metric::SeatAw.index()]);
             m[Metric::SeatAv.index()] = (x * x + y * y + z * z).sqrt();
             m[Metric::SeatA8.index()] = x.max(y).max(z);

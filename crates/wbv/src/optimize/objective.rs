@@ -179,7 +179,12 @@ impl Metric {
     /// Whether it is computed only when a spec asks for it (the seat test's, and the seat's
     /// horizontal axes, which cost extra rows and weightings in every evaluation).
     pub fn on_request(self) -> bool {
-        self.is_seat_test() || matches!(self, Metric::SeatAwX | Metric::SeatAwY | Metric::SeatAv | Metric::SeatA8)
+        self.is_seat_test() || self.is_seat_horizontal()
+    }
+
+    /// Whether it needs the seat's fore-aft and lateral axes (a_wx, a_wy, or their combinations).
+    pub fn is_seat_horizontal(self) -> bool {
+        matches!(self, Metric::SeatAwX | Metric::SeatAwY | Metric::SeatAv | Metric::SeatA8)
     }
 
     /// Whether it is a figure of the seat test of the seat part ([`crate::seat_test`]).
