@@ -1,36 +1,13 @@
-//! `--set PATH=VALUE`: change any number of a model before it is validated.
+//! `--set PATH=VALUE`: change any number of a model before it is validated. The fields a
+//! path may name are listed once, in [`super::number::FIELDS`].
 //!
 //! A path is `ITEM.FIELD`, where ITEM is the name of a body, link or contact (a link without an
 //! explicit name is `upper-lower`), e.g. `seat-body.k=3000`, `head.mass=4.5`,
 //! `body.pitch_inertia=3500`, `front.x=1.2`, `seat-body.lower_at.z=0.7`, `body.sway=true`.
 //! Values are SI numbers, `true`/`false` for freedoms, or text for text fields.
 
+use super::number::{split_path, ItemKind};
 use crate::error::{Result, WbvError};
-
-const BODY_FIELDS: &[&str] = &["mass", "pitch_inertia", "roll_inertia", "yaw_inertia", "surge", "sway", "symbol", "coordinate", "note"];
-const LINK_FIELDS: &[&str] = &[
-    "k",
-    "c",
-    "upper",
-    "lower",
-    "k_symbol",
-    "c_symbol",
-    "note",
-    "axis",
-    "upper_at.x",
-    "upper_at.y",
-    "upper_at.z",
-    "lower_at.x",
-    "lower_at.y",
-    "lower_at.z",
-    "contact",
-    "stops.extension",
-    "stops.compression",
-    "stops.k",
-    "stops.c",
-    "stops.from",
-];
-const CONTACT_FIELDS: &[&str] = &["x", "delay", "track", "symbol"];
 
 /// Applies one `PATH=VALUE` to the model's TOML table; returns the sentence that records it
 /// ("seat-body.k = 3000 (was 2943)"), which the model's notes carry into every output.
@@ -50,7 +27,8 @@ pub fn apply(table: &mut toml::Table, set: &str) -> Result<String> {
         (Err(_), _) => toml::Value::String(value.to_string()),
     };
     let mut names = Vec::new();
-    for (array, fields) in [("body", BODY_FIELDS), ("link", LINK_FIELDS), ("contact", CONTACT_FIELDS)] {
+    for kind in [ItemKind::Body, ItemKind::Link, ItemKind::Contact] {
+        let array = kind.array();
         let Some(toml::Value::Array(entries)) = table.get_mut(array) else { continue };
         for entry in entries.iter_mut() {
             let Some(t) = entry.as_table_mut() else { continue };
@@ -59,8 +37,8 @@ pub fn apply(table: &mut toml::Table, set: &str) -> Result<String> {
                 names.push(name);
                 continue;
             }
-            if !fields.contains(&field) {
-                return Err(err(path, format!("{array} '{item}' has no field '{field}'; its fields are {}", fields.join(", "))));
+            if !kind.fields().any(|f| f == field) {
+                return Err(err(path, format!("{array} '{item}' has no field '{field}'; its fields are {}", kind.fields().collect::<Vec<_>>().join(", "))));
             }
             match field.split_once('.') {
                 Some((point, coord)) => {
@@ -81,13 +59,6 @@ pub fn apply(table: &mut toml::Table, set: &str) -> Result<String> {
         }
     }
     Err(err(path, format!("no body, link or contact is named '{item}'{}", crate::names::did_you_mean(item, names.iter().map(|n| n.as_str())))))
-}
-
-/// A path's item and field: `ITEM.FIELD` at the first dot (`seat-body.lower_at.z` →
-/// `seat-body`, `lower_at.z`); item names never hold a dot. The one grammar of `--set` paths,
-/// for the TOML ([`apply`]) and for a built model ([`super::number::Target::resolve`]).
-pub fn split_path(path: &str) -> Option<(&str, &str)> {
-    path.split_once('.')
 }
 
 fn item_name(array: &str, t: &toml::Table) -> String {
