@@ -7,7 +7,7 @@
 //! and the only loop-carried dependency per section is one multiply-add on its last output.
 //! f64 throughout: the high-pass poles at 0.4 Hz sit within 3·10⁻³ of z = 1 at 1 kHz.
 
-use super::fit::{fit_cascade, FitBand};
+use super::fit::FitBand;
 use super::tolerance;
 use super::Weighting;
 use crate::complex::{unit, C64};
@@ -86,8 +86,8 @@ impl DigitalWeighting {
 
     /// The design without the rate check, for the tolerance scan.
     pub(crate) fn design_unchecked(w: Weighting, fs_hz: f64) -> Self {
-        let (secs, gain) = w.analog_sections();
-        let fitted = fit_cascade(&secs, gain, fs_hz, fit_band(w, fs_hz));
+        let (_, gain) = w.analog_sections();
+        let fitted = super::stored::fitted(w, fs_hz, || super::stored::fit_afresh(w, fs_hz));
         // Unused slots stay identity sections so the per-sample loop has a fixed shape
         // (no branch on the section count); their cost is a few multiply-adds.
         let mut sections = [Biquad::IDENTITY; MAX_SECTIONS];
@@ -243,7 +243,7 @@ impl DigitalWeighting {
 /// phase-magnitude trade-off of a causal filter there is settled towards the magnitude:
 /// magnitude and phase up to 0.5·Nyquist, then magnitude alone at full weight. That costs phase
 /// at the top of the inner band, which is why its lowest rate is higher.
-fn fit_band(w: Weighting, fs: f64) -> FitBand {
+pub(super) fn fit_band(w: Weighting, fs: f64) -> FitBand {
     let (_, (olo, ohi)) = tolerance::tolerance_bands_hz(w);
     let nyq = fs / 2.0;
     let (complex_frac, mag_weight) = if w == Weighting::Wj { (0.5, 1.0) } else { (0.7, 0.5) };

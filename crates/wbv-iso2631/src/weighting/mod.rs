@@ -10,6 +10,7 @@ pub mod bands;
 mod design;
 mod digital;
 mod fit;
+mod stored;
 pub mod tolerance;
 
 pub use digital::{Biquad, DigitalWeighting};

@@ -189,24 +189,22 @@ impl Simulator {
         let slot: Vec<usize> =
             keep.iter().map(|k| rows.iter().position(|r| r == k).ok_or(AnalysisError::KeptNotRun { output: *k })).collect::<std::result::Result<_, _>>()?;
         let mut stats = vec![RmsPeak::default(); rows.len()];
-        let mut kept: Vec<Vec<f64>> = keep.iter().map(|_| Vec::with_capacity(samples)).collect();
-        self.run_blocks(road, samples, rows, &mut |_, len, block| {
-            for (r, s) in stats.iter_mut().enumerate() {
-                s.add(&block[r * BLOCK_LEN..r * BLOCK_LEN + len]);
-            }
-            for (series, &r) in kept.iter_mut().zip(&slot) {
-                series.extend_from_slice(&block[r * BLOCK_LEN..r * BLOCK_LEN + len]);
-            }
-        })?;
-        // SAFETY: every sample of every kept series is copied in below.
+        // The kept series are written straight where the response keeps them, block by block.
+        // SAFETY: `run_blocks` returns Ok only after handing every sample 0..samples to the sink,
+        // which copies each kept row's samples of the block into its series.
         let data = unsafe {
             Columns::build(keep.len(), samples, |buf, ld| {
-                for (r, series) in kept.iter().enumerate() {
-                    for (dst, &v) in buf[r * ld..r * ld + samples].iter_mut().zip(series) {
-                        *dst = MaybeUninit::new(v);
+                advise_huge_pages(buf);
+                self.run_blocks(road, samples, rows, &mut |k0, len, block| {
+                    for (r, s) in stats.iter_mut().enumerate() {
+                        s.add(&block[r * BLOCK_LEN..r * BLOCK_LEN + len]);
                     }
-                }
-                Ok::<(), WbvError>(())
+                    for (j, &r) in slot.iter().enumerate() {
+                        for (dst, &v) in buf[j * ld + k0..j * ld + k0 + len].iter_mut().zip(&block[r * BLOCK_LEN..r * BLOCK_LEN + len]) {
+                            *dst = MaybeUninit::new(v);
+                        }
+                    }
+                })
             })
         }?;
         let response = TimeResponse::of_rows(&self.map, keep, self.dt, samples, data, slot.iter().map(|&s| stats[s]).collect());
