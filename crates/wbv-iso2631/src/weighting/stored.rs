@@ -15,6 +15,7 @@ use std::sync::Mutex;
 
 /// The sampling rates whose fits are stored, Hz: the simulator's default (1000 Hz) and the
 /// rates records most often have.
+#[cfg(test)]
 pub(crate) const STORED_RATES_HZ: [f64; 5] = [500.0, 1000.0, 1024.0, 2000.0, 4096.0];
 
 /// One stored fit: weighting, rate (Hz), sections (b0, b1, b2, a1, a2) and their DC gains.
