@@ -4,7 +4,7 @@
 //! A fit (a Levenberg–Marquardt refinement of the cascade against the analog weighting, see
 //! `fit.rs`) takes about a millisecond, which is a large part of a short run's whole process
 //! (`wbv simulate` of a 120 s record at 1 kHz fits Wk and Wf). The table in `stored_fits.rs` is
-//! the fitter's own output at the rates in [`STORED_RATES_HZ`], written by
+//! the fitter's own output at 500, 1000, 1024, 2000 and 4096 Hz, written by
 //! `WBV_WRITE_STORED_FITS=1 cargo test -p wbv-iso2631 stored_fits`; the test
 //! `the_stored_fits_are_the_fitters_own` fits every entry afresh and fails when the stored
 //! coefficients drift from it, so a change to the fitter or the tables cannot go unnoticed.

@@ -21,7 +21,7 @@ use stepping::{step_dense, step_modal};
 
 use crate::assembly::{LinearSystem, OutputMap};
 use crate::cpu::{selected_path, Path};
-use crate::error::{AnalysisError, Result, WbvError};
+use crate::error::{AnalysisError, Result};
 use crate::road::RoadInput;
 use nalgebra::{DMatrix, DVector};
 use std::mem::MaybeUninit;
