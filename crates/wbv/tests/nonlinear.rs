@@ -12,6 +12,7 @@ use wbv::assembly::OutputKind;
 use wbv::model::{Statics, STANDARD_GRAVITY};
 use wbv::road::{RoadInput, SineRoad, SineSpec};
 use wbv::sim::piecewise::{ElementKind, PiecewiseSimulator};
+use wbv::sim::validity::LinearValidity;
 use wbv::sim::Simulator;
 use wbv::{presets, LinearSystem, Model};
 
@@ -394,7 +395,7 @@ fn half_car_over_class_e_flies_and_hits_its_stops() {
     let t = std::time::Instant::now();
     let run = sim.run(&mut road, 120_000, &rows).unwrap();
     let took = t.elapsed();
-    let lv = wbv::sim::validity::LinearValidity::from_time_run(&m, &statics, &{
+    let lv = LinearValidity::from_time_run(&m, &statics, &{
         let all: Vec<usize> = (0..map.names.len()).collect();
         Simulator::new(&sys, 1000.0).run(&mut spec.road(&m, 5.0, 120.0).unwrap(), 120_000, &all).unwrap()
     });
@@ -700,4 +701,30 @@ fn dropped_mass_loses_at_each_bounce_what_the_contact_dissipates() {
         assert!(err.abs() <= 1e-9 * loss, "bounce at {landing} s: lost {loss} J, dissipated {} J", dissipated + held);
     }
     eprintln!("drop: {} flights, energy lost {e0:.6} J, worst gain in a step {worst_gain:.1e} J, in-flight spread {worst_flight:.1e} J, worst bounce residual {worst:.1e} of its loss", flights.len());
+}
+
+/// The checks of a linear run gathered block by block as it streams (what `wbv simulate` does
+/// without an output folder) equal those read from the stored series, on a run that breaks
+/// them: class E at 5 m/s lifts the rear tyre and passes the seat's stroke.
+#[test]
+fn linear_validity_streamed_equals_stored() {
+    let m = presets::load("saravanan-half-car", &[]).unwrap();
+    let sys = LinearSystem::assemble(&m).unwrap();
+    let statics = Statics::new(&m, &sys, G).unwrap();
+    let spec = wbv::road::RoadSpec::parse("iso8608:E,seed=5", &Default::default()).unwrap();
+    let sim = Simulator::new(&sys, 1000.0);
+    let all: Vec<usize> = (0..sim.output_map().names.len()).collect();
+    let stored = LinearValidity::from_time_run(&m, &statics, &sim.run(&mut spec.road(&m, 5.0, 60.0).unwrap(), 60_000, &all).unwrap());
+    let mut checks = wbv::sim::validity::TimeRunChecks::new(&m, &statics);
+    let reader: Vec<Option<usize>> = all.iter().map(|&r| checks.outputs.iter().position(|(n, k)| sim.output_map().row(n, *k) == Some(r))).collect();
+    let (_, _) = sim
+        .run_keeping(&mut spec.road(&m, 5.0, 60.0).unwrap(), 60_000, &all, &[], &mut |r, block| {
+            if let Some(i) = reader[r] {
+                checks.push(i, block);
+            }
+        })
+        .unwrap();
+    let streamed = checks.finish(&statics, 60_000);
+    assert!(!stored.holds() && stored.tyres.len() == 2 && stored.travel.len() == 1, "{stored:?}");
+    assert_eq!(streamed, stored);
 }

@@ -11,7 +11,7 @@ use std::path::Path;
 use wbv::assembly::OutputKind;
 use wbv::model::{Statics, STANDARD_GRAVITY};
 use wbv::road::{contact_delays, RoadDefaults, RoadInput, RoadSpec, SineRoad, SineSpec};
-use wbv::sim::validity::LinearValidity;
+use wbv::sim::validity::{LinearValidity, TimeRunChecks};
 use wbv::sim::{SimOptions, TimeResponse};
 use wbv::{LinearSystem, Model};
 use wbv_iso2631::assessment::{assess_levels, assess_series, Assessment, AxisLevels, AxisSpec, Finding, FindingKind, Setup, ShockRequest, VdvBasis};
@@ -206,22 +206,36 @@ pub fn simulate(model: Model, road_args: &RoadArgs, opts: &RunOptions, nonlinear
         let sim = wbv::sim::Simulator::new(&sys, opts.rate);
         let map = sim.output_map();
         let rows: Vec<usize> = (0..map.names.len()).collect();
+        // The checks of the linear range stream by with the run: the series they read are not
+        // kept.
+        let mut checks = statics.as_ref().ok().map(|st| TimeRunChecks::new(&model, st));
+        // Which check reads each output row.
+        let mut reader = vec![None; map.names.len()];
+        for (i, (n, k)) in checks.iter().flat_map(|c| c.outputs.iter()).enumerate() {
+            if let Some(r) = map.row(n, *k) {
+                reader[r] = Some(i);
+            }
+        }
         let (response, all) = if keep_all {
             (sim.run(road.as_mut(), samples, &rows)?, None)
         } else {
-            let mut wanted: Vec<(String, OutputKind)> = model.seat_body().map(|s| (s.to_string(), OutputKind::Acceleration)).into_iter().collect();
-            wanted.extend(seat_axes.iter().map(|a| (a.name.clone(), OutputKind::SeatAxis)));
-            if let Ok(st) = &statics {
-                wanted.extend(LinearValidity::time_run_outputs(&model, st));
-            }
-            let keep: Vec<usize> = wanted.iter().filter_map(|(n, k)| map.row(n, *k)).collect();
-            let (response, stats) = sim.run_keeping(road.as_mut(), samples, &rows, &keep)?;
+            // What the assessment reads: the seat's axes.
+            let keep: Vec<usize> = seat_axes.iter().filter_map(|a| map.row(&a.name, OutputKind::SeatAxis)).collect();
+            let mut observe = |r: usize, block: &[f64]| {
+                if let (Some(c), Some(i)) = (checks.as_mut(), reader[r]) {
+                    c.push(i, block);
+                }
+            };
+            let (response, stats) = sim.run_keeping(road.as_mut(), samples, &rows, &keep, &mut observe)?;
             (response, Some(stats))
         };
         streamed = all.map(|s| (map.clone(), s));
         let validity = match &statics {
             Ok(st) => {
-                let v = LinearValidity::from_time_run(&model, st, &response);
+                let v = match checks {
+                    Some(c) if !keep_all => c.finish(st, samples),
+                    _ => LinearValidity::from_time_run(&model, st, &response),
+                };
                 model_findings.extend(v.warnings.iter().map(|w| Finding::new(FindingKind::Model, w.message())));
                 Some(v)
             }

@@ -181,11 +181,20 @@ impl Simulator {
         Ok(TimeResponse::of_rows(&self.map, rows, self.dt, samples, data, stats))
     }
 
-    /// Runs `samples` steps from rest, gathers the r.m.s. and peak of every output in `rows`
-    /// and keeps the series of `keep` only (indices into [`Simulator::output_map`], each also in
-    /// `rows`): what a run that writes no time series needs, without the memory of the rest.
-    /// Returns the kept series (their stats included) and the stats of `rows`, in its order.
-    pub fn run_keeping(&self, road: &mut dyn RoadInput, samples: usize, rows: &[usize], keep: &[usize]) -> Result<(TimeResponse, Vec<RmsPeak>)> {
+    /// Runs `samples` steps from rest, gathers the r.m.s. and peak of every output in `rows`,
+    /// hands each block of every output in `rows` to `observe(position in rows, samples)` (the
+    /// checks a caller makes as the run streams by), and keeps the series of `keep` only
+    /// (indices into [`Simulator::output_map`], each also in `rows`): what a run that writes no
+    /// time series needs, without the memory of the rest. Returns the kept series (their stats
+    /// included) and the stats of `rows`, in its order.
+    pub fn run_keeping(
+        &self,
+        road: &mut dyn RoadInput,
+        samples: usize,
+        rows: &[usize],
+        keep: &[usize],
+        observe: &mut dyn FnMut(usize, &[f64]),
+    ) -> Result<(TimeResponse, Vec<RmsPeak>)> {
         let slot: Vec<usize> =
             keep.iter().map(|k| rows.iter().position(|r| r == k).ok_or(AnalysisError::KeptNotRun { output: *k })).collect::<std::result::Result<_, _>>()?;
         let mut stats = vec![RmsPeak::default(); rows.len()];
@@ -197,7 +206,9 @@ impl Simulator {
                 advise_huge_pages(buf);
                 self.run_blocks(road, samples, rows, &mut |k0, len, block| {
                     for (r, s) in stats.iter_mut().enumerate() {
-                        s.add(&block[r * BLOCK_LEN..r * BLOCK_LEN + len]);
+                        let series = &block[r * BLOCK_LEN..r * BLOCK_LEN + len];
+                        s.add(series);
+                        observe(r, series);
                     }
                     for (j, &r) in slot.iter().enumerate() {
                         for (dst, &v) in buf[j * ld + k0..j * ld + k0 + len].iter_mut().zip(&block[r * BLOCK_LEN..r * BLOCK_LEN + len]) {

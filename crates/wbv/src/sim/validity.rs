@@ -194,55 +194,21 @@ impl LinearValidity {
     /// The series [`LinearValidity::from_time_run`] reads: every tyre's force and the
     /// deflection of every link with stops, as (link name, kind).
     pub fn time_run_outputs(model: &Model, statics: &Statics) -> Vec<(String, OutputKind)> {
-        tyres(model, statics)
-            .map(|(_, st)| (st.name.clone(), OutputKind::Force))
-            .chain(stop_links(model, statics).map(|(_, _, st)| (st.name.clone(), OutputKind::Deflection)))
-            .collect()
+        TimeRunChecks::new(model, statics).outputs
     }
 
     /// From a linear time run holding the force of every tyre and the deflection of every link
-    /// with stops ([`LinearValidity::time_run_outputs`]).
+    /// with stops ([`LinearValidity::time_run_outputs`]); a check whose series the run lacks is
+    /// left out.
     pub fn from_time_run(model: &Model, statics: &Statics, response: &TimeResponse) -> LinearValidity {
-        let samples = response.samples.max(1) as f64;
-        let tyres = tyres(model, statics)
-            .filter_map(|(l, st)| {
-                let f = response.get(&st.name, OutputKind::Force)?;
-                let static_load = -st.force_n;
-                let (mut min, mut neg) = (f64::INFINITY, 0usize);
-                for &x in f {
-                    let load = static_load - x;
-                    min = min.min(load);
-                    neg += (load < 0.0) as usize;
-                }
-                Some(TyreCheck {
-                    link: st.name.clone(),
-                    static_load_n: static_load,
-                    min_load_n: min,
-                    lift_off_fraction: neg as f64 / samples,
-                    unilateral: l.contact == crate::model::LinkContact::Unilateral,
-                })
-            })
-            .collect();
-        let travel = stop_links(model, statics)
-            .filter_map(|(ext, comp, st)| {
-                let d = response.get(&st.name, OutputKind::Deflection)?;
-                let (mut up, mut down, mut beyond) = (0.0f64, 0.0f64, 0usize);
-                for &x in d {
-                    up = up.max(x);
-                    down = down.max(-x);
-                    beyond += (ext.is_some_and(|e| x > e) || comp.is_some_and(|c| -x > c)) as usize;
-                }
-                Some(TravelCheck {
-                    link: st.name.clone(),
-                    extension_m: ext,
-                    compression_m: comp,
-                    max_extension_m: up,
-                    max_compression_m: down,
-                    beyond_fraction: beyond as f64 / samples,
-                })
-            })
-            .collect();
-        finish(Basis::TimeRun, tyres, travel, statics)
+        let mut checks = TimeRunChecks::new(model, statics);
+        for i in 0..checks.outputs.len() {
+            let (name, kind) = &checks.outputs[i];
+            if let Some(series) = response.get(name, *kind) {
+                checks.push(i, series);
+            }
+        }
+        checks.finish(statics, response.samples)
     }
 
     /// From a steady sine: `amplitude(link, kind)` the amplitude of a link's force (N) or
@@ -331,6 +297,105 @@ impl LinearValidity {
 }
 
 /// The tyres: every link standing on a road contact, with its static record.
+/// The checks of a linear time run gathered block by block as it streams, so that a run need
+/// not store the series it judges: push each block of every series of
+/// [`TimeRunChecks::outputs`], then [`TimeRunChecks::finish`].
+#[derive(Debug, Clone)]
+pub struct TimeRunChecks {
+    /// The series read, in push order: every tyre's force, then the deflection of every link
+    /// with stops, as (link name, kind).
+    pub outputs: Vec<(String, OutputKind)>,
+    tyres: Vec<TyreCheck>,
+    /// Samples below zero load, per tyre.
+    below: Vec<usize>,
+    travel: Vec<TravelCheck>,
+    /// Samples beyond a stop, per link.
+    beyond: Vec<usize>,
+    /// Whether each output got a block.
+    seen: Vec<bool>,
+}
+
+impl TimeRunChecks {
+    /// The checks of `model`'s tyres and stops about its static equilibrium `statics`.
+    pub fn new(model: &Model, statics: &Statics) -> TimeRunChecks {
+        let tyres: Vec<TyreCheck> = tyres(model, statics)
+            .map(|(l, st)| TyreCheck {
+                link: st.name.clone(),
+                static_load_n: -st.force_n,
+                min_load_n: f64::INFINITY,
+                lift_off_fraction: 0.0,
+                unilateral: l.contact == crate::model::LinkContact::Unilateral,
+            })
+            .collect();
+        let travel: Vec<TravelCheck> = stop_links(model, statics)
+            .map(|(ext, comp, st)| TravelCheck {
+                link: st.name.clone(),
+                extension_m: ext,
+                compression_m: comp,
+                max_extension_m: 0.0,
+                max_compression_m: 0.0,
+                beyond_fraction: 0.0,
+            })
+            .collect();
+        let outputs: Vec<(String, OutputKind)> =
+            tyres.iter().map(|t| (t.link.clone(), OutputKind::Force)).chain(travel.iter().map(|t| (t.link.clone(), OutputKind::Deflection))).collect();
+        TimeRunChecks { seen: vec![false; outputs.len()], below: vec![0; tyres.len()], beyond: vec![0; travel.len()], outputs, tyres, travel }
+    }
+
+    /// Adds samples of output `index` (of [`TimeRunChecks::outputs`]): a tyre's dynamic force
+    /// (N, positive in tension) or a link's deflection from equilibrium (m).
+    pub fn push(&mut self, index: usize, block: &[f64]) {
+        self.seen[index] = true;
+        let nt = self.tyres.len();
+        if index < nt {
+            let t = &mut self.tyres[index];
+            let (mut min, mut neg) = (t.min_load_n, 0usize);
+            for &x in block {
+                let load = t.static_load_n - x;
+                min = min.min(load);
+                neg += (load < 0.0) as usize;
+            }
+            t.min_load_n = min;
+            self.below[index] += neg;
+        } else {
+            let t = &mut self.travel[index - nt];
+            let (ext, comp) = (t.extension_m, t.compression_m);
+            let (mut up, mut down, mut beyond) = (t.max_extension_m, t.max_compression_m, 0usize);
+            for &x in block {
+                up = up.max(x);
+                down = down.max(-x);
+                beyond += (ext.is_some_and(|e| x > e) || comp.is_some_and(|c| -x > c)) as usize;
+            }
+            (t.max_extension_m, t.max_compression_m) = (up, down);
+            self.beyond[index - nt] += beyond;
+        }
+    }
+
+    /// The verdict over a run of `samples` samples.
+    pub fn finish(self, statics: &Statics, samples: usize) -> LinearValidity {
+        let n = samples.max(1) as f64;
+        let nt = self.tyres.len();
+        let seen = &self.seen;
+        let tyres = self
+            .tyres
+            .into_iter()
+            .zip(&self.below)
+            .enumerate()
+            .filter(|(i, _)| seen[*i])
+            .map(|(_, (t, &b))| TyreCheck { lift_off_fraction: b as f64 / n, ..t })
+            .collect();
+        let travel = self
+            .travel
+            .into_iter()
+            .zip(&self.beyond)
+            .enumerate()
+            .filter(|(i, _)| seen[nt + i])
+            .map(|(_, (t, &b))| TravelCheck { beyond_fraction: b as f64 / n, ..t })
+            .collect();
+        finish(Basis::TimeRun, tyres, travel, statics)
+    }
+}
+
 fn tyres<'a>(model: &'a Model, statics: &'a Statics) -> impl Iterator<Item = (&'a crate::model::Link, &'a crate::model::statics::LinkStatic)> {
     model.links.iter().zip(&statics.links).filter(|(_, st)| st.tyre)
 }
