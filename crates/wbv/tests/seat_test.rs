@@ -169,7 +169,7 @@ fn bad_inputs_are_refused_with_their_errors() {
     assert!(matches!(measured_seat(&x, 500.0, &x[..900], 500.0), Err(SeatTestError::Lengths { platform: 1000, seat: 900 })));
     // Runs out of range.
     let rig = TestRig::new(&linear_saravanan(), "s", 55.0, &Occupant::Rigid).unwrap();
-    assert!(matches!(seat_by_time_runs(&rig, InputClass::Ag1, &RunOptions { runs: 0, ..Default::default() }), Err(SeatTestError::Option(_))));
+    assert!(matches!(seat_by_time_runs(&rig, InputClass::Ag1, &RunOptions { runs: 0, ..Default::default() }), Err(SeatTestError::RunCount { runs: 0 })));
     assert!(matches!(
         seat_by_time_runs(&rig, InputClass::Ag1, &RunOptions { duration_s: 1.0, ..Default::default() }),
         Err(SeatTestError::Input(SeatInputError::Duration { .. }))

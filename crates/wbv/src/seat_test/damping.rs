@@ -146,12 +146,12 @@ pub fn damping_test(seat: &Model, seat_name: &str, opts: &DampingOptions) -> Res
         }
     };
     if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && hi > lo * 1.01 && hi <= 100.0) {
-        return Err(SeatTestError::Option(format!("the damping-test sweep range must satisfy 0 < f1 < f2 ≤ 100 Hz (f2 at least 1 % above f1), got {lo}–{hi} Hz")));
+        return Err(SeatTestError::SweepRange { lo_hz: lo, hi_hz: hi });
     }
     let pp = match (opts.peak_to_peak_m, seat_stroke(seat)) {
         (Some(p), _) => {
             if !(p.is_finite() && p > 0.0) {
-                return Err(SeatTestError::Option(format!("the platform peak-to-peak displacement must be positive, got {p} m")));
+                return Err(SeatTestError::PlatformDisplacement { metres: p });
             }
             p
         }
@@ -182,7 +182,7 @@ pub fn damping_test(seat: &Model, seat_name: &str, opts: &DampingOptions) -> Res
     for &f in &freqs {
         sweep.push((f, step(&rig, f, amp, rate, warm_s)?.0));
     }
-    let (ibest, &(fbest, tbest)) = sweep.iter().enumerate().max_by(|a, b| a.1 .1.total_cmp(&b.1 .1)).ok_or_else(|| SeatTestError::Option("empty sweep".into()))?;
+    let (ibest, &(fbest, tbest)) = sweep.iter().enumerate().max_by(|a, b| a.1 .1.total_cmp(&b.1 .1)).ok_or(SeatTestError::EmptySweep)?;
     if ibest == 0 || ibest == sweep.len() - 1 {
         return Err(SeatTestError::NoResonance { f_min_hz: lo, f_max_hz: hi, at_hz: fbest, peak: tbest });
     }
@@ -238,7 +238,7 @@ pub fn default_range(rig: &TestRig) -> Result<((f64, f64), f64), SeatTestError> 
     let modes = crate::freq::modes::modal_analysis(&rig.sys)?;
     let fn0 = modes.undamped_hz.iter().cloned().filter(|f| *f > 0.0).fold(f64::INFINITY, f64::min);
     if !fn0.is_finite() {
-        return Err(SeatTestError::Option("the loaded seat has no natural frequency to sweep about".into()));
+        return Err(SeatTestError::NoNaturalFrequency);
     }
     Ok(((0.5 * fn0, 2.0 * fn0), fn0))
 }

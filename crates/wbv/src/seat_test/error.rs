@@ -61,9 +61,47 @@ pub enum SeatTestError {
         /// The largest value (dimensionless).
         peak: f64,
     },
-    /// An option out of range (runs, duration, sweep range, masses).
-    #[error("{0}")]
-    Option(String),
+    /// A damping-test sweep range that is not 0 < f1 < f2 ≤ 100 Hz with f2 at least 1 % above f1.
+    #[error("the damping-test sweep range must satisfy 0 < f1 < f2 ≤ 100 Hz (f2 at least 1 % above f1), got {lo_hz}–{hi_hz} Hz")]
+    SweepRange {
+        /// Lowest frequency asked for, Hz.
+        lo_hz: f64,
+        /// Highest frequency asked for, Hz.
+        hi_hz: f64,
+    },
+    /// A platform peak-to-peak displacement that is not positive.
+    #[error("the platform peak-to-peak displacement must be positive, got {metres} m")]
+    PlatformDisplacement {
+        /// The displacement given, m.
+        metres: f64,
+    },
+    /// A damping-test sweep of no frequencies.
+    #[error("empty sweep")]
+    EmptySweep,
+    /// A loaded seat with no positive undamped natural frequency to centre the sweep on.
+    #[error("the loaded seat has no natural frequency to sweep about")]
+    NoNaturalFrequency,
+    /// A measured platform record with no weighted vibration (a_w = 0).
+    #[error("the platform record has no weighted vibration (a_w = 0): a SEAT value cannot be formed")]
+    ZeroPlatformVibration,
+    /// A number of runs outside 1–100.
+    #[error("the number of runs must be between 1 and 100 (ISO 10326-1 asks three), got {runs}")]
+    RunCount {
+        /// The number given.
+        runs: usize,
+    },
+    /// A test person that is neither light, heavy nor a mass in kg.
+    #[error("test person '{text}': expected light, heavy or a mass in kg (e.g. 54)")]
+    TestPerson {
+        /// The text given.
+        text: String,
+    },
+    /// A load on the seat that is not a positive mass.
+    #[error("the load on the seat must be a positive mass, got {kg} kg")]
+    LoadMass {
+        /// The mass given, kg.
+        kg: f64,
+    },
     /// Measured records sampled at different rates.
     #[error("the platform record is sampled at {platform_hz} Hz and the seat record at {seat_hz} Hz: a SEAT value needs both at the same rate (resample one first)")]
     Rates {

@@ -47,7 +47,7 @@ pub fn measured_seat(platform: &[f64], platform_rate_hz: f64, seat: &[f64], seat
     let aw = |a: &Assessment| a.axis(Axis::Z).map(|x| x.aw).unwrap_or(0.0);
     let (platform_aw, seat_aw) = (aw(&p), aw(&s));
     if !(platform_aw > 0.0) {
-        return Err(SeatTestError::Option("the platform record has no weighted vibration (a_w = 0): a SEAT value cannot be formed".into()));
+        return Err(SeatTestError::ZeroPlatformVibration);
     }
     Ok(MeasuredSeat { seat: seat_aw / platform_aw, platform_aw, seat_aw, rate_hz: platform_rate_hz, samples: platform.len(), platform: p, seat_assessment: s })
 }

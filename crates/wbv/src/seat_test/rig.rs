@@ -77,7 +77,7 @@ impl TestPerson {
             "heavy" => Ok(TestPerson::heavy()),
             other => {
                 let n = other.trim_end_matches("kg").trim();
-                let m: f64 = n.parse().map_err(|_| SeatTestError::Option(format!("test person '{s}': expected light, heavy or a mass in kg (e.g. 54)")))?;
+                let m: f64 = n.parse().map_err(|_| SeatTestError::TestPerson { text: s.to_string() })?;
                 TestPerson::with_mass(m)
             }
         }
@@ -134,7 +134,7 @@ impl TestRig {
     pub fn new(seat: &Model, seat_name: &str, mass_kg: f64, occupant: &Occupant) -> Result<TestRig, SeatTestError> {
         check_seat(seat, seat_name)?;
         if !(mass_kg.is_finite() && mass_kg > 0.0) {
-            return Err(SeatTestError::Option(format!("the load on the seat must be a positive mass, got {mass_kg} kg")));
+            return Err(SeatTestError::LoadMass { kg: mass_kg });
         }
         let seat_body = seat.seat_body().map(str::to_string).ok_or_else(|| SeatTestError::NoSeatBody { seat: seat_name.to_string() })?;
         let platform = seat.contacts[0].name.clone();

@@ -303,7 +303,7 @@ pub(crate) fn weighted_rms(w: &DigitalWeighting, x: &[f64], skip: usize) -> Resu
 /// The SEAT value of `rig` for `class` by time runs (see the module's text).
 pub fn seat_by_time_runs(rig: &TestRig, class: InputClass, opts: &RunOptions) -> Result<TimeSeat, SeatTestError> {
     if opts.runs == 0 || opts.runs > 100 {
-        return Err(SeatTestError::Option(format!("the number of runs must be between 1 and 100 (ISO 10326-1 asks three), got {}", opts.runs)));
+        return Err(SeatTestError::RunCount { runs: opts.runs });
     }
     let rate = run_rate(rig, opts.rate_hz);
     let decay = slowest_decay(rig);
