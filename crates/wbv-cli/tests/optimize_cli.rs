@@ -173,6 +173,9 @@ fn other_bad_inputs_are_refused_clearly() {
     refused(&o, 1, &["no-such-car", "presets:"]);
     let o = run_spec(&BASE.replace("road = \"sine\"", "road = \"sine:amplitude=-1\""), &[]);
     refused(&o, 1, &["scenario 'paper'", "amplitude"]);
+    // A time run the simulation would refuse is refused before the search.
+    let o = run_spec(&BASE.replace("road = \"sine\"", "road = \"sine\"\nmethod = \"time\"\nrate = 20"), &[]);
+    refused(&o, 1, &["spec.toml", "scenario 'paper': rate 20 Hz is too low"]);
     let o = run_spec(&BASE.replace("seed = 1", "seed = 1\nsped = 2"), &[]);
     refused(&o, 1, &["spec.toml, line", "unknown field `sped`"]);
     let o = wbv(&["optimize", "/no/such/spec.toml"]);

@@ -192,6 +192,31 @@ fn steady_metrics_agree_with_time_simulation() {
 }
 
 #[test]
+fn the_evaluator_plans_each_scenario_and_refuses_a_time_run_that_would_fail() {
+    use optimize::Method;
+    // A sine road: the steady response, unless time simulation is asked for.
+    let spec = parse_spec("seat.toml", SEAT_SPEC, None).unwrap();
+    assert!(matches!(optimize::Evaluator::new(&spec).unwrap().method(0), Method::Steady(_)));
+    let timed = parse_spec("seat.toml", &SEAT_SPEC.replace("road = \"sine\"", "road = \"sine\"\nmethod = \"time\""), None).unwrap();
+    assert_eq!(optimize::Evaluator::new(&timed).unwrap().methods(), [Method::Time]);
+    // An ISO 8608 road: the frequency integral, unless a metric needs the time series.
+    let random = parse_spec("seat.toml", &SEAT_SPEC.replace("road = \"sine\"", "road = \"iso8608:C\""), None).unwrap();
+    assert!(matches!(optimize::evaluate::methods(&random)[0], Method::Random { independent: false, points_per_decade: 100, .. }));
+    let vdv = parse_spec("seat.toml", &random_vdv(), None).unwrap();
+    assert_eq!(optimize::evaluate::methods(&vdv), [Method::Time]);
+    // The spec is valid; the planning refuses the time run the simulation would refuse.
+    let slow = SEAT_SPEC.replace("road = \"sine\"", "road = \"sine\"\nmethod = \"time\"\nrate = 20");
+    let spec = parse_spec("seat.toml", &slow, None).unwrap();
+    let e = optimize::Evaluator::new(&spec).unwrap_err().to_string();
+    assert!(e.contains("seat.toml") && e.contains("scenario 'paper': rate 20 Hz is too low"), "{e}");
+    assert_eq!(optimize::evaluate::planned(&spec).unwrap_err().to_string(), e);
+}
+
+fn random_vdv() -> String {
+    SEAT_SPEC.replace("road = \"sine\"", "road = \"iso8608:C\"").replace("metric = \"seat_aw\"", "metric = \"seat_vdv\"")
+}
+
+#[test]
 fn the_search_grid_of_the_frequency_integral_is_converged() {
     // The optimiser integrates random responses on a coarser grid than the 400 points per
     // decade of `wbv` elsewhere, for speed; this is what that costs, on both paper cars.

@@ -230,6 +230,7 @@ pub fn summarise(spec: &Spec, out: &Outcome) -> Summary {
         })
         .collect();
     let base_model = optimize::Evaluator::new(spec).map(|e| e.model_at(&out.baseline.values)).unwrap_or_else(|_| spec.base.clone());
+    let methods = optimize::evaluate::methods(spec);
     let metrics = |e: &Evaluation, s: usize| Metric::ALL.iter().map(|m| (m.name(), finite(e.metrics[s].get(*m)))).collect();
     let scenarios = spec
         .scenarios
@@ -241,7 +242,7 @@ pub fn summarise(spec: &Spec, out: &Outcome) -> Summary {
             speed_mps: s.speed_mps,
             weight: s.weight,
             duration_s: s.duration_s,
-            method: method_name(&s.method),
+            method: method_name(&methods[i]),
             metrics_baseline: metrics(&out.baseline, i),
             metrics_optimum: metrics(&out.optimum, i),
             nonlinear_baseline: out.baseline.nonlinear[i],
@@ -596,6 +597,8 @@ fn write_outputs(dir: &Path, spec: &Spec, s: &Summary, out: &Outcome) -> Result<
 /// Runs `wbv optimize`.
 pub fn run(args: &OptimizeArgs) -> Result<()> {
     let mut spec = optimize::load_spec_with(&args.spec, &args.parts.swaps()?)?;
+    // Refuse, before the output directory and the search, a scenario the evaluator cannot run.
+    optimize::evaluate::planned(&spec)?;
     if let Some(t) = args.threads {
         spec.settings.threads = t;
     }

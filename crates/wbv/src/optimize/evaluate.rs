@@ -24,7 +24,7 @@
 //! rig of [`crate::seat_test`], computed once per candidate.
 
 use super::objective::{Metric, ScenarioMetrics, METRIC_COUNT};
-use super::spec::{Method, Scenario, Spec};
+use super::spec::{MethodRequest, Scenario, Spec};
 use super::OptimizeError;
 use crate::assembly::{LinearSystem, OutputKind, OutputMap};
 use crate::error::{Result, WbvError};
@@ -33,7 +33,7 @@ use crate::freq::random::{DelayModel, FrequencyGrid, RandomRoad, RoadGeometry, R
 use crate::freq::C64;
 pub use crate::model::number::{Coordinate, StopField, Target};
 use crate::model::{Model, Statics, STANDARD_GRAVITY};
-use crate::road::{RoadInput, SineRoad, Term};
+use crate::road::{RoadInput, SineRoad, SineSpec, Term, TrackRelation};
 use crate::seat_test::run::FrequencyPlan;
 use crate::seat_test::{Occupant, TestPerson, TestRig};
 use crate::sim::validity::{LinearValidity, ValidityWarning};
@@ -41,6 +41,72 @@ use crate::sim::{peak, rms, NonlinearRun, PiecewiseSimulator, Simulator};
 use std::f64::consts::PI;
 use std::sync::Arc;
 use wbv_iso2631::Weighting;
+
+/// How a scenario is evaluated: the evaluator's plan ([`plan`]).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Method {
+    /// A sine road on a linear model: the exact steady response from the frequency response.
+    Steady(SineSpec),
+    /// An ISO 8608 road: the random response by the frequency integral of the PSDs.
+    Random {
+        /// The road PSD.
+        psd: crate::road::iso8608::Iso8608,
+        /// Whether the two tracks are independent (else identical).
+        independent: bool,
+        /// Points per decade of the frequency grid.
+        points_per_decade: usize,
+    },
+    /// Anything else (obstacles, measured profiles, sums, or metrics that need a time
+    /// series on a random road): time simulation from rest.
+    Time,
+}
+
+/// How scenario `s` is evaluated: by time simulation when it asks for it (`method = "time"`);
+/// else the steady response of a single sine term, the random response of a single ISO 8608
+/// term (identical or independent tracks) unless a metric on it `needs_series`, and time
+/// simulation for anything else.
+pub fn plan(s: &Scenario, needs_series: bool) -> Method {
+    match s.road.terms.as_slice() {
+        _ if s.method == MethodRequest::Time => Method::Time,
+        [Term::Sine(p)] => Method::Steady(p.at_speed(s.speed_mps)),
+        [Term::Iso8608 { psd, tracks, .. }] if !needs_series => match tracks {
+            TrackRelation::Identical => Method::Random { psd: *psd, independent: false, points_per_decade: s.points_per_decade },
+            TrackRelation::Independent => Method::Random { psd: *psd, independent: true, points_per_decade: s.points_per_decade },
+            _ => Method::Time,
+        },
+        _ => Method::Time,
+    }
+}
+
+/// The method of each of `spec`'s scenarios ([`plan`]), its objectives and constraints telling
+/// whether a scenario needs a time series ([`Spec::needs_series`]).
+pub fn methods(spec: &Spec) -> Vec<Method> {
+    spec.scenarios.iter().enumerate().map(|(i, s)| plan(s, spec.needs_series(i))).collect()
+}
+
+/// [`methods`], refusing what would fail inside the optimiser: a scenario evaluated by time
+/// simulation whose road cannot be built on the base model or whose duration and rate the
+/// simulation refuses (the message names the spec and the scenario).
+pub fn planned(spec: &Spec) -> Result<Vec<Method>> {
+    let methods = methods(spec);
+    for (s, m) in spec.scenarios.iter().zip(&methods) {
+        if *m == Method::Time {
+            check_time(spec, s)?;
+        }
+    }
+    Ok(methods)
+}
+
+/// Refuses a time simulation of scenario `s` on the base model that would fail: its road, or
+/// its duration and rate.
+fn check_time(spec: &Spec, s: &Scenario) -> Result<()> {
+    let invalid =
+        |source_name: &str, e: &dyn std::fmt::Display| WbvError::Invalid { source_name: source_name.to_string(), message: format!("scenario '{}': {e}", s.name) };
+    s.road.road(&spec.base, s.speed_mps, s.duration_s).map_err(|e| invalid(&s.road_at, &e))?;
+    let sys = LinearSystem::assemble(&spec.base)?;
+    crate::sim::check_options(&sys, &crate::sim::SimOptions { duration_s: s.duration_s, rate_hz: s.rate_hz }).map_err(|e| invalid(&spec.source, &e))?;
+    Ok(())
+}
 
 /// A tyre the metrics and the validity checks read.
 struct TyreRow {
@@ -105,6 +171,8 @@ pub struct Evaluator {
     seat_link: String,
     head: Option<String>,
     scenarios: Vec<Scenario>,
+    /// How each scenario is evaluated ([`planned`]).
+    methods: Vec<Method>,
     /// Which metrics to compute (by [`Metric::index`]); the others are left NaN, which saves
     /// output rows in the inner loop of a search.
     wanted: [bool; METRIC_COUNT],
@@ -135,7 +203,11 @@ impl Evaluator {
     /// (`seat_factor`, `damping_transmissibility`), which are computed only when the spec's
     /// objectives or constraints use them (NaN otherwise): they need a seat part the model
     /// may not split into, and the damping test of a seat with end-stops is a time sweep.
+    ///
+    /// Each scenario's method is planned here ([`planned`]): a time-simulated scenario that
+    /// would fail (its road, its duration and rate) is refused with the spec's message.
     pub fn full(spec: &Spec) -> Result<Evaluator> {
+        let methods = planned(spec)?;
         let targets = spec
             .variables
             .iter()
@@ -147,9 +219,10 @@ impl Evaluator {
         let plans = spec
             .scenarios
             .iter()
-            .map(|s| match (&s.method, &base_sys) {
+            .zip(&methods)
+            .map(|(s, method)| match (method, &base_sys) {
                 (Method::Random { .. }, Some(sys)) => {
-                    let (road, geometry, grid) = random_setup(&spec.base, sys, s).ok()?;
+                    let (road, geometry, grid) = random_setup(&spec.base, sys, s, method).ok()?;
                     SpectralPlan::new(road, geometry, DelayModel::Exact, grid).ok().map(Arc::new)
                 }
                 _ => None,
@@ -162,6 +235,7 @@ impl Evaluator {
             seat_link: spec.seat_link.clone(),
             head: spec.head.clone(),
             scenarios: spec.scenarios.clone(),
+            methods,
             wanted: std::array::from_fn(|i| {
                 let m = Metric::ALL[i];
                 !m.on_request() || spec.objectives.iter().map(|o| o.metric).chain(spec.constraints.iter().map(|c| c.metric)).any(|x| x == m)
@@ -170,6 +244,16 @@ impl Evaluator {
             seat_plan: spec.seat_class.map(|c| Arc::new(FrequencyPlan::new(c))),
             impacts_required: spec.objectives.iter().map(|o| o.metric).chain(spec.constraints.iter().map(|c| c.metric)).any(|m| m == Metric::EndstopImpactsPerHour),
         })
+    }
+
+    /// How scenario `s` is evaluated (its index in the spec).
+    pub fn method(&self, s: usize) -> &Method {
+        &self.methods[s]
+    }
+
+    /// How each scenario is evaluated, in spec order.
+    pub fn methods(&self) -> &[Method] {
+        &self.methods
     }
 
     /// The base model's value of each design variable (NaN when the base leaves it unset).
@@ -280,11 +364,9 @@ impl Evaluator {
             None
         };
         let seat_test = self.seat_test_metrics(model)?;
-        self.scenarios
-            .iter()
-            .zip(&self.plans)
-            .map(|(s, plan)| {
-                let mut e = self.scenario_metrics(model, &sys, &map, &rows, s, plan.as_ref())?;
+        (0..self.scenarios.len())
+            .map(|i| {
+                let mut e = self.scenario_metrics(model, &sys, &map, &rows, i)?;
                 let m = &mut e.metrics;
                 if let Some((sag, f)) = at_rest {
                     m.0[Metric::SeatStaticSag.index()] = sag;
@@ -329,20 +411,13 @@ impl Evaluator {
         Ok((sag, f))
     }
 
-    /// The metrics of scenario `s` by its method. When that linear evaluation shows the
+    /// The metrics of scenario `i` by its method. When that linear evaluation shows the
     /// candidate leaving its linear range (the validity checks of [`LinearValidity`] warn that a
     /// unilateral tyre lifts off or a link passes its stops), the scenario is simulated again
     /// with the tyres and stops ([`PiecewiseSimulator`]: its road, duration and rate, from
     /// rest) and the response metrics are that run's.
-    fn scenario_metrics(
-        &self,
-        model: &Model,
-        sys: &LinearSystem,
-        map: &OutputMap,
-        rows: &Rows,
-        s: &Scenario,
-        plan: Option<&Arc<SpectralPlan>>,
-    ) -> Result<ScenarioEvaluation> {
+    fn scenario_metrics(&self, model: &Model, sys: &LinearSystem, map: &OutputMap, rows: &Rows, i: usize) -> Result<ScenarioEvaluation> {
+        let (s, method, plan) = (&self.scenarios[i], &self.methods[i], self.plans[i].as_ref());
         let mut m = [f64::NAN; METRIC_COUNT];
         let lift_off = self.wanted[Metric::TyreLiftOffFraction.index()];
         let statics = rows.statics.as_ref();
@@ -353,7 +428,7 @@ impl Evaluator {
         let tyre_ratio = |rms_of: &dyn Fn(usize) -> f64| rows.tyres.iter().map(|t| if t.load > 0.0 { rms_of(t.row) / t.load } else { f64::INFINITY }).fold(0.0, f64::max);
         // The linear validity of the answer, for a model that has a linear range to leave.
         let mut validity = None;
-        match &s.method {
+        match method {
             Method::Steady(spec) => {
                 let road = SineRoad::new(model, *spec)?;
                 let u = crate::freq::steady::sine_amplitudes(&road);
@@ -381,7 +456,7 @@ impl Evaluator {
                 }
             }
             Method::Random { .. } => {
-                let (road, geometry, grid) = random_setup(model, sys, s)?;
+                let (road, geometry, grid) = random_setup(model, sys, s, method)?;
                 let plan = match plan {
                     Some(p) if p.fits(&geometry, &grid) => p.clone(),
                     _ => Arc::new(SpectralPlan::new(road, geometry, DelayModel::Exact, grid)?),
@@ -566,10 +641,10 @@ pub fn damping_transmissibility(part: &Model) -> Result<f64> {
     }
 }
 
-/// The random road of scenario `s` (whose method is random), the contact geometry of `model`
+/// The random road of scenario `s` (whose `method` is random), the contact geometry of `model`
 /// on it, and the integration grid.
-fn random_setup(model: &Model, sys: &LinearSystem, s: &Scenario) -> Result<(RandomRoad, RoadGeometry, FrequencyGrid)> {
-    let Method::Random { psd, independent, points_per_decade } = &s.method else {
+fn random_setup(model: &Model, sys: &LinearSystem, s: &Scenario, method: &Method) -> Result<(RandomRoad, RoadGeometry, FrequencyGrid)> {
+    let Method::Random { psd, independent, points_per_decade } = method else {
         return Err(OptimizeError::NotRandom { scenario: s.name.clone() }.into());
     };
     let road = RandomRoad {

@@ -2,10 +2,11 @@
 //! exposure (or any of the [`objective::Metric`]s) over road scenarios, within bounds and
 //! constraints, by a real-coded GA ([`ga`]) or NSGA-II ([`nsga2`]).
 //!
-//! Flow: a [`spec::Spec`] (TOML) → an [`evaluate::Evaluator`] (design values → candidate
-//! model → metrics per scenario, by the frequency domain where the road allows) → objectives
-//! and constraint violation → the algorithm over genes in [0, 1] (each variable scaled to its
-//! bounds, linearly or in log scale) → an [`Outcome`].
+//! Flow: a [`spec::Spec`] (TOML parsed, then validated) → an [`evaluate::Evaluator`] (each
+//! scenario's [`Method`] planned, by the frequency domain where the road allows; then design
+//! values → candidate model → metrics per scenario) → objectives and constraint violation →
+//! the algorithm over genes in [0, 1] (each variable scaled to its bounds, linearly or in log
+//! scale) → an [`Outcome`].
 //!
 //! Reproducibility: every random number is drawn on the calling thread from a ChaCha8
 //! generator seeded by the spec; only evaluations run in parallel (rayon), into index-ordered
@@ -24,10 +25,10 @@ pub mod search;
 pub mod spec;
 
 pub use error::OptimizeError;
-pub use evaluate::Evaluator;
+pub use evaluate::{Evaluator, Method};
 pub use objective::{Bound, Constraint, Metric, Objective, ScenarioMetrics, METRIC_COUNT};
 pub use search::{Fitness, GenerationInfo, Individual, Settings};
-pub use spec::{load_spec, load_spec_with, parse_spec, parse_spec_with, Algorithm, Method, Scenario, Spec, Variable};
+pub use spec::{load_spec, load_spec_with, parse_spec, parse_spec_with, Algorithm, MethodRequest, Scenario, Spec, Variable};
 
 use crate::error::Result;
 use crate::model::{parse_model, Model, ModelSource};

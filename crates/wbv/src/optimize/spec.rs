@@ -45,8 +45,8 @@ use super::objective::{Bound, Constraint, Metric, Objective};
 use super::operators::Variation;
 use super::search::{Settings, MIN_GENERATIONS, MIN_POPULATION};
 use crate::error::{Result, WbvError};
-use crate::model::{parse_model_with, Model, Swaps};
-use crate::road::{RoadDefaults, RoadSpec, SineSpec, Term};
+use crate::model::{parse_model_with, Model, ModelSource, Swaps};
+use crate::road::{RoadDefaults, RoadSpec, SineSpec};
 use crate::seat_test::InputClass;
 use serde::Deserialize;
 use std::path::Path;
@@ -147,22 +147,13 @@ struct AlgorithmFile {
     threads: Option<usize>,
 }
 
-/// How a scenario is evaluated.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Method {
-    /// A sine road on a linear model: the exact steady response from the frequency response.
-    Steady(SineSpec),
-    /// An ISO 8608 road: the random response by the frequency integral of the PSDs.
-    Random {
-        /// The road PSD.
-        psd: crate::road::iso8608::Iso8608,
-        /// Whether the two tracks are independent (else identical).
-        independent: bool,
-        /// Points per decade of the frequency grid.
-        points_per_decade: usize,
-    },
-    /// Anything else (obstacles, measured profiles, sums, or metrics that need a time
-    /// series on a random road): time simulation from rest.
+/// What a scenario asks of its evaluation (`method = "auto"` or `"time"`). The method itself is
+/// the evaluator's choice ([`super::evaluate::plan`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MethodRequest {
+    /// The fastest exact method the road and the metrics allow (the default).
+    Auto,
+    /// Time simulation from rest, whatever the road.
     Time,
 }
 
@@ -181,8 +172,13 @@ pub struct Scenario {
     pub duration_s: f64,
     /// Sample rate of time simulation, Hz.
     pub rate_hz: f64,
-    /// How it is evaluated inside the optimiser.
-    pub method: Method,
+    /// Points per decade of the frequency integral of a random road.
+    pub points_per_decade: usize,
+    /// What the spec asks of its evaluation inside the optimiser.
+    pub method: MethodRequest,
+    /// Where its road is written (`spec.toml, line 12`, or the file alone), for the messages of
+    /// the evaluator's planning.
+    pub road_at: String,
 }
 
 /// A design variable: a number of the model, its bounds and scale.
@@ -277,11 +273,6 @@ pub fn load_spec_with(path: &Path, swaps: &Swaps) -> Result<Spec> {
     parse_spec_with(&path.display().to_string(), &text, path.parent(), swaps)
 }
 
-/// 1-based line of the first occurrence of `needle` in `text`.
-fn line_of(text: &str, needle: &str) -> Option<usize> {
-    text.find(needle).map(|o| text[..o].matches('\n').count() + 1)
-}
-
 /// Parses and validates spec text from `source` (a file name, for messages); relative model
 /// files are looked up in `dir` first.
 pub fn parse_spec(source: &str, text: &str, dir: Option<&Path>) -> Result<Spec> {
@@ -291,271 +282,62 @@ pub fn parse_spec(source: &str, text: &str, dir: Option<&Path>) -> Result<Spec> 
 /// [`parse_spec`] with parts of the base model swapped (`swaps`), before its `set` overrides
 /// and the design variables apply.
 pub fn parse_spec_with(source: &str, text: &str, dir: Option<&Path>, swaps: &Swaps) -> Result<Spec> {
-    let file: SpecFile = toml::from_str(text).map_err(|e| {
+    let file = parse_file(source, text)?;
+    validate(file, &At { source, text }, dir, swaps)
+}
+
+/// The spec file as written (TOML), its syntax errors naming the file and line.
+fn parse_file(source: &str, text: &str) -> Result<SpecFile> {
+    toml::from_str(text).map_err(|e| {
         let at = e.span().map(|s| format!(", line {}", text[..s.start.min(text.len())].matches('\n').count() + 1)).unwrap_or_default();
         WbvError::Parse { source_name: format!("{source}{at}"), message: e.message().trim().to_string() }
-    })?;
-    // Errors name the file and, when the offending text can be found, its line.
-    let err = |needle: &str, message: String| {
-        let at = if needle.is_empty() { None } else { line_of(text, needle) };
-        WbvError::Invalid { source_name: at.map(|l| format!("{source}, line {l}")).unwrap_or_else(|| source.to_string()), message }
-    };
+    })
+}
 
-    // Base model.
-    let base_text = crate::model_source(&file.model, dir).map_err(|e| err(&format!("\"{}\"", file.model), format!("model = \"{}\": {e}", file.model)))?;
-    let base = parse_model_with(&base_text, &file.set, swaps).map_err(|e| err("set", format!("base model: {e}")))?;
-    let seat = base
-        .seat_body()
-        .map(str::to_string)
-        .ok_or_else(|| err("model", "the base model names no seat (model.seat): there is no occupant exposure to optimise".into()))?;
-    let seat_link = match &file.seat_link {
-        Some(l) => {
-            if !base.links.iter().any(|x| x.name() == *l) {
-                return Err(err(
-                    "seat_link",
-                    format!("seat_link = \"{l}\" is not a link of the model; its links are: {}", base.links.iter().map(|x| x.name()).collect::<Vec<_>>().join(", ")),
-                ));
-            }
-            l.clone()
-        }
-        None => {
-            // The seat suspension: the link the seat body hangs on (the seat is its upper end).
-            let under: Vec<String> = base.links.iter().filter(|l| l.upper == seat).map(|l| l.name()).collect();
-            match under.as_slice() {
-                [one] => one.clone(),
-                _ => return Err(err("", format!("cannot tell the seat suspension link: {} links hang the seat '{seat}'; name one with seat_link = \"…\"", under.len()))),
-            }
-        }
-    };
-    let head = match &file.head {
-        Some(h) if base.body_index(h).is_some() => Some(h.clone()),
-        Some(h) => {
-            return Err(err(
-                "head",
-                format!("head = \"{h}\" is not a body of the model; its bodies are: {}", base.bodies.iter().map(|b| b.name.as_str()).collect::<Vec<_>>().join(", ")),
-            ))
-        }
-        None => base.body_index("head").map(|_| "head".to_string()),
-    };
-    let hours = file.hours.unwrap_or(8.0);
-    if !(hours.is_finite() && hours > 0.0 && hours <= 24.0) {
-        return Err(err("hours", format!("hours must be more than 0 and at most 24, got {hours} h")));
+/// The spec's text, for messages: errors name the file and, when the offending text can be
+/// found, its line.
+struct At<'a> {
+    source: &'a str,
+    text: &'a str,
+}
+
+impl At<'_> {
+    /// The file, and the 1-based line of the first occurrence of `needle` when there is one.
+    fn place(&self, needle: &str) -> String {
+        let line = if needle.is_empty() { None } else { self.text.find(needle).map(|o| self.text[..o].matches('\n').count() + 1) };
+        line.map(|l| format!("{}, line {l}", self.source)).unwrap_or_else(|| self.source.to_string())
     }
 
-    // Objectives and constraints first: their metrics decide how scenarios are evaluated.
-    if file.objectives.is_empty() {
-        return Err(err("", format!("no objective: add an [[objective]] with metric = one of {}", Metric::ALL.iter().map(|m| m.name()).collect::<Vec<_>>().join(", "))));
+    /// An invalid spec at `needle` (see [`At::place`]).
+    fn err(&self, needle: &str, message: String) -> WbvError {
+        WbvError::Invalid { source_name: self.place(needle), message }
     }
-    let names: Vec<String> = file.scenarios.iter().enumerate().map(|(i, s)| s.name.clone().unwrap_or_else(|| format!("scenario{}", i + 1))).collect();
-    let scenario_ref = |r: &Option<String>, what: &str| -> Result<Option<usize>> {
-        match r {
-            None => Ok(None),
-            Some(n) => names
-                .iter()
-                .position(|x| x == n)
-                .map(Some)
-                .ok_or_else(|| err(&format!("\"{n}\""), format!("{what}: scenario = \"{n}\" is not a scenario; scenarios: {}", names.join(", ")))),
-        }
-    };
-    let mut objectives = Vec::new();
-    for (i, o) in file.objectives.iter().enumerate() {
-        let what = format!("objective {}", i + 1);
-        let metric = Metric::parse(&o.metric).map_err(|e| err(&format!("\"{}\"", o.metric), format!("{what}: {e}")))?;
-        if let Some(w) = o.weight {
-            if !(w.is_finite() && w > 0.0) {
-                return Err(err("weight", format!("{what}: weight must be positive and finite, got {w}")));
-            }
-        }
-        objectives.push(Objective { metric, scenario: scenario_ref(&o.scenario, &what)?, weight: o.weight });
-    }
-    let mut constraints = Vec::new();
-    for (i, c) in file.constraints.iter().enumerate() {
-        let what = format!("constraint {}", i + 1);
-        let metric = Metric::parse(&c.metric).map_err(|e| err(&format!("\"{}\"", c.metric), format!("{what}: {e}")))?;
-        let (field, bound) = match (c.max, c.min) {
-            (Some(x), None) => ("max", Bound::AtMost(x)),
-            (None, Some(x)) => ("min", Bound::AtLeast(x)),
-            (Some(_), Some(_)) => return Err(err("min", format!("{what}: give max or min, not both (write two [[constraint]]s for a range)"))),
-            (None, None) => {
-                return Err(err(&format!("\"{}\"", c.metric), format!("{what}: give max = … (an upper limit) or min = … (a lower limit), in {}", metric.unit())))
-            }
-        };
-        let limit = bound.limit();
-        if !(limit.is_finite() && limit > 0.0) {
-            return Err(err(field, format!("{what}: {field} must be positive and finite, got {limit} {}", metric.unit())));
-        }
-        constraints.push(Constraint { metric, scenario: scenario_ref(&c.scenario, &what)?, bound });
-    }
-    let needs_series = |s: usize| {
-        objectives
-            .iter()
-            .map(|o| (o.metric, o.scenario))
-            .chain(constraints.iter().map(|c| (c.metric, c.scenario)))
-            .any(|(m, at)| m.needs_series() && at.is_none_or(|x| x == s))
-    };
-    for m in objectives.iter().map(|o| o.metric).chain(constraints.iter().map(|c| c.metric)) {
-        if m == Metric::HeadRms && head.is_none() {
-            return Err(err(
-                "head_rms",
-                format!(
-                    "head_rms: the model has no body named 'head'; name the head with head = \"…\" (bodies: {})",
-                    base.bodies.iter().map(|b| b.name.as_str()).collect::<Vec<_>>().join(", ")
-                ),
-            ));
-        }
-    }
+}
 
-    // The seat test's metrics: the class, and a seat part to test.
-    let seat_class = match &file.seat_class {
-        None => None,
-        Some(c) => Some(c.parse::<InputClass>().map_err(|e| err("seat_class", format!("seat_class = \"{c}\": {e}")))?),
-    };
-    for m in objectives.iter().map(|o| o.metric).chain(constraints.iter().map(|c| c.metric)) {
-        if m == Metric::SeatFactor && seat_class.is_none() {
-            return Err(err(
-                "\"seat_factor\"",
-                format!("seat_factor needs the seat-test input class: add seat_class = \"…\" at the top of the spec (one of {})", InputClass::names()),
-            ));
-        }
-        if m.is_seat_test() {
-            crate::seat_test::rig::seat_part(&base).map_err(|e| err(&format!("\"{}\"", m.name()), format!("{}: {e}", m.name())))?;
-        }
-    }
-
-    // Scenarios.
-    if file.scenarios.is_empty() {
-        return Err(err("", "no scenario: add a [[scenario]] with road = \"sine\" (the paper's default) or e.g. \"iso8608:C\"".into()));
-    }
-    let mut scenarios = Vec::new();
-    for (i, s) in file.scenarios.iter().enumerate() {
-        let name = names[i].clone();
-        let what = format!("scenario '{name}'");
-        if names[..i].contains(&name) {
-            return Err(err(&format!("\"{name}\""), format!("{what}: the name is used twice")));
-        }
-        let road_text = s.road.clone().unwrap_or_else(|| "sine".into());
-        let road = RoadSpec::parse(&road_text, &RoadDefaults::default()).map_err(|e| err(&road_text, format!("{what}: {e}")))?;
-        let speed_mps = s.speed.unwrap_or(SineSpec::PAPER_DEFAULT.speed_mps);
-        let weight = s.weight.unwrap_or(1.0);
-        let duration_s = s.duration.unwrap_or(120.0);
-        let rate_hz = s.rate.unwrap_or(1000.0);
-        for (field, v, unit) in [("speed", speed_mps, "m/s"), ("weight", weight, ""), ("duration", duration_s, "s"), ("rate", rate_hz, "Hz")] {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(err(field, format!("{what}: {field} must be positive and finite, got {v} {unit}")));
-            }
-        }
-        let ppd = s.points_per_decade.unwrap_or(DEFAULT_POINTS_PER_DECADE);
-        if !(20..=2000).contains(&ppd) {
-            return Err(err("points_per_decade", format!("{what}: points_per_decade must be between 20 and 2000, got {ppd}")));
-        }
-        let forced_time = match s.method.as_deref() {
-            None | Some("auto") => false,
-            Some("time") => true,
-            Some(other) => return Err(err(other, format!("{what}: method = \"{other}\" is unknown; use \"auto\" (frequency domain where the road allows) or \"time\""))),
-        };
-        let method = match road.terms.as_slice() {
-            _ if forced_time => Method::Time,
-            [Term::Sine(p)] => Method::Steady(p.at_speed(speed_mps)),
-            [Term::Iso8608 { psd, tracks, .. }] if !needs_series(i) => match tracks {
-                crate::road::TrackRelation::Identical => Method::Random { psd: *psd, independent: false, points_per_decade: ppd },
-                crate::road::TrackRelation::Independent => Method::Random { psd: *psd, independent: true, points_per_decade: ppd },
-                _ => Method::Time,
-            },
-            _ => Method::Time,
-        };
-        if method == Method::Time {
-            // Refuse now what would fail inside the optimiser.
-            road.road(&base, speed_mps, duration_s).map_err(|e| err(&road_text, format!("{what}: {e}")))?;
-            let sys = crate::LinearSystem::assemble(&base)?;
-            crate::sim::check_options(&sys, &crate::sim::SimOptions { duration_s, rate_hz }).map_err(|e| err("", format!("{what}: {e}")))?;
-        }
-        scenarios.push(Scenario { name, road, speed_mps, weight, duration_s, rate_hz, method });
-    }
-
-    // Design variables: each path must exist, bounds must be ordered and finite, and the
-    // model must be valid at both corners of the box (every field's validity is an interval,
-    // so the whole box is then valid).
-    if file.variables.is_empty() {
-        return Err(err("", "no design variable: add a [[variable]] with path (e.g. \"seat-body.k\"), min and max".into()));
-    }
-    let mut variables = Vec::new();
-    for v in &file.variables {
-        let what = format!("variable '{}'", v.path);
-        let here = format!("\"{}\"", v.path);
-        if !(v.min.is_finite() && v.max.is_finite()) {
-            return Err(err(&here, format!("{what}: bounds must be finite, got min = {} and max = {}", v.min, v.max)));
-        }
-        if v.min >= v.max {
-            return Err(err(&here, format!("{what}: min = {} must be below max = {} (bounds reversed or equal)", v.min, v.max)));
-        }
-        if v.log && v.min <= 0.0 {
-            return Err(err(&here, format!("{what}: a log-scale variable needs min > 0, got {}", v.min)));
-        }
-        if variables.iter().any(|x: &Variable| x.path == v.path) {
-            return Err(err(&here, format!("{what}: given twice")));
-        }
-        let probe: Vec<String> = file.set.iter().cloned().chain([format!("{}={}", v.path, v.min)]).collect();
-        parse_model_with(&base_text, &probe, swaps).map_err(|e| err(&here, format!("{what}: {e}")))?;
-        if crate::model::number::Target::resolve(&base, &v.path).is_none() {
-            return Err(err(
-                &here,
-                format!("{what}: not a number of the model that can be optimised (a body's mass or inertia, a link's k, c or attachment, a contact's x or delay)"),
-            ));
-        }
-        variables.push(Variable { path: v.path.clone(), min: v.min, max: v.max, log: v.log });
-    }
-    for corner in ["min", "max"] {
-        let sets: Vec<String> = file.set.iter().cloned().chain(variables.iter().map(|v| format!("{}={}", v.path, if corner == "min" { v.min } else { v.max }))).collect();
-        parse_model_with(&base_text, &sets, swaps).map_err(|e| err("", format!("the design variables at their {corner} bounds make an invalid model: {e}")))?;
-    }
-
-    // Algorithm.
-    let a = &file.algorithm;
-    let algorithm = match a.kind.trim() {
-        "ga" => Algorithm::Ga,
-        "nsga2" | "nsga-ii" => Algorithm::Nsga2,
-        other => return Err(err(&format!("\"{other}\""), format!("algorithm kind = \"{other}\" is unknown; use \"ga\" (one objective) or \"nsga2\" (several)"))),
-    };
-    if algorithm == Algorithm::Ga && objectives.len() > 1 {
-        if let Some(o) = objectives.iter().find(|o| o.weight.is_none()) {
-            return Err(err(
-                "kind",
-                format!(
-                    "ga minimises one number, but {} objectives are given and '{}' has no weight: give every objective a weight (a weighted sum of objectives each divided by its baseline value) or use kind = \"nsga2\"",
-                    objectives.len(),
-                    o.metric.name()
-                ),
-            ));
-        }
-    }
-    if algorithm == Algorithm::Nsga2 && objectives.len() < 2 {
-        return Err(err("kind", "nsga2 trades several objectives against each other, but one is given: add another [[objective]] or use kind = \"ga\"".into()));
-    }
-    let settings = Settings {
-        population: a.population.unwrap_or(40),
-        generations: a.generations.unwrap_or(40),
-        seed: a.seed.unwrap_or(1),
-        threads: a.threads.unwrap_or(0),
-        variation: Variation::default(),
-    };
-    if settings.population < MIN_POPULATION {
-        return Err(err("population", format!("population = {} is too small to mean anything: use at least {MIN_POPULATION}", settings.population)));
-    }
-    if settings.generations < MIN_GENERATIONS {
-        return Err(err("generations", format!("generations = {} is too few to mean anything: use at least {MIN_GENERATIONS}", settings.generations)));
-    }
-    if settings.population > 100_000 || settings.generations > 100_000 {
-        return Err(err("population", "population and generations are limited to 100000 each".into()));
-    }
+/// The spec file, checked section by section in the order of its messages.
+fn validate(file: SpecFile, at: &At, dir: Option<&Path>, swaps: &Swaps) -> Result<Spec> {
+    let base = base_model(&file, at, dir, swaps)?;
+    let hours = hours(&file, at)?;
+    // Objectives and constraints before the scenarios: a reference names a scenario.
+    let names = scenario_names(&file);
+    let objectives = objectives(&file, &names, at)?;
+    let constraints = constraints(&file, &names, at)?;
+    let metrics: Vec<Metric> = objectives.iter().map(|o| o.metric).chain(constraints.iter().map(|c| c.metric)).collect();
+    check_head(&metrics, &base, at)?;
+    let seat_class = seat_class(&file, at)?;
+    check_seat_test(&metrics, &base, seat_class, at)?;
+    let scenarios = scenarios(&file, &names, at)?;
+    let variables = variables(&file, &base, at, swaps)?;
+    let (algorithm, settings) = algorithm(&file.algorithm, &objectives, at)?;
     Ok(Spec {
-        source: source.to_string(),
+        source: at.source.to_string(),
         model_name: file.model,
         sets: file.set,
-        base,
+        base: base.model,
         hours,
-        seat,
-        seat_link,
-        head,
+        seat: base.seat,
+        seat_link: base.seat_link,
+        head: base.head,
         seat_class,
         scenarios,
         variables,
@@ -566,10 +348,316 @@ pub fn parse_spec_with(source: &str, text: &str, dir: Option<&Path>, swaps: &Swa
     })
 }
 
+/// The base model and the bodies and link the metrics read.
+struct Base {
+    /// The model file (the variables re-read it with their bounds set).
+    source: ModelSource,
+    /// The model, the spec's overrides applied.
+    model: Model,
+    /// The seat body.
+    seat: String,
+    /// The seat suspension link.
+    seat_link: String,
+    /// The head body, when there is one.
+    head: Option<String>,
+}
+
+/// The base model (`model`, `set`), its seat, seat link and head.
+fn base_model(file: &SpecFile, at: &At, dir: Option<&Path>, swaps: &Swaps) -> Result<Base> {
+    let source = crate::model_source(&file.model, dir).map_err(|e| at.err(&format!("\"{}\"", file.model), format!("model = \"{}\": {e}", file.model)))?;
+    let model = parse_model_with(&source, &file.set, swaps).map_err(|e| at.err("set", format!("base model: {e}")))?;
+    let seat = model
+        .seat_body()
+        .map(str::to_string)
+        .ok_or_else(|| at.err("model", "the base model names no seat (model.seat): there is no occupant exposure to optimise".into()))?;
+    let seat_link = seat_link(file, &model, &seat, at)?;
+    let head = head(file, &model, at)?;
+    Ok(Base { source, model, seat, seat_link, head })
+}
+
+/// The seat suspension link: `seat_link`, or the one link the seat body hangs on.
+fn seat_link(file: &SpecFile, base: &Model, seat: &str, at: &At) -> Result<String> {
+    match &file.seat_link {
+        Some(l) => {
+            if !base.links.iter().any(|x| x.name() == *l) {
+                return Err(at.err(
+                    "seat_link",
+                    format!("seat_link = \"{l}\" is not a link of the model; its links are: {}", base.links.iter().map(|x| x.name()).collect::<Vec<_>>().join(", ")),
+                ));
+            }
+            Ok(l.clone())
+        }
+        None => {
+            // The seat suspension: the link the seat body hangs on (the seat is its upper end).
+            let under: Vec<String> = base.links.iter().filter(|l| l.upper == seat).map(|l| l.name()).collect();
+            match under.as_slice() {
+                [one] => Ok(one.clone()),
+                _ => Err(at.err("", format!("cannot tell the seat suspension link: {} links hang the seat '{seat}'; name one with seat_link = \"…\"", under.len()))),
+            }
+        }
+    }
+}
+
+/// The head body: `head`, or the body named `head` when there is one.
+fn head(file: &SpecFile, base: &Model, at: &At) -> Result<Option<String>> {
+    match &file.head {
+        Some(h) if base.body_index(h).is_some() => Ok(Some(h.clone())),
+        Some(h) => Err(at.err(
+            "head",
+            format!("head = \"{h}\" is not a body of the model; its bodies are: {}", base.bodies.iter().map(|b| b.name.as_str()).collect::<Vec<_>>().join(", ")),
+        )),
+        None => Ok(base.body_index("head").map(|_| "head".to_string())),
+    }
+}
+
+/// Hours of such driving a day (default 8).
+fn hours(file: &SpecFile, at: &At) -> Result<f64> {
+    let hours = file.hours.unwrap_or(8.0);
+    if !(hours.is_finite() && hours > 0.0 && hours <= 24.0) {
+        return Err(at.err("hours", format!("hours must be more than 0 and at most 24, got {hours} h")));
+    }
+    Ok(hours)
+}
+
+/// The scenarios' names, in order (`scenario1`, … where none is given).
+fn scenario_names(file: &SpecFile) -> Vec<String> {
+    file.scenarios.iter().enumerate().map(|(i, s)| s.name.clone().unwrap_or_else(|| format!("scenario{}", i + 1))).collect()
+}
+
+/// The scenario an objective or constraint (`what`) refers to, by its index in `names`.
+fn scenario_ref(r: &Option<String>, what: &str, names: &[String], at: &At) -> Result<Option<usize>> {
+    match r {
+        None => Ok(None),
+        Some(n) => names
+            .iter()
+            .position(|x| x == n)
+            .map(Some)
+            .ok_or_else(|| at.err(&format!("\"{n}\""), format!("{what}: scenario = \"{n}\" is not a scenario; scenarios: {}", names.join(", ")))),
+    }
+}
+
+/// The objectives (at least one): a metric, a scenario and an optional positive weight each.
+fn objectives(file: &SpecFile, names: &[String], at: &At) -> Result<Vec<Objective>> {
+    if file.objectives.is_empty() {
+        return Err(
+            at.err("", format!("no objective: add an [[objective]] with metric = one of {}", Metric::ALL.iter().map(|m| m.name()).collect::<Vec<_>>().join(", ")))
+        );
+    }
+    let mut objectives = Vec::new();
+    for (i, o) in file.objectives.iter().enumerate() {
+        let what = format!("objective {}", i + 1);
+        let metric = Metric::parse(&o.metric).map_err(|e| at.err(&format!("\"{}\"", o.metric), format!("{what}: {e}")))?;
+        if let Some(w) = o.weight {
+            if !(w.is_finite() && w > 0.0) {
+                return Err(at.err("weight", format!("{what}: weight must be positive and finite, got {w}")));
+            }
+        }
+        objectives.push(Objective { metric, scenario: scenario_ref(&o.scenario, &what, names, at)?, weight: o.weight });
+    }
+    Ok(objectives)
+}
+
+/// The constraints: a metric, a scenario and one positive bound each.
+fn constraints(file: &SpecFile, names: &[String], at: &At) -> Result<Vec<Constraint>> {
+    let mut constraints = Vec::new();
+    for (i, c) in file.constraints.iter().enumerate() {
+        let what = format!("constraint {}", i + 1);
+        let metric = Metric::parse(&c.metric).map_err(|e| at.err(&format!("\"{}\"", c.metric), format!("{what}: {e}")))?;
+        let (field, bound) = match (c.max, c.min) {
+            (Some(x), None) => ("max", Bound::AtMost(x)),
+            (None, Some(x)) => ("min", Bound::AtLeast(x)),
+            (Some(_), Some(_)) => return Err(at.err("min", format!("{what}: give max or min, not both (write two [[constraint]]s for a range)"))),
+            (None, None) => {
+                return Err(at.err(&format!("\"{}\"", c.metric), format!("{what}: give max = … (an upper limit) or min = … (a lower limit), in {}", metric.unit())))
+            }
+        };
+        let limit = bound.limit();
+        if !(limit.is_finite() && limit > 0.0) {
+            return Err(at.err(field, format!("{what}: {field} must be positive and finite, got {limit} {}", metric.unit())));
+        }
+        constraints.push(Constraint { metric, scenario: scenario_ref(&c.scenario, &what, names, at)?, bound });
+    }
+    Ok(constraints)
+}
+
+/// `head_rms` among the `metrics` needs a head body.
+fn check_head(metrics: &[Metric], base: &Base, at: &At) -> Result<()> {
+    if metrics.contains(&Metric::HeadRms) && base.head.is_none() {
+        return Err(at.err(
+            "head_rms",
+            format!(
+                "head_rms: the model has no body named 'head'; name the head with head = \"…\" (bodies: {})",
+                base.model.bodies.iter().map(|b| b.name.as_str()).collect::<Vec<_>>().join(", ")
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// The seat-test input class of `seat_factor` (`seat_class`), when given.
+fn seat_class(file: &SpecFile, at: &At) -> Result<Option<InputClass>> {
+    match &file.seat_class {
+        None => Ok(None),
+        Some(c) => Ok(Some(c.parse::<InputClass>().map_err(|e| at.err("seat_class", format!("seat_class = \"{c}\": {e}")))?)),
+    }
+}
+
+/// The seat test's metrics among the `metrics` need the class (`seat_factor`) and a seat part
+/// of the base model to test.
+fn check_seat_test(metrics: &[Metric], base: &Base, seat_class: Option<InputClass>, at: &At) -> Result<()> {
+    for &m in metrics {
+        if m == Metric::SeatFactor && seat_class.is_none() {
+            return Err(at.err(
+                "\"seat_factor\"",
+                format!("seat_factor needs the seat-test input class: add seat_class = \"…\" at the top of the spec (one of {})", InputClass::names()),
+            ));
+        }
+        if m.is_seat_test() {
+            crate::seat_test::rig::seat_part(&base.model).map_err(|e| at.err(&format!("\"{}\"", m.name()), format!("{}: {e}", m.name())))?;
+        }
+    }
+    Ok(())
+}
+
+/// The scenarios (at least one), named `names`.
+fn scenarios(file: &SpecFile, names: &[String], at: &At) -> Result<Vec<Scenario>> {
+    if file.scenarios.is_empty() {
+        return Err(at.err("", "no scenario: add a [[scenario]] with road = \"sine\" (the paper's default) or e.g. \"iso8608:C\"".into()));
+    }
+    file.scenarios.iter().enumerate().map(|(i, s)| scenario(s, i, names, at)).collect()
+}
+
+/// Scenario `i` of the file, `s`: a name used once, a road, positive finite numbers, a
+/// frequency grid of 20–2000 points per decade and a known method.
+fn scenario(s: &ScenarioFile, i: usize, names: &[String], at: &At) -> Result<Scenario> {
+    let name = names[i].clone();
+    let what = format!("scenario '{name}'");
+    if names[..i].contains(&name) {
+        return Err(at.err(&format!("\"{name}\""), format!("{what}: the name is used twice")));
+    }
+    let road_text = s.road.clone().unwrap_or_else(|| "sine".into());
+    let road = RoadSpec::parse(&road_text, &RoadDefaults::default()).map_err(|e| at.err(&road_text, format!("{what}: {e}")))?;
+    let speed_mps = s.speed.unwrap_or(SineSpec::PAPER_DEFAULT.speed_mps);
+    let weight = s.weight.unwrap_or(1.0);
+    let duration_s = s.duration.unwrap_or(120.0);
+    let rate_hz = s.rate.unwrap_or(1000.0);
+    for (field, v, unit) in [("speed", speed_mps, "m/s"), ("weight", weight, ""), ("duration", duration_s, "s"), ("rate", rate_hz, "Hz")] {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(at.err(field, format!("{what}: {field} must be positive and finite, got {v} {unit}")));
+        }
+    }
+    let points_per_decade = s.points_per_decade.unwrap_or(DEFAULT_POINTS_PER_DECADE);
+    if !(20..=2000).contains(&points_per_decade) {
+        return Err(at.err("points_per_decade", format!("{what}: points_per_decade must be between 20 and 2000, got {points_per_decade}")));
+    }
+    let method = match s.method.as_deref() {
+        None | Some("auto") => MethodRequest::Auto,
+        Some("time") => MethodRequest::Time,
+        Some(other) => return Err(at.err(other, format!("{what}: method = \"{other}\" is unknown; use \"auto\" (frequency domain where the road allows) or \"time\""))),
+    };
+    Ok(Scenario { name, road, speed_mps, weight, duration_s, rate_hz, points_per_decade, method, road_at: at.place(&road_text) })
+}
+
+/// The design variables (at least one): each path must exist, bounds must be ordered and
+/// finite, and the model must be valid at both corners of the box (every field's validity is
+/// an interval, so the whole box is then valid).
+fn variables(file: &SpecFile, base: &Base, at: &At, swaps: &Swaps) -> Result<Vec<Variable>> {
+    if file.variables.is_empty() {
+        return Err(at.err("", "no design variable: add a [[variable]] with path (e.g. \"seat-body.k\"), min and max".into()));
+    }
+    let mut variables = Vec::new();
+    for v in &file.variables {
+        variables.push(variable(v, &variables, file, base, at, swaps)?);
+    }
+    for corner in ["min", "max"] {
+        let sets: Vec<String> = file.set.iter().cloned().chain(variables.iter().map(|v| format!("{}={}", v.path, if corner == "min" { v.min } else { v.max }))).collect();
+        parse_model_with(&base.source, &sets, swaps).map_err(|e| at.err("", format!("the design variables at their {corner} bounds make an invalid model: {e}")))?;
+    }
+    Ok(variables)
+}
+
+/// One design variable `v`, given after `earlier`.
+fn variable(v: &VariableFile, earlier: &[Variable], file: &SpecFile, base: &Base, at: &At, swaps: &Swaps) -> Result<Variable> {
+    let what = format!("variable '{}'", v.path);
+    let here = format!("\"{}\"", v.path);
+    if !(v.min.is_finite() && v.max.is_finite()) {
+        return Err(at.err(&here, format!("{what}: bounds must be finite, got min = {} and max = {}", v.min, v.max)));
+    }
+    if v.min >= v.max {
+        return Err(at.err(&here, format!("{what}: min = {} must be below max = {} (bounds reversed or equal)", v.min, v.max)));
+    }
+    if v.log && v.min <= 0.0 {
+        return Err(at.err(&here, format!("{what}: a log-scale variable needs min > 0, got {}", v.min)));
+    }
+    if earlier.iter().any(|x| x.path == v.path) {
+        return Err(at.err(&here, format!("{what}: given twice")));
+    }
+    let probe: Vec<String> = file.set.iter().cloned().chain([format!("{}={}", v.path, v.min)]).collect();
+    parse_model_with(&base.source, &probe, swaps).map_err(|e| at.err(&here, format!("{what}: {e}")))?;
+    if crate::model::number::Target::resolve(&base.model, &v.path).is_none() {
+        return Err(at.err(
+            &here,
+            format!("{what}: not a number of the model that can be optimised (a body's mass or inertia, a link's k, c or attachment, a contact's x or delay)"),
+        ));
+    }
+    Ok(Variable { path: v.path.clone(), min: v.min, max: v.max, log: v.log })
+}
+
+/// The algorithm (`kind`, fitting the number of objectives) and its settings.
+fn algorithm(a: &AlgorithmFile, objectives: &[Objective], at: &At) -> Result<(Algorithm, Settings)> {
+    let algorithm = match a.kind.trim() {
+        "ga" => Algorithm::Ga,
+        "nsga2" | "nsga-ii" => Algorithm::Nsga2,
+        other => return Err(at.err(&format!("\"{other}\""), format!("algorithm kind = \"{other}\" is unknown; use \"ga\" (one objective) or \"nsga2\" (several)"))),
+    };
+    if algorithm == Algorithm::Ga && objectives.len() > 1 {
+        if let Some(o) = objectives.iter().find(|o| o.weight.is_none()) {
+            return Err(at.err(
+                "kind",
+                format!(
+                    "ga minimises one number, but {} objectives are given and '{}' has no weight: give every objective a weight (a weighted sum of objectives each divided by its baseline value) or use kind = \"nsga2\"",
+                    objectives.len(),
+                    o.metric.name()
+                ),
+            ));
+        }
+    }
+    if algorithm == Algorithm::Nsga2 && objectives.len() < 2 {
+        return Err(at.err("kind", "nsga2 trades several objectives against each other, but one is given: add another [[objective]] or use kind = \"ga\"".into()));
+    }
+    let settings = Settings {
+        population: a.population.unwrap_or(40),
+        generations: a.generations.unwrap_or(40),
+        seed: a.seed.unwrap_or(1),
+        threads: a.threads.unwrap_or(0),
+        variation: Variation::default(),
+    };
+    if settings.population < MIN_POPULATION {
+        return Err(at.err("population", format!("population = {} is too small to mean anything: use at least {MIN_POPULATION}", settings.population)));
+    }
+    if settings.generations < MIN_GENERATIONS {
+        return Err(at.err("generations", format!("generations = {} is too few to mean anything: use at least {MIN_GENERATIONS}", settings.generations)));
+    }
+    if settings.population > 100_000 || settings.generations > 100_000 {
+        return Err(at.err("population", "population and generations are limited to 100000 each".into()));
+    }
+    Ok((algorithm, settings))
+}
+
 impl Spec {
     /// Scenario names, in order.
     pub fn scenario_names(&self) -> Vec<String> {
         self.scenarios.iter().map(|s| s.name.clone()).collect()
+    }
+
+    /// Whether an objective or constraint on scenario `s` (or on every scenario) uses a metric
+    /// that needs a time series ([`Metric::needs_series`]).
+    pub fn needs_series(&self, s: usize) -> bool {
+        self.objectives
+            .iter()
+            .map(|o| (o.metric, o.scenario))
+            .chain(self.constraints.iter().map(|c| (c.metric, c.scenario)))
+            .any(|(m, at)| m.needs_series() && at.is_none_or(|x| x == s))
     }
 
     /// The `--set` strings that make the model with design `values` from the spec's base.
