@@ -191,7 +191,8 @@ fn the_shipped_examples_parse() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples");
     for f in ["optimize-paper-seat.toml", "optimize-paper-pareto.toml"] {
         let p = root.join(f);
-        wbv::optimize::load_spec(&p).unwrap_or_else(|e| panic!("{f}: {e}"));
+        let spec = wbv::optimize::load_spec(&p).unwrap_or_else(|e| panic!("{f}: {e}"));
+        wbv::optimize::evaluate::planned(&spec).unwrap_or_else(|e| panic!("{f}: {e}"));
     }
 }
 
