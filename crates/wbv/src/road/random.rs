@@ -9,8 +9,10 @@
 //!
 //! a function of distance alone: any contact, at any time, evaluates the same road, so a rear
 //! contact sees exactly what the front contact of its track saw. A block of samples costs one
-//! sin_cos per component and then one complex rotation per component and sample (rotation
-//! tables): memory is O(N) whatever the length of the road.
+//! sin_cos per component, then per component and chunk of four samples the products z·r⁰…z·r³
+//! (independent of one another, the powers of the rotation r = e^{i2π n ds} each from its own
+//! sin_cos) and one product z·r⁴ to the next chunk: memory is O(N) whatever the length of the
+//! road.
 //!
 //! Tracks: the right track uses a_k^R = γ_k·a_k^L + √(1 − γ_k²)·A_k·e^{iψ_k} with ψ_k an
 //! independent phase, so its expected PSD equals the left's and the expected coherence between
@@ -99,13 +101,18 @@ pub struct RandomProfile {
     seed: u64,
     relation: TrackRelation,
     /// Spatial frequency of each component, cycles/m (padded to a multiple of 4 with zero
-    /// amplitudes, so the inner loop runs on groups of four).
+    /// amplitudes, so the kernel runs on groups of four).
     n: Vec<f64>,
     /// Complex amplitude of each component per track (re, im), m.
     left: Vec<(f64, f64)>,
     right: Vec<(f64, f64)>,
-    /// Rotation e^{i2π n ds} per component, for the ds it was made for.
-    rotation: (f64, Vec<(f64, f64)>),
+    /// −2π n per component, rad/m: the slope of a component is its height's phase rate.
+    w: Vec<f64>,
+    /// The powers of each component's rotation e^{i2π n ds} for the ds they were made for.
+    rotation: (f64, Vec<Powers>),
+    /// Each component's complex value at the next sample of the block being filled.
+    zr: Vec<f64>,
+    zi: Vec<f64>,
     /// Fade-in length from s = 0, m (flat before s = 0).
     fade_m: Option<f64>,
 }
@@ -140,7 +147,8 @@ impl RandomProfile {
             left[k] = (amp * cl, amp * sl);
             right[k] = (amp * (g * cl + h * cr), amp * (g * sl + h * sr));
         }
-        Ok(RandomProfile { psd, seed, relation, n, left, right, rotation: (f64::NAN, Vec::new()), fade_m: None })
+        let w = n.iter().map(|&n| -2.0 * PI * n).collect();
+        Ok(RandomProfile { psd, seed, relation, n, left, right, w, rotation: (f64::NAN, Vec::new()), zr: vec![0.0; padded], zi: vec![0.0; padded], fade_m: None })
     }
 
     /// Makes the road flat before s = 0 and fade in over `fade_m` metres from there (0: full
@@ -180,16 +188,60 @@ fn band_variance(psd: &Iso8608, lo: f64, hi: f64) -> f64 {
     }
 }
 
+/// The rotation of one component over 0–3 samples (r⁰…r³, re and im) and over four (`step`):
+/// a chunk of four samples is z·rʲ, independent of one another, and the chain from chunk to
+/// chunk is one product in four samples.
+#[derive(Debug, Clone, Copy)]
+struct Powers {
+    re: [f64; 4],
+    im: [f64; 4],
+    step: (f64, f64),
+}
+
+crate::cpu::multiversion! {
+    /// Adds Σ_k Re z_k·rʲ (height, m) and Σ_k w_k·Im z_k·rʲ (slope) to every sample of `h` and
+    /// `slope`, four samples at a time, advancing each z_k by four samples per chunk. Four
+    /// components in flight, each with its own sums, so no sum waits on the one before; the
+    /// components come in multiples of four (padded with silent ones).
+    fn superpose(zr: &mut [f64], zi: &mut [f64], powers: &[Powers], w: &[f64], h: &mut [f64], slope: &mut [f64]) -> () {
+        for (hc, sc) in h.chunks_mut(4).zip(slope.chunks_mut(4)) {
+            let mut ah = [[0.0; 4]; 4];
+            let mut asl = [[0.0; 4]; 4];
+            for (((zr, zi), p), w) in zr.chunks_exact_mut(4).zip(zi.chunks_exact_mut(4)).zip(powers.chunks_exact(4)).zip(w.chunks_exact(4)) {
+                for l in 0..4 {
+                    let (a, b) = (zr[l], zi[l]);
+                    for j in 0..4 {
+                        ah[l][j] += a * p[l].re[j] - b * p[l].im[j];
+                        asl[l][j] += w[l] * (a * p[l].im[j] + b * p[l].re[j]);
+                    }
+                    let (qr, qi) = p[l].step;
+                    zr[l] = a * qr - b * qi;
+                    zi[l] = a * qi + b * qr;
+                }
+            }
+            for (j, (hj, sj)) in hc.iter_mut().zip(sc.iter_mut()).enumerate() {
+                *hj += (ah[0][j] + ah[1][j]) + (ah[2][j] + ah[3][j]);
+                *sj += (asl[0][j] + asl[1][j]) + (asl[2][j] + asl[3][j]);
+            }
+        }
+    }
+}
+
 impl Profile for RandomProfile {
     fn fill(&mut self, track: Track, s0: f64, ds: f64, h: &mut [f64], slope: &mut [f64]) {
         if self.rotation.0 != ds {
+            // Each power exactly from sin_cos, not by repeated products.
+            let power = |n: f64, j: f64| {
+                let (s, c) = (2.0 * PI * n * ds * j).sin_cos();
+                (c, s)
+            };
             self.rotation = (
                 ds,
                 self.n
                     .iter()
                     .map(|&n| {
-                        let (s, c) = (2.0 * PI * n * ds).sin_cos();
-                        (c, s)
+                        let r: [(f64, f64); 5] = std::array::from_fn(|j| power(n, j as f64));
+                        Powers { re: std::array::from_fn(|j| r[j].0), im: std::array::from_fn(|j| r[j].1), step: r[4] }
                     })
                     .collect(),
             );
@@ -201,39 +253,13 @@ impl Profile for RandomProfile {
             return; // all before the start of the road
         }
         let amps = if track == Track::Right { &self.right } else { &self.left };
-        let rot = &self.rotation.1;
-        // Four components at a time: four independent rotation chains hide the multiply
-        // latency, and the compiler keeps them in vector registers.
-        for g in (0..self.n.len()).step_by(4) {
-            let mut zr = [0.0; 4];
-            let mut zi = [0.0; 4];
-            let mut rr = [0.0; 4];
-            let mut ri = [0.0; 4];
-            let mut w = [0.0; 4];
-            for l in 0..4 {
-                let k = g + l;
-                // z_k(s0) = a_k·e^{i2π n_k s0}, exactly, at the start of every block.
-                let (s, c) = (2.0 * PI * self.n[k] * s0).sin_cos();
-                let (ar, ai) = amps[k];
-                zr[l] = ar * c - ai * s;
-                zi[l] = ar * s + ai * c;
-                (rr[l], ri[l]) = rot[k];
-                w[l] = -2.0 * PI * self.n[k];
-            }
-            for (hi, si) in h.iter_mut().zip(slope.iter_mut()) {
-                let mut sh = 0.0;
-                let mut ss = 0.0;
-                for l in 0..4 {
-                    sh += zr[l];
-                    ss += w[l] * zi[l];
-                    let (a, b) = (zr[l] * rr[l] - zi[l] * ri[l], zr[l] * ri[l] + zi[l] * rr[l]);
-                    zr[l] = a;
-                    zi[l] = b;
-                }
-                *hi += sh;
-                *si += ss;
-            }
+        for (k, &(ar, ai)) in amps.iter().enumerate() {
+            // z_k(s0) = a_k·e^{i2π n_k s0}, exactly, at the start of every block.
+            let (s, c) = (2.0 * PI * self.n[k] * s0).sin_cos();
+            self.zr[k] = ar * c - ai * s;
+            self.zi[k] = ar * s + ai * c;
         }
+        superpose(crate::cpu::selected_path(), &mut self.zr, &mut self.zi, &self.rotation.1, &self.w, h, slope);
         if let Some(fade) = self.fade_m {
             if s0 < fade {
                 for (i, (hi, si)) in h.iter_mut().zip(slope.iter_mut()).enumerate() {
@@ -276,5 +302,73 @@ impl Profile for RandomProfile {
                 None => String::new(),
             }
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::road::iso8608::RoadClass;
+
+    fn profile() -> RandomProfile {
+        // 1021 components: not a multiple of four, so the padding is exercised.
+        RandomProfile::new(Iso8608::class(RoadClass::E), 7, TrackRelation::Independent, 1021).unwrap()
+    }
+
+    /// Every sample against the sum written out, each component's phase by its own sin_cos at
+    /// that distance: the chunked rotations drift from it by rounding only.
+    #[test]
+    fn the_superposition_is_the_sum_of_its_sinusoids() {
+        let mut p = profile();
+        let (s0, ds, len) = (12.345, 0.005, 1000);
+        let (mut h, mut slope) = (vec![0.0; len], vec![0.0; len]);
+        p.fill(Track::Right, s0, ds, &mut h, &mut slope);
+        let rms = p.design_variance().sqrt();
+        let (mut worst_h, mut worst_s, mut slope_scale) = (0.0f64, 0.0f64, 0.0f64);
+        for i in 0..len {
+            let s = s0 + i as f64 * ds;
+            let (mut hh, mut ss) = (0.0, 0.0);
+            for (k, &(ar, ai)) in p.right.iter().enumerate() {
+                let (sn, cs) = (2.0 * PI * p.n[k] * s).sin_cos();
+                hh += ar * cs - ai * sn;
+                ss += -2.0 * PI * p.n[k] * (ar * sn + ai * cs);
+            }
+            worst_h = worst_h.max((h[i] - hh).abs());
+            worst_s = worst_s.max((slope[i] - ss).abs());
+            slope_scale = slope_scale.max(ss.abs());
+        }
+        assert!(worst_h < 1e-12 * rms, "height off by {worst_h:e} m (r.m.s. {rms:e} m)");
+        assert!(worst_s < 1e-11 * slope_scale, "slope off by {worst_s:e} (largest {slope_scale:e})");
+    }
+
+    /// Every vector copy of the kernel gives the portable one's bits (plain arithmetic, no
+    /// fused multiply-adds), and the portable one always runs.
+    #[test]
+    fn every_path_superposes_like_the_portable_one() {
+        let mut p = profile();
+        let (mut h, mut slope) = (vec![0.0; 301], vec![0.0; 301]);
+        p.fill(Track::Left, 3.0, 0.01, &mut h, &mut slope);
+        let start: Vec<(f64, f64)> = p
+            .left
+            .iter()
+            .enumerate()
+            .map(|(k, &(ar, ai))| {
+                let (s, c) = (2.0 * PI * p.n[k] * 3.0).sin_cos();
+                (ar * c - ai * s, ar * s + ai * c)
+            })
+            .collect();
+        let run = |path| {
+            let (mut zr, mut zi): (Vec<f64>, Vec<f64>) = start.iter().copied().unzip();
+            let (mut h, mut slope) = (vec![0.0; 301], vec![0.0; 301]);
+            superpose(path, &mut zr, &mut zi, &p.rotation.1, &p.w, &mut h, &mut slope);
+            (h, slope)
+        };
+        let portable = run(crate::cpu::Path::Portable);
+        assert_eq!(portable, (h, slope), "fill runs the kernel");
+        for path in crate::cpu::paths_under_test("road superposition") {
+            let got = run(path);
+            assert!(got.0.iter().zip(&portable.0).all(|(a, b)| a.to_bits() == b.to_bits()), "{path:?}: heights");
+            assert!(got.1.iter().zip(&portable.1).all(|(a, b)| a.to_bits() == b.to_bits()), "{path:?}: slopes");
+        }
     }
 }
