@@ -46,6 +46,8 @@ fn fma<const FMA: bool>(a: f64, b: f64, c: f64) -> f64 {
 
 /// Picks a kernel compiled for this model's number of lane groups and contacts, so the
 /// coefficients stay in registers across the time loop; any other size takes the general one.
+/// The piecewise-linear run steps one input more than the model has contacts (the constant
+/// that carries gravity's share), hence the odd counts.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 fn modal_kernel<const FMA: bool>(m: &ModalStepper, z: &mut [f64], u: &[f64], stride: usize, len: usize, nc: usize, h: &mut [f64]) {
@@ -57,7 +59,7 @@ fn modal_kernel<const FMA: bool>(m: &ModalStepper, z: &mut [f64], u: &[f64], str
             }
         };
     }
-    fixed!(1, 1; 1, 2; 1, 4; 2, 1; 2, 2; 2, 4; 3, 2; 3, 4; 4, 4)
+    fixed!(1, 1; 1, 2; 1, 3; 1, 4; 1, 5; 2, 1; 2, 2; 2, 3; 2, 4; 2, 5; 3, 2; 3, 3; 3, 4; 3, 5; 4, 4; 4, 5)
 }
 
 #[inline(always)]
@@ -172,7 +174,8 @@ mod tests {
 
     /// Every copy of the modal kernel this CPU runs (portable always; AVX2 and AVX-512 where
     /// present) records the same history as the general portable loop, on the half car (one
-    /// group, two contacts, a fixed-size kernel) and the full car (two groups, four contacts).
+    /// group, two contacts, a fixed-size kernel) and the full car (two groups, four contacts),
+    /// each also with one input more, as the piecewise-linear run steps them.
     /// The copies differ only in fused or separate multiply-adds, i.e. by rounding.
     #[test]
     fn every_kernel_copy_steps_alike() {
@@ -180,25 +183,28 @@ mod tests {
         for preset in ["saravanan-half-car", "saravanan-full-car"] {
             let sys = crate::LinearSystem::assemble(&crate::presets::load(preset, &[]).unwrap()).unwrap();
             let ss = sys.state_space();
-            let d = Discrete::new(&ss, 1e-3);
-            let m = ModalStepper::new(Modes::new(&ss.a).unwrap(), &d);
-            let nc = sys.contacts.len();
-            let len = 300;
-            let stride = len + 1;
-            let u: Vec<f64> = (0..nc * stride).map(|k| 0.01 * ((k % stride) as f64 * 0.05 + (k / stride) as f64).sin()).collect();
-            let z0: Vec<f64> = (0..m.width()).map(|k| 1e-3 * (k as f64 + 1.0).cos()).collect();
-            let run = |kernel: &dyn Fn(&mut [f64], &mut [f64])| {
-                let (mut z, mut h) = (z0.clone(), vec![0.0; len * m.width()]);
-                kernel(&mut z, &mut h);
-                h.extend(z);
-                h
-            };
-            let reference = run(&|z, h| modal_kernel_any::<false>(&m, z, &u, stride, len, nc, h));
-            let scale = reference.iter().fold(0.0f64, |a, x| a.max(x.abs()));
-            for &path in &paths {
-                let h = run(&|z, h| step_modal(path, &m, z, &u, stride, len, nc, h));
-                let err = h.iter().zip(&reference).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
-                assert!(err <= 1e-12 * scale, "{preset}, {path:?}: {err} of {scale}");
+            for nc in [sys.contacts.len(), sys.contacts.len() + 1] {
+                // The extra input: a constant's column, here the first contact's again.
+                let b = nalgebra::DMatrix::from_fn(ss.b.nrows(), nc, |r, c| ss.b[(r, c % ss.b.ncols())]);
+                let d = Discrete::new(&crate::assembly::StateSpace { a: ss.a.clone(), b }, 1e-3);
+                let m = ModalStepper::new(Modes::new(&ss.a).unwrap(), &d);
+                let len = 300;
+                let stride = len + 1;
+                let u: Vec<f64> = (0..nc * stride).map(|k| 0.01 * ((k % stride) as f64 * 0.05 + (k / stride) as f64).sin()).collect();
+                let z0: Vec<f64> = (0..m.width()).map(|k| 1e-3 * (k as f64 + 1.0).cos()).collect();
+                let run = |kernel: &dyn Fn(&mut [f64], &mut [f64])| {
+                    let (mut z, mut h) = (z0.clone(), vec![0.0; len * m.width()]);
+                    kernel(&mut z, &mut h);
+                    h.extend(z);
+                    h
+                };
+                let reference = run(&|z, h| modal_kernel_any::<false>(&m, z, &u, stride, len, nc, h));
+                let scale = reference.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+                for &path in &paths {
+                    let h = run(&|z, h| step_modal(path, &m, z, &u, stride, len, nc, h));
+                    let err = h.iter().zip(&reference).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+                    assert!(err <= 1e-12 * scale, "{preset}, {nc} inputs, {path:?}: {err} of {scale}");
+                }
             }
         }
     }
