@@ -177,28 +177,29 @@ pub fn generate(class: InputClass, opts: &InputOptions) -> Result<SeatInput, Sea
     let (f1, f2) = spec.band_hz;
     let in_band: f64 = power.iter().enumerate().filter(|(i, _)| (f1..=f2).contains(&((i + 1) as f64 * df))).map(|(_, p)| p).sum();
     let correction = spec.target_rms * spec.target_rms / in_band;
-    let mut acc = vec![Complex::new(0.0, 0.0); np];
-    let mut vel = acc.clone();
-    let mut dis = acc.clone();
+    // Acceleration and velocity share one transform: both spectra are Hermitian, so the
+    // inverse DFT of A + i·V is a(t) + i·v(t), the acceleration in the real part and the
+    // velocity in the imaginary one.
+    let mut acc_vel = vec![Complex::new(0.0, 0.0); np];
+    let mut dis = acc_vel.clone();
+    let i = Complex::new(0.0, 1.0);
     for k in 1..=lines {
         let amp = (2.0 * power[k - 1] * correction).sqrt();
         let x = Complex::from_polar(0.5 * amp, phase[k - 1]);
         let w = 2.0 * PI * k as f64 * df;
         let v = x / Complex::new(0.0, w);
         let d = -x / (w * w);
-        acc[k] = x;
-        acc[np - k] = x.conj();
-        vel[k] = v;
-        vel[np - k] = v.conj();
+        acc_vel[k] = x + i * v;
+        acc_vel[np - k] = x.conj() + i * v.conj();
         dis[k] = d;
         dis[np - k] = d.conj();
     }
     // Unnormalised inverse DFT: x_n = Σ X_k e^{+2πikn/N} = Σ aₖ cos(ωₖ t_n + φₖ).
     let ifft = FftPlannerScalar::<f64>::new().plan_fft_inverse(np);
-    for buf in [&mut acc, &mut vel, &mut dis] {
+    for buf in [&mut acc_vel, &mut dis] {
         ifft.process(buf);
     }
-    let tile = |one: &[Complex<f64>]| -> Vec<f64> { (0..n).map(|i| one[i % np].re).collect() };
+    let tile = |one: &[Complex<f64>], part: fn(&Complex<f64>) -> f64| -> Vec<f64> { (0..n).map(|i| part(&one[i % np])).collect() };
     Ok(SeatInput {
         class,
         seed: opts.seed,
@@ -206,8 +207,8 @@ pub fn generate(class: InputClass, opts: &InputOptions) -> Result<SeatInput, Sea
         period_s: np as f64 / fs,
         line_spacing_hz: df,
         line_correction: correction,
-        acceleration: tile(&acc),
-        velocity: tile(&vel),
-        displacement: tile(&dis),
+        acceleration: tile(&acc_vel, |c| c.re),
+        velocity: tile(&acc_vel, |c| c.im),
+        displacement: tile(&dis, |c| c.re),
     })
 }
