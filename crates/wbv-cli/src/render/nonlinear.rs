@@ -4,42 +4,36 @@
 
 use crate::outcome::simulation::{NonlinearSummary, METHOD};
 use crate::table::Table;
-use wbv::sim::piecewise::ElementKind;
+use wbv::sim::piecewise::{ElementKind, NonlinearOutcome};
 use wbv::sim::validity::LinearValidity;
 
-/// The nonlinear run's tables, for the terminal (the sag warnings are the assessment's
-/// findings, said before its verdict).
-pub fn outcome_text(s: &NonlinearSummary) -> String {
-    let o = &s.outcome;
-    let mut out = format!("Nonlinear run ({}): {} switching instants, {} configurations visited\n", METHOD, o.switches, o.configurations);
-    if !o.tyres.is_empty() {
-        let mut t = Table::new(["tyre", "static load (N)", "flights", "time in the air (s)", "in the air (%)", "longest flight (s)"]);
-        for ty in &o.tyres {
-            t.row([
-                ty.link.clone(),
-                format!("{:.0}", ty.static_load_n),
-                ty.flights.to_string(),
-                format!("{:.3}", ty.time_in_air_s),
-                format!("{:.2}", 100.0 * ty.fraction_in_air),
-                format!("{:.4}", ty.longest_flight_s),
-            ]);
-        }
-        out += &t.render();
-    }
-    if !o.stops.is_empty() {
-        let mut t = Table::new([
-            "link",
-            "stop",
-            "travel (mm)",
-            "impacts",
-            "per hour",
-            "time on stop (s)",
-            "peak force (N)",
-            "max impact speed (m/s)",
-            "peak seat accel. on it (m/s²)",
-        ]);
-        for st in &o.stops {
-            t.row([
+/// The tyres' table of a nonlinear run: header and rows of text (the terminal's and the
+/// report's, which escapes it).
+fn tyre_rows(o: &NonlinearOutcome) -> ([&'static str; 6], Vec<Vec<String>>) {
+    let rows = o
+        .tyres
+        .iter()
+        .map(|t| {
+            vec![
+                t.link.clone(),
+                format!("{:.0}", t.static_load_n),
+                t.flights.to_string(),
+                format!("{:.3}", t.time_in_air_s),
+                format!("{:.2}", 100.0 * t.fraction_in_air),
+                format!("{:.4}", t.longest_flight_s),
+            ]
+        })
+        .collect();
+    (["tyre", "static load (N)", "flights", "time in the air (s)", "in the air (%)", "longest flight (s)"], rows)
+}
+
+/// The stops' table of a nonlinear run, as [`tyre_rows`].
+fn stop_rows(o: &NonlinearOutcome) -> ([&'static str; 9], Vec<Vec<String>>) {
+    let rows = o
+        .stops
+        .iter()
+        .map(|st| {
+            vec![
                 st.link.clone(),
                 if st.side == ElementKind::ExtensionStop { "extension" } else { "compression" }.to_string(),
                 format!("{:.1}", 1e3 * st.travel_m),
@@ -49,9 +43,31 @@ pub fn outcome_text(s: &NonlinearSummary) -> String {
                 format!("{:.0}", st.peak_force_n),
                 format!("{:.3}", st.max_impact_speed_mps),
                 st.peak_seat_acceleration.map_or_else(|| "–".into(), |a| format!("{a:.2}")),
-            ]);
+            ]
+        })
+        .collect();
+    (["link", "stop", "travel (mm)", "impacts", "per hour", "time on stop (s)", "peak force (N)", "max impact speed (m/s)", "peak seat accel. on it (m/s²)"], rows)
+}
+
+/// The nonlinear run's tables, for the terminal (the sag warnings are the assessment's
+/// findings, said before its verdict).
+pub fn outcome_text(s: &NonlinearSummary) -> String {
+    let o = &s.outcome;
+    let mut out = format!("Nonlinear run ({}): {} switching instants, {} configurations visited\n", METHOD, o.switches, o.configurations);
+    let mut text = |(header, rows): (&[&str], Vec<Vec<String>>)| {
+        let mut t = Table::new(header.iter().copied());
+        for r in rows {
+            t.row(r);
         }
         out += &t.render();
+    };
+    if !o.tyres.is_empty() {
+        let (h, r) = tyre_rows(o);
+        text((&h, r));
+    }
+    if !o.stops.is_empty() {
+        let (h, r) = stop_rows(o);
+        text((&h, r));
     }
     out
 }
@@ -75,40 +91,12 @@ pub fn report_section(nonlinear: Option<&NonlinearSummary>, validity: Option<&Li
         let o = &s.outcome;
         let mut b = format!("<p>{} ({} switching instants, {} configurations).</p>", esc(METHOD), o.switches, o.configurations);
         if !o.tyres.is_empty() {
-            let rows: Vec<Vec<String>> = o
-                .tyres
-                .iter()
-                .map(|t| {
-                    vec![
-                        esc(&t.link),
-                        format!("{:.0}", t.static_load_n),
-                        t.flights.to_string(),
-                        format!("{:.3}", t.time_in_air_s),
-                        format!("{:.2}", 100.0 * t.fraction_in_air),
-                        format!("{:.4}", t.longest_flight_s),
-                    ]
-                })
-                .collect();
-            b += &table(&["tyre", "static load (N)", "flights", "time in the air (s)", "in the air (%)", "longest flight (s)"], &rows);
+            let (header, rows) = tyre_rows(o);
+            b += &table(&header, &rows);
         }
         if !o.stops.is_empty() {
-            let rows: Vec<Vec<String>> = o
-                .stops
-                .iter()
-                .map(|st| {
-                    vec![
-                        esc(&st.link),
-                        if st.side == ElementKind::ExtensionStop { "extension" } else { "compression" }.to_string(),
-                        format!("{:.1}", 1e3 * st.travel_m),
-                        st.impacts.to_string(),
-                        format!("{:.0}", st.impacts_per_hour),
-                        format!("{:.0}", st.peak_force_n),
-                        format!("{:.3}", st.max_impact_speed_mps),
-                        st.peak_seat_acceleration.map_or_else(|| "–".into(), |a| format!("{a:.2}")),
-                    ]
-                })
-                .collect();
-            b += &table(&["link", "stop", "travel (mm)", "impacts", "per hour", "peak force (N)", "max impact speed (m/s)", "peak seat accel. (m/s²)"], &rows);
+            let (header, rows) = stop_rows(o);
+            b += &table(&header, &rows);
         }
         return Some(("Tyres in the air and end-stop impacts (nonlinear run)", b));
     }
