@@ -59,7 +59,9 @@ fn main() -> ExitCode {
     unsafe {
         libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
-    output::handle_interrupts();
+    // Every matrix wbv decomposes is small (16 to 60 rows): faer's threads would cost more to
+    // start (a pool of them, at the first decomposition) than they could save.
+    faer::set_global_parallelism(faer::Par::Seq);
     let cli = Cli::parse();
     let result = match &cli.command {
         Command::Run(a) => commands::run::run(a),

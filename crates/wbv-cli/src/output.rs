@@ -18,12 +18,19 @@ static INTERRUPTED: AtomicBool = AtomicBool::new(false);
 /// Whether the running verb stops by itself when interrupted ([`stop_gracefully`]).
 static GRACEFUL: AtomicBool = AtomicBool::new(false);
 
-/// Installs the Ctrl-C handler of every verb. A verb that asked to stop by itself
-/// ([`stop_gracefully`]) is told and finishes its work; any other verb, or a second Ctrl-C,
-/// removes the output folders still being written and ends the process as the interrupt
-/// would have (killed by SIGINT, so that a calling shell loop stops too): an interrupt never
-/// leaves a `.wbv-tmp-*` folder behind.
-pub fn handle_interrupts() {
+/// Installs the Ctrl-C handler, once, when a verb first needs it: when it starts an output
+/// folder or asks to stop by itself. A verb that asked to stop by itself ([`stop_gracefully`])
+/// is told and finishes its work; any other verb, or a second Ctrl-C, removes the output
+/// folders still being written and ends the process as the interrupt would have (killed by
+/// SIGINT, so that a calling shell loop stops too): an interrupt never leaves a `.wbv-tmp-*`
+/// folder behind. Until then the default action does the same with nothing to remove, and a
+/// verb that writes no folder does not pay for the handler's thread.
+fn handle_interrupts() {
+    static INSTALLED: std::sync::Once = std::sync::Once::new();
+    INSTALLED.call_once(install_handler);
+}
+
+fn install_handler() {
     let _ = ctrlc::set_handler(|| {
         let again = INTERRUPTED.swap(true, Ordering::SeqCst);
         if GRACEFUL.load(Ordering::SeqCst) && !again {
@@ -57,6 +64,7 @@ fn pending() -> std::sync::MutexGuard<'static, Vec<PathBuf>> {
 /// For a verb that stops by itself on Ctrl-C (optimize writes the best design so far): the
 /// flag the first Ctrl-C sets. A second Ctrl-C still ends the process.
 pub fn stop_gracefully() -> &'static AtomicBool {
+    handle_interrupts();
     GRACEFUL.store(true, Ordering::SeqCst);
     &INTERRUPTED
 }
@@ -93,6 +101,7 @@ impl OutputDir {
         if !parent.is_dir() {
             bail!("cannot write output folder '{}': its parent '{}' does not exist", target.display(), parent.display());
         }
+        handle_interrupts();
         // Made and listed under the lock, so that an interrupt finds it listed or not at all.
         let temp = {
             let mut pending = pending();

@@ -5,6 +5,7 @@ mod discrete;
 mod fused;
 mod modal;
 mod outputs;
+mod physical;
 pub mod piecewise;
 mod response;
 mod stepping;
@@ -14,6 +15,7 @@ pub use discrete::Discrete;
 use fused::{FusedPlan, RoadSeries};
 pub use modal::{ModalStepper, Modes};
 use outputs::{History, OutputWeights};
+use physical::PhysicalPlan;
 pub use piecewise::{simulate_nonlinear, NonlinearOutcome, NonlinearRun, PiecewiseSimulator};
 use response::Columns;
 pub use response::{peak, rms, RmsPeak, TimeResponse};
@@ -98,9 +100,15 @@ pub struct Simulator {
     width: usize,
     /// Output weights on the history columns (columns × every output).
     w: DMatrix<f64>,
+    /// The state-space state on the stepped coordinates (width × 2n): stage one of the
+    /// two-stage product ([`PhysicalPlan`]).
+    phys: DMatrix<f64>,
     /// Whether whole tiles go through the fused pass (`fused`) where it has a kernel; off
     /// only to check it against the two stages.
     fuse: bool,
+    /// Whether many outputs are formed through the state ([`PhysicalPlan`]) where that saves
+    /// work; off only to check it against the direct product.
+    two_stage: bool,
     /// The kernels' copy: [`selected_path`], or a weaker one in tests.
     path: Path,
 }
@@ -136,19 +144,19 @@ impl Simulator {
         let nc = sys.contacts.len();
         let ny = map.names.len();
         // Output rows as functions of the stepped coordinates.
-        let (stepper, width, coef) = match Modes::new(&ss.a).filter(|_| modal) {
+        let (stepper, width, coef, phys) = match Modes::new(&ss.a).filter(|_| modal) {
             Some(modes) => {
                 let m = ModalStepper::new(modes, &d);
-                let (width, coef) = (m.width(), m.output_weights(&map.c));
-                (Stepper::Modal(Box::new(m)), width, coef)
+                let (width, coef, phys) = (m.width(), m.output_weights(&map.c), m.output_weights(&DMatrix::identity(2 * sys.n(), 2 * sys.n())));
+                (Stepper::Modal(Box::new(m)), width, coef, phys)
             }
-            None => (Stepper::Dense(d), 2 * sys.n(), map.c.transpose()),
+            None => (Stepper::Dense(d), 2 * sys.n(), map.c.transpose(), DMatrix::identity(2 * sys.n(), 2 * sys.n())),
         };
         let mut w = DMatrix::zeros(width + 2 * nc, ny);
         w.view_mut((0, 0), (width, ny)).copy_from(&coef);
         w.view_mut((width, 0), (nc, ny)).copy_from(&map.d.transpose());
         w.view_mut((width + nc, 0), (nc, ny)).copy_from(&map.e.transpose());
-        Simulator { stepper, map, bc: sys.bc.clone(), n: sys.n(), nc, dt, width, w, fuse: true, path: selected_path() }
+        Simulator { stepper, map, bc: sys.bc.clone(), n: sys.n(), nc, dt, width, w, phys, fuse: true, two_stage: true, path: selected_path() }
     }
 
     /// Whether the fast modal stepper is in use.
@@ -234,11 +242,13 @@ impl Simulator {
             return Err(AnalysisError::ContactCount { road: road.contacts(), model: self.nc }.into());
         }
         let (nc, width) = (self.nc, self.width);
-        let weights = OutputWeights::new(width + 2 * nc, rows.len(), |c, r| self.w[(c, rows[r])]);
+        let weights = self.direct(rows);
+        let physical = self.plan(rows);
         let plan = match &self.stepper {
-            Stepper::Modal(m) if self.fuse => FusedPlan::new(self.path, m, &weights, nc),
+            Stepper::Modal(m) if self.fuse && physical.is_none() => FusedPlan::new(self.path, m, &weights, nc),
             _ => None,
         };
+        let mut scratch = vec![MaybeUninit::new(0.0); physical.as_ref().map_or(0, PhysicalPlan::scratch_len)];
         let mut block = match dest {
             Destination::Blocks(_) => vec![MaybeUninit::new(0.0); BLOCK * rows.len()],
             Destination::Whole(..) => Vec::new(),
@@ -279,7 +289,10 @@ impl Simulator {
             if done < len {
                 self.step(&mut state, &u[done..], stride, len - done, &mut hist);
                 let h = History { state: &hist, width, u: &u[done..], ud: &ud[done..], stride, contacts: nc, len: len - done };
-                weights.apply(self.path, &h, &mut out[done..], ld);
+                match &physical {
+                    Some(p) => p.apply(self.path, &h, &mut scratch, &mut out[done..], ld),
+                    None => weights.apply(self.path, &h, &mut out[done..], ld),
+                }
             }
             match &mut dest {
                 Destination::Whole(data, ld, stats) => {
@@ -304,6 +317,16 @@ impl Simulator {
             k0 += len;
         }
         Ok(())
+    }
+
+    /// The direct product of output rows `rows`.
+    fn direct(&self, rows: &[usize]) -> OutputWeights {
+        OutputWeights::new(self.width + 2 * self.nc, rows.len(), |c, r| self.w[(c, rows[r])])
+    }
+
+    /// The two-stage product of output rows `rows`, where it saves work.
+    fn plan(&self, rows: &[usize]) -> Option<PhysicalPlan> {
+        self.two_stage.then(|| PhysicalPlan::new(&self.phys, &self.map.c, &self.map.d, &self.map.e, rows, &self.direct(rows))).flatten()
     }
 
     /// Steps the state through `len` samples of the road `u`, recording it in `hist`.

@@ -1,0 +1,178 @@
+//! Many outputs through the physical state, in two stages: first the state-space state
+//! s = V·z (displacements and momenta, from the stepped modal coordinates z), then every output
+//! from the few terms of s and the road it reads, y_r = Σ C[r, c]·s_c + D[r, j]·u_j + E[r, j]·u̇_j.
+//!
+//! The direct product reads every stepped coordinate for every output: the half car's 44
+//! outputs are 44 × 20 = 880 multiply-adds a sample. Through the state it is 16 × 16 for s and
+//! then 112 for the outputs, since C is sparse: a displacement or velocity is one state
+//! coordinate, a link's deflection two, its force four, an acceleration the few links on its
+//! body. [`PhysicalPlan::new`] is taken only where it saves work (many outputs); a test checks
+//! it against the direct product.
+
+use super::outputs::{History, OutputWeights};
+use crate::cpu::Path;
+use nalgebra::DMatrix;
+use std::mem::MaybeUninit;
+
+/// Samples whose outputs are summed together, in registers (four AVX-512 registers, eight
+/// AVX2): each term's weight and series are then looked up once per 32 samples.
+const CHUNK: usize = 32;
+
+/// The two-stage product of one selection of outputs.
+#[derive(Debug, Clone)]
+pub(crate) struct PhysicalPlan {
+    /// Stage one: the state coordinates the outputs read, from the history.
+    state: OutputWeights,
+    /// Stage two, output r: its terms `terms[starts[r]..starts[r + 1]]`, each (series, weight):
+    /// series k < states is stage one's state k, then u of each contact, then u̇.
+    starts: Vec<usize>,
+    terms: Vec<(usize, f64)>,
+    contacts: usize,
+}
+
+impl PhysicalPlan {
+    /// The plan for output rows `rows` of the map (c on the state, d on u, e on u̇), with the
+    /// state `s_c = Σ_k phys[(k, c)]·h_k` on the history's stepped coordinates; None when the
+    /// direct product `direct` needs no more multiply-adds (few outputs: then stage one alone
+    /// costs as much).
+    pub(crate) fn new(phys: &DMatrix<f64>, c: &DMatrix<f64>, d: &DMatrix<f64>, e: &DMatrix<f64>, rows: &[usize], direct: &OutputWeights) -> Option<PhysicalPlan> {
+        let (width, ns, nc) = (phys.nrows(), phys.ncols(), d.ncols());
+        // The state coordinates some output reads, each formed once.
+        let used: Vec<usize> = (0..ns).filter(|&k| rows.iter().any(|&r| c[(r, k)] != 0.0)).collect();
+        let state = OutputWeights::new(width, used.len(), |h, k| phys[(h, used[k])]);
+        let states = used.len();
+        let mut starts = vec![0];
+        let mut terms = Vec::new();
+        for &r in rows {
+            terms.extend(used.iter().enumerate().filter(|&(_, &k)| c[(r, k)] != 0.0).map(|(i, &k)| (i, c[(r, k)])));
+            terms.extend((0..nc).filter(|&j| d[(r, j)] != 0.0).map(|j| (states + j, d[(r, j)])));
+            terms.extend((0..nc).filter(|&j| e[(r, j)] != 0.0).map(|j| (states + nc + j, e[(r, j)])));
+            starts.push(terms.len());
+        }
+        let two_stage = state.outputs() * state.coords().len() + terms.len();
+        let one_stage = direct.outputs() * direct.coords().len();
+        // A margin for stage two's loads and stores, which the direct product has not.
+        (3 * two_stage < 2 * one_stage).then_some(PhysicalPlan { state, starts, terms, contacts: nc })
+    }
+
+    /// Number of state coordinates stage one forms.
+    pub(crate) fn states(&self) -> usize {
+        self.state.outputs()
+    }
+
+    /// Writes output r of sample i at `dst[r·ld + i]`, i < h.len, every one of them, as
+    /// [`OutputWeights::apply`] does; `scratch` holds stage one's states of a chunk (at least
+    /// [`PhysicalPlan::scratch_len`] values).
+    ///
+    /// A chunk of samples at a time, both stages: the chunk's states (4 KiB for the half car)
+    /// stay in the L1 cache for stage two. (A block's states, 2 KiB apart, would not: series
+    /// at such a stride share the cache's sets and evict one another.)
+    pub(crate) fn apply(&self, path: Path, h: &History, scratch: &mut [MaybeUninit<f64>], dst: &mut [MaybeUninit<f64>], ld: usize) {
+        let (len, nc, states) = (h.len, self.contacts, self.states());
+        assert!(scratch.len() >= self.scratch_len(), "scratch too short");
+        let outputs = self.starts.len() - 1;
+        assert!(outputs == 0 || len == 0 || (ld >= len && dst.len() >= (outputs - 1) * ld + len), "destination too short");
+        for c0 in (0..len).step_by(CHUNK) {
+            let n = CHUNK.min(len - c0);
+            let chunk = History { state: &h.state[c0 * h.width..], width: h.width, u: &h.u[c0..], ud: &h.ud[c0..], stride: h.stride, contacts: nc, len: n };
+            self.state.apply(path, &chunk, scratch, n);
+            // SAFETY: `apply` wrote the first states·n values.
+            let s = unsafe { std::slice::from_raw_parts(scratch.as_ptr().cast::<f64>(), states * n) };
+            let road = Road { u: chunk.u, ud: chunk.ud, stride: h.stride, contacts: nc };
+            combine(path, s, n, &road, &self.starts, &self.terms, &mut dst[c0..], ld);
+        }
+    }
+
+    /// Scratch [`PhysicalPlan::apply`] needs, values.
+    pub(crate) fn scratch_len(&self) -> usize {
+        self.states() * CHUNK
+    }
+}
+
+/// A chunk's road series: u of contact j at `u[j·stride..]`, u̇ at `ud[j·stride..]`.
+struct Road<'a> {
+    u: &'a [f64],
+    ud: &'a [f64],
+    stride: usize,
+    contacts: usize,
+}
+
+/// Series k of a chunk of n samples: state k (`s[k·n..]`), then u of each contact, then u̇.
+#[inline(always)]
+fn series<'a>(s: &'a [f64], n: usize, road: &Road<'a>, k: usize) -> &'a [f64] {
+    let states = s.len() / n;
+    if k < states {
+        &s[k * n..(k + 1) * n]
+    } else if k < states + road.contacts {
+        &road.u[(k - states) * road.stride..][..n]
+    } else {
+        &road.ud[(k - states - road.contacts) * road.stride..][..n]
+    }
+}
+
+crate::cpu::multiversion! {
+    /// y_r[i] = Σ_t w_t·x_t[i] over output r's terms (k_t, w_t) = terms[starts[r]..starts[r + 1]]
+    /// (x_t the chunk's series k_t: [`series`]), written at dst[r·ld + i] for every i < n. Every
+    /// term is summed into the chunk before it is stored: the sums stay in registers. (On the
+    /// portable path `mul_add` is exact but may be slow where the CPU has no fused
+    /// multiply-add; the vector copies have one.)
+    fn combine(s: &[f64], n: usize, road: &Road, starts: &[usize], terms: &[(usize, f64)], dst: &mut [MaybeUninit<f64>], ld: usize) -> () {
+        for (r, span) in starts.windows(2).enumerate() {
+            let terms = &terms[span[0]..span[1]];
+            if n == CHUNK {
+                let mut acc = [0.0; CHUNK];
+                for &(k, w) in terms {
+                    let x: &[f64; CHUNK] = series(s, n, road, k).try_into().expect("a whole chunk");
+                    for l in 0..CHUNK {
+                        acc[l] = w.mul_add(x[l], acc[l]);
+                    }
+                }
+                for (o, a) in dst[r * ld..r * ld + CHUNK].iter_mut().zip(acc) {
+                    o.write(a);
+                }
+            } else {
+                for i in 0..n {
+                    let y = terms.iter().fold(0.0, |acc: f64, &(k, w)| w.mul_add(series(s, n, road, k)[i], acc));
+                    dst[r * ld + i].write(y);
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::assembly::{LinearSystem, OutputKind};
+    use crate::road::{SineRoad, SineSpec};
+    use crate::sim::Simulator;
+
+    /// Every output of the three presets through the state against the direct product, on
+    /// every path this CPU runs (portable always): the same sums in another order, so they
+    /// agree to rounding (1e-12 of the largest output of the kind). 1003 samples: whole
+    /// blocks, a part block, a part chunk. And the plan is taken only where it saves work:
+    /// every output, not eight accelerations.
+    #[test]
+    fn through_the_state_equals_the_direct_product() {
+        for preset in ["saravanan-half-car", "saravanan-full-car", "saravanan-tractor"] {
+            let model = crate::presets::load(preset, &[]).unwrap();
+            let sys = LinearSystem::assemble(&model).unwrap();
+            for path in crate::cpu::paths_under_test("output product through the state") {
+                let two = Simulator { path, ..Simulator::new(&sys, 1000.0) };
+                let direct = Simulator { two_stage: false, ..Simulator::new(&sys, 1000.0) };
+                let map = two.output_map();
+                let all: Vec<usize> = (0..map.names.len()).collect();
+                let accelerations: Vec<usize> = map.rows_of(OutputKind::Acceleration).take(8).collect();
+                assert!(two.plan(&all).is_some(), "{preset}: every output goes through the state");
+                assert!(two.plan(&accelerations).is_none(), "{preset}: eight accelerations do not");
+                let run = |sim: &Simulator| sim.run(&mut SineRoad::new(&model, SineSpec::PAPER_DEFAULT).unwrap(), 1003, &all).unwrap();
+                let (a, b) = (run(&two), run(&direct));
+                let peak = |i: usize| b.series(i).iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                for i in 0..all.len() {
+                    let scale = (0..all.len()).filter(|&k| b.kinds[k] == b.kinds[i]).map(peak).fold(0.0, f64::max);
+                    let err = a.series(i).iter().zip(b.series(i)).map(|(p, q)| (p - q).abs()).fold(0.0, f64::max);
+                    assert!(scale > 0.0 && err <= 1e-12 * scale, "{preset} on {path:?}: {} {:?}: {err:e} of {scale:e}", b.names[i], b.kinds[i]);
+                }
+            }
+        }
+    }
+}
