@@ -315,6 +315,56 @@ pub struct TimeRunChecks {
     seen: Vec<bool>,
 }
 
+/// Lanes of the checks' running extremes: eight, so that the loops vectorise (a single
+/// running minimum chains every comparison).
+const LANES: usize = 8;
+
+/// The lowest total load `static_load − x` over a tyre's dynamic forces x (N, positive in
+/// tension) and how many samples pull (load < 0).
+fn lowest_load(static_load: f64, x: &[f64]) -> (f64, usize) {
+    let (mut min, mut neg) = ([f64::INFINITY; LANES], [0usize; LANES]);
+    let chunks = x.chunks_exact(LANES);
+    let rest = chunks.remainder();
+    for c in chunks {
+        for l in 0..LANES {
+            let load = static_load - c[l];
+            min[l] = if load < min[l] { load } else { min[l] };
+            neg[l] += (load < 0.0) as usize;
+        }
+    }
+    let (mut m, mut n) = (min.iter().fold(f64::INFINITY, |a, &b| a.min(b)), neg.iter().sum());
+    for &v in rest {
+        let load = static_load - v;
+        m = m.min(load);
+        n += (load < 0.0) as usize;
+    }
+    (m, n)
+}
+
+/// The largest extension (x > 0) and compression (−x) over a link's deflections x from
+/// equilibrium (m), both at least 0, and how many samples lie beyond the free travel `ext`
+/// or `comp` (infinite where the link has none).
+fn largest_travel(ext: f64, comp: f64, x: &[f64]) -> (f64, f64, usize) {
+    let (mut up, mut down, mut beyond) = ([0.0f64; LANES], [0.0f64; LANES], [0usize; LANES]);
+    let chunks = x.chunks_exact(LANES);
+    let rest = chunks.remainder();
+    for c in chunks {
+        for l in 0..LANES {
+            let v = c[l];
+            up[l] = if v > up[l] { v } else { up[l] };
+            down[l] = if -v > down[l] { -v } else { down[l] };
+            beyond[l] += (v > ext || -v > comp) as usize;
+        }
+    }
+    let (mut u, mut d, mut b) = (up.iter().fold(0.0f64, |a, &v| a.max(v)), down.iter().fold(0.0f64, |a, &v| a.max(v)), beyond.iter().sum());
+    for &v in rest {
+        u = u.max(v);
+        d = d.max(-v);
+        b += (v > ext || -v > comp) as usize;
+    }
+    (u, d, b)
+}
+
 impl TimeRunChecks {
     /// The checks of `model`'s tyres and stops about its static equilibrium `statics`.
     pub fn new(model: &Model, statics: &Statics) -> TimeRunChecks {
@@ -349,24 +399,14 @@ impl TimeRunChecks {
         let nt = self.tyres.len();
         if index < nt {
             let t = &mut self.tyres[index];
-            let (mut min, mut neg) = (t.min_load_n, 0usize);
-            for &x in block {
-                let load = t.static_load_n - x;
-                min = min.min(load);
-                neg += (load < 0.0) as usize;
-            }
-            t.min_load_n = min;
+            let (min, neg) = lowest_load(t.static_load_n, block);
+            t.min_load_n = t.min_load_n.min(min);
             self.below[index] += neg;
         } else {
             let t = &mut self.travel[index - nt];
-            let (ext, comp) = (t.extension_m, t.compression_m);
-            let (mut up, mut down, mut beyond) = (t.max_extension_m, t.max_compression_m, 0usize);
-            for &x in block {
-                up = up.max(x);
-                down = down.max(-x);
-                beyond += (ext.is_some_and(|e| x > e) || comp.is_some_and(|c| -x > c)) as usize;
-            }
-            (t.max_extension_m, t.max_compression_m) = (up, down);
+            let (ext, comp) = (t.extension_m.unwrap_or(f64::INFINITY), t.compression_m.unwrap_or(f64::INFINITY));
+            let (up, down, beyond) = largest_travel(ext, comp, block);
+            (t.max_extension_m, t.max_compression_m) = (t.max_extension_m.max(up), t.max_compression_m.max(down));
             self.beyond[index - nt] += beyond;
         }
     }
