@@ -15,7 +15,7 @@ pub use discrete::Discrete;
 use fused::{FusedPlan, RoadSeries};
 pub use modal::{ModalStepper, Modes};
 use outputs::{History, OutputWeights};
-use physical::PhysicalPlan;
+use physical::{BlockStats, PhysicalPlan};
 pub use piecewise::{simulate_nonlinear, NonlinearOutcome, NonlinearRun, PiecewiseSimulator};
 use response::Columns;
 pub use response::{peak, rms, RmsPeak, TimeResponse};
@@ -212,18 +212,17 @@ impl Simulator {
         let data = unsafe {
             Columns::build(keep.len(), samples, |buf, ld| {
                 advise_huge_pages(buf);
-                self.run_blocks(road, samples, rows, &mut |k0, len, block| {
-                    for (r, s) in stats.iter_mut().enumerate() {
-                        let series = &block[r * BLOCK_LEN..r * BLOCK_LEN + len];
-                        s.add(series);
-                        observe(r, series);
+                let sink = &mut |k0, len, block: &[f64]| {
+                    for r in 0..rows.len() {
+                        observe(r, &block[r * BLOCK_LEN..r * BLOCK_LEN + len]);
                     }
                     for (j, &r) in slot.iter().enumerate() {
                         for (dst, &v) in buf[j * ld + k0..j * ld + k0 + len].iter_mut().zip(&block[r * BLOCK_LEN..r * BLOCK_LEN + len]) {
                             *dst = MaybeUninit::new(v);
                         }
                     }
-                })
+                };
+                self.drive(road, samples, rows, Destination::Blocks(sink, Some(&mut stats)))
             })
         }?;
         let response = TimeResponse::of_rows(&self.map, keep, self.dt, samples, data, slot.iter().map(|&s| stats[s]).collect());
@@ -234,7 +233,7 @@ impl Simulator {
     /// `sink(k0, len, block)` gets samples k0..k0+len, output r at `block[r·BLOCK_LEN + i]`.
     /// Memory stays constant whatever the duration (hours of simulated time stream through).
     pub fn run_blocks(&self, road: &mut dyn RoadInput, samples: usize, rows: &[usize], sink: &mut dyn FnMut(usize, usize, &[f64])) -> Result<()> {
-        self.drive(road, samples, rows, Destination::Blocks(sink))
+        self.drive(road, samples, rows, Destination::Blocks(sink, None))
     }
 
     fn drive(&self, road: &mut dyn RoadInput, samples: usize, rows: &[usize], mut dest: Destination) -> Result<()> {
@@ -249,8 +248,10 @@ impl Simulator {
             _ => None,
         };
         let mut scratch = vec![MaybeUninit::new(0.0); physical.as_ref().map_or(0, PhysicalPlan::scratch_len)];
+        // The squares and peaks the two-stage product gathers as it writes a block.
+        let mut gathered = BlockStats::new(if physical.is_some() { rows.len() } else { 0 });
         let mut block = match dest {
-            Destination::Blocks(_) => vec![MaybeUninit::new(0.0); BLOCK * rows.len()],
+            Destination::Blocks(..) => vec![MaybeUninit::new(0.0); BLOCK * rows.len()],
             Destination::Whole(..) => Vec::new(),
         };
         let mut u = vec![0.0; nc * (BLOCK + 1)];
@@ -277,7 +278,7 @@ impl Simulator {
             let stream = matches!(&dest, Destination::Whole(data, ..) if std::mem::size_of_val(*data) > STREAM_ABOVE_BYTES);
             let (out, ld): (&mut [MaybeUninit<f64>], usize) = match &mut dest {
                 Destination::Whole(data, ld, _) => (&mut data[k0..], *ld),
-                Destination::Blocks(_) => (&mut block, BLOCK),
+                Destination::Blocks(..) => (&mut block, BLOCK),
             };
             // The whole tiles in one fused pass where there is a kernel for the shape, the
             // rest (or all) in two stages: step into the history, then the output product.
@@ -290,7 +291,10 @@ impl Simulator {
                 self.step(&mut state, &u[done..], stride, len - done, &mut hist);
                 let h = History { state: &hist, width, u: &u[done..], ud: &ud[done..], stride, contacts: nc, len: len - done };
                 match &physical {
-                    Some(p) => p.apply(self.path, &h, &mut scratch, &mut out[done..], ld),
+                    Some(p) => {
+                        gathered.reset();
+                        p.apply(self.path, &h, &mut scratch, &mut out[done..], ld, &mut gathered);
+                    }
                     None => weights.apply(self.path, &h, &mut out[done..], ld),
                 }
             }
@@ -301,16 +305,30 @@ impl Simulator {
                         if let Some(f) = &fused {
                             s.add_reduced(f.sum_sq[r], f.peak[r], done);
                         }
-                        if done < len {
+                        if done < len && physical.is_some() {
+                            let (sq, pk) = gathered.of(r);
+                            s.add_reduced(sq, pk, len - done);
+                        } else if done < len {
                             let written = &data[r * ld + k0 + done..r * ld + k0 + len];
                             // SAFETY: these len − done values have just been written (`apply`).
                             s.add(unsafe { std::slice::from_raw_parts(written.as_ptr().cast::<f64>(), len - done) });
                         }
                     }
                 }
-                Destination::Blocks(sink) => {
+                Destination::Blocks(sink, stats) => {
                     // SAFETY: initialised when made, and only ever written with values since.
                     let ready = unsafe { std::slice::from_raw_parts(block.as_ptr().cast::<f64>(), block.len()) };
+                    if let Some(stats) = stats {
+                        for (r, s) in stats.iter_mut().enumerate() {
+                            match &physical {
+                                Some(_) => {
+                                    let (sq, pk) = gathered.of(r);
+                                    s.add_reduced(sq, pk, len);
+                                }
+                                None => s.add(&ready[r * BLOCK..r * BLOCK + len]),
+                            }
+                        }
+                    }
                     sink(k0, len, ready);
                 }
             }
@@ -379,8 +397,9 @@ enum Destination<'a> {
     /// The whole result, not yet initialised (output r's series from `r·ld`), and the
     /// r.m.s. and peak of each output, gathered as each block is written.
     Whole(&'a mut [MaybeUninit<f64>], usize, &'a mut [RmsPeak]),
-    /// A block at a time, to a sink.
-    Blocks(&'a mut dyn FnMut(usize, usize, &[f64])),
+    /// A block at a time, to a sink, and (if given) the r.m.s. and peak of each output,
+    /// gathered as each block is written.
+    Blocks(&'a mut dyn FnMut(usize, usize, &[f64]), Option<&'a mut [RmsPeak]>),
 }
 
 /// Simulates `sys` over `road` and records every output (DOF displacement, velocity and

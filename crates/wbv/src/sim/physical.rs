@@ -18,6 +18,32 @@ use std::mem::MaybeUninit;
 /// AVX2): each term's weight and series are then looked up once per 32 samples.
 const CHUNK: usize = 32;
 
+/// Eight lanes of each output's sum of squares and largest |y| over the samples
+/// [`PhysicalPlan::apply`] wrote since [`BlockStats::reset`]: gathered while the outputs are
+/// still in registers, so the run need not read them again.
+#[derive(Debug, Clone)]
+pub(crate) struct BlockStats {
+    pub(crate) sum_sq: Vec<[f64; 8]>,
+    pub(crate) peak: Vec<[f64; 8]>,
+}
+
+impl BlockStats {
+    /// Zeroed lanes for `outputs` outputs.
+    pub(crate) fn new(outputs: usize) -> BlockStats {
+        BlockStats { sum_sq: vec![[0.0; 8]; outputs], peak: vec![[0.0; 8]; outputs] }
+    }
+
+    /// Zeroes every lane.
+    pub(crate) fn reset(&mut self) {
+        self.sum_sq.iter_mut().chain(self.peak.iter_mut()).for_each(|l| *l = [0.0; 8]);
+    }
+
+    /// Output r's sum of squares and largest |y|.
+    pub(crate) fn of(&self, r: usize) -> (f64, f64) {
+        (self.sum_sq[r].iter().sum(), self.peak[r].iter().fold(0.0, |m, &p| if p > m { p } else { m }))
+    }
+}
+
 /// The two-stage product of one selection of outputs.
 #[derive(Debug, Clone)]
 pub(crate) struct PhysicalPlan {
@@ -61,13 +87,14 @@ impl PhysicalPlan {
     }
 
     /// Writes output r of sample i at `dst[r·ld + i]`, i < h.len, every one of them, as
-    /// [`OutputWeights::apply`] does; `scratch` holds stage one's states of a chunk (at least
-    /// [`PhysicalPlan::scratch_len`] values).
+    /// [`OutputWeights::apply`] does, and adds each output's squares and |y| to `stats`;
+    /// `scratch` holds stage one's states of a chunk (at least [`PhysicalPlan::scratch_len`]
+    /// values).
     ///
     /// A chunk of samples at a time, both stages: the chunk's states (4 KiB for the half car)
     /// stay in the L1 cache for stage two. (A block's states, 2 KiB apart, would not: series
     /// at such a stride share the cache's sets and evict one another.)
-    pub(crate) fn apply(&self, path: Path, h: &History, scratch: &mut [MaybeUninit<f64>], dst: &mut [MaybeUninit<f64>], ld: usize) {
+    pub(crate) fn apply(&self, path: Path, h: &History, scratch: &mut [MaybeUninit<f64>], dst: &mut [MaybeUninit<f64>], ld: usize, stats: &mut BlockStats) {
         let (len, nc, states) = (h.len, self.contacts, self.states());
         assert!(scratch.len() >= self.scratch_len(), "scratch too short");
         let outputs = self.starts.len() - 1;
@@ -79,7 +106,7 @@ impl PhysicalPlan {
             // SAFETY: `apply` wrote the first states·n values.
             let s = unsafe { std::slice::from_raw_parts(scratch.as_ptr().cast::<f64>(), states * n) };
             let road = Road { u: chunk.u, ud: chunk.ud, stride: h.stride, contacts: nc };
-            combine(path, s, n, &road, &self.starts, &self.terms, &mut dst[c0..], ld);
+            combine(path, s, n, &road, &self.starts, &self.terms, &mut dst[c0..], ld, stats);
         }
     }
 
@@ -112,11 +139,12 @@ fn series<'a>(s: &'a [f64], n: usize, road: &Road<'a>, k: usize) -> &'a [f64] {
 
 crate::cpu::multiversion! {
     /// y_r[i] = Σ_t w_t·x_t[i] over output r's terms (k_t, w_t) = terms[starts[r]..starts[r + 1]]
-    /// (x_t the chunk's series k_t: [`series`]), written at dst[r·ld + i] for every i < n. Every
-    /// term is summed into the chunk before it is stored: the sums stay in registers. (On the
-    /// portable path `mul_add` is exact but may be slow where the CPU has no fused
-    /// multiply-add; the vector copies have one.)
-    fn combine(s: &[f64], n: usize, road: &Road, starts: &[usize], terms: &[(usize, f64)], dst: &mut [MaybeUninit<f64>], ld: usize) -> () {
+    /// (x_t the chunk's series k_t: [`series`]), written at dst[r·ld + i] for every i < n, its
+    /// square and |y_r[i]| added to lane i % 8 of `stats`. Every term is summed into the chunk
+    /// before it is stored: the sums stay in registers. (On the portable path `mul_add` is exact
+    /// but may be slow where the CPU has no fused multiply-add; the vector copies have one. The
+    /// maxima are comparisons, `a > b ? a : b`, which vectorise where `f64::max` does not.)
+    fn combine(s: &[f64], n: usize, road: &Road, starts: &[usize], terms: &[(usize, f64)], dst: &mut [MaybeUninit<f64>], ld: usize, stats: &mut BlockStats) -> () {
         for (r, span) in starts.windows(2).enumerate() {
             let terms = &terms[span[0]..span[1]];
             if n == CHUNK {
@@ -130,10 +158,23 @@ crate::cpu::multiversion! {
                 for (o, a) in dst[r * ld..r * ld + CHUNK].iter_mut().zip(acc) {
                     o.write(a);
                 }
+                // Lanes copied in and out, so that they stay in registers.
+                let (mut sq, mut pk) = (stats.sum_sq[r], stats.peak[r]);
+                for y in acc.chunks_exact(8) {
+                    for l in 0..8 {
+                        sq[l] = y[l].mul_add(y[l], sq[l]);
+                        let a = y[l].abs();
+                        pk[l] = if a > pk[l] { a } else { pk[l] };
+                    }
+                }
+                (stats.sum_sq[r], stats.peak[r]) = (sq, pk);
             } else {
                 for i in 0..n {
                     let y = terms.iter().fold(0.0, |acc: f64, &(k, w)| w.mul_add(series(s, n, road, k)[i], acc));
                     dst[r * ld + i].write(y);
+                    let l = i % 8;
+                    stats.sum_sq[r][l] = y.mul_add(y, stats.sum_sq[r][l]);
+                    stats.peak[r][l] = if y.abs() > stats.peak[r][l] { y.abs() } else { stats.peak[r][l] };
                 }
             }
         }
@@ -171,6 +212,20 @@ mod tests {
                     let scale = (0..all.len()).filter(|&k| b.kinds[k] == b.kinds[i]).map(peak).fold(0.0, f64::max);
                     let err = a.series(i).iter().zip(b.series(i)).map(|(p, q)| (p - q).abs()).fold(0.0, f64::max);
                     assert!(scale > 0.0 && err <= 1e-12 * scale, "{preset} on {path:?}: {} {:?}: {err:e} of {scale:e}", b.names[i], b.kinds[i]);
+                    // The r.m.s. and peak gathered in registers, against the direct run's pass
+                    // over its written series.
+                    let (ra, rb, pa, pb) = (a.stats(i).rms(), b.stats(i).rms(), a.stats(i).peak(), b.stats(i).peak());
+                    assert!(
+                        (ra - rb).abs() <= 1e-12 * scale && (pa - pb).abs() <= 1e-12 * scale,
+                        "{preset} on {path:?}: {}: r.m.s. {ra} vs {rb}, peak {pa} vs {pb}",
+                        b.names[i]
+                    );
+                }
+                // The same through a run that keeps one series and streams the rest.
+                let (kept, stats) = two.run_keeping(&mut SineRoad::new(&model, SineSpec::PAPER_DEFAULT).unwrap(), 1003, &all, &all[..1], &mut |_, _| {}).unwrap();
+                assert_eq!(kept.series(0), a.series(0), "{preset}: the kept series");
+                for (i, st) in stats.iter().enumerate() {
+                    assert_eq!((st.rms(), st.peak()), (a.stats(i).rms(), a.stats(i).peak()), "{preset}: streamed stats of {}", a.names[i]);
                 }
             }
         }
