@@ -41,6 +41,7 @@ use super::response::{Columns, RmsPeak, TimeResponse};
 use super::stepping::{step_dense, step_modal};
 use super::{highest_mode_hz, SimOptions, SAMPLES_PER_HIGHEST_MODE};
 use crate::assembly::{LinearSystem, OutputKind, OutputMap, StateSpace};
+use crate::cpu::Path;
 use crate::error::{Result, WbvError};
 use crate::model::{LinkContact, Model, Statics};
 use crate::road::RoadInput;
@@ -692,7 +693,7 @@ impl PiecewiseSimulator {
                     cfg.guard_w.apply(path, &h, &mut gbuf, gld);
                     // SAFETY: `apply` wrote rows 0..guard_rows, samples 0..=seg of each.
                     let g = unsafe { std::slice::from_raw_parts(gbuf.as_ptr().cast::<f64>(), gbuf.len()) };
-                    self.scan(&cfg, g, gld, &slope[o..], len, steps, track)
+                    self.scan(path, &cfg, g, gld, &slope[o..], len, steps, track)
                 } else {
                     None
                 };
@@ -741,7 +742,7 @@ impl PiecewiseSimulator {
     /// force changes sign, or may cross zero and back), from the guard rows `g` (row r of
     /// sample i at `g[r·gld + i]`); tracks the bumpers' peak forces of the steps before it.
     #[allow(clippy::too_many_arguments)]
-    fn scan(&self, cfg: &Config, g: &[f64], gld: usize, slope: &[f64], slope_ld: usize, steps: usize, track: &mut Tracker) -> Option<usize> {
+    fn scan(&self, path: Path, cfg: &Config, g: &[f64], gld: usize, slope: &[f64], slope_ld: usize, steps: usize, track: &mut Tracker) -> Option<usize> {
         let h = self.dt;
         let mut first = steps;
         for (ei, e) in self.elements.iter().enumerate() {
@@ -765,6 +766,25 @@ impl PiecewiseSimulator {
             let tol = 1e-12 * (off.abs() + 1e-6);
             let ftol = tol * e.k;
             let mut peak = 0.0f64;
+            // The whole segment at once where a bound settles it: an element that is off, or
+            // on and undamped, switches only where its gap s crosses zero, and the step-by-step
+            // test below passes a step when its cubic stays on the right side, which it does
+            // whenever every step's values are clear of zero by h/4·(max|ṡ| + max|Δs|/h), the
+            // most the cubic may leave its chord. So if the segment's extreme gap is that far
+            // on the right side, no step would be suspect: skipping them changes no answer (a
+            // relative margin of 1e-9 covers the rounding of the step test's own bound).
+            if first > 0 && (!engaged || e.c == 0.0) {
+                let x = gap_extremes(path, d0, d1, rc1, z1, slope, slope_ld, sg, off, first);
+                let reach = 0.25 * h * (x.rate + x.jump / h) * (1.0 + 1e-9);
+                let worst = if engaged { x.max } else { -x.min };
+                if worst + reach + 1e-9 * worst.abs() < tol {
+                    if engaged {
+                        // The peak of the steps' starts, as the step test takes it: max −k·s_i.
+                        track.peak_force[ei] = track.peak_force[ei].max(-e.k * x.min_start);
+                    }
+                    continue;
+                }
+            }
             for i in 0..first {
                 let r1 = rterm(rc1, z1, i);
                 let (sa, sb) = (sg * d0[i] + off, sg * d0[i + 1] + off);
@@ -1140,20 +1160,28 @@ fn sign_after(p: &[f64], t: f64, tol: f64) -> f64 {
 /// and bisection; sub-intervals where the cubic through the end values and slopes may dip
 /// across zero are split.
 fn first_root(f: &[f64], a: f64, b: f64, tol: f64) -> Option<f64> {
-    // Sixteen pieces in order, so that a bracket holds one crossing, and the first one.
-    let pieces = 16;
-    (0..pieces).find_map(|k| {
-        let (x, y) = (a + (b - a) * k as f64 / pieces as f64, if k + 1 == pieces { b } else { a + (b - a) * (k + 1) as f64 / pieces as f64 });
-        root_in(f, x, y, tol, 0)
-    })
-}
-
-fn root_in(f: &[f64], a: f64, b: f64, tol: f64, depth: usize) -> Option<f64> {
+    // Sixteen pieces in order, so that a bracket holds one crossing, and the first one. The
+    // values and slopes at the pieces' ends are each formed once (a piece shares its ends
+    // with its neighbours).
+    const PIECES: usize = 16;
     if b <= a {
         return None;
     }
-    let (fa, fb) = (eval(f, a), eval(f, b));
-    let sa = sign_after(f, a, tol);
+    let x: [f64; PIECES + 1] = std::array::from_fn(|k| if k == PIECES { b } else { a + (b - a) * k as f64 / PIECES as f64 });
+    let v: [f64; PIECES + 1] = std::array::from_fn(|k| eval(f, x[k]));
+    let d: [f64; PIECES + 1] = std::array::from_fn(|k| eval_d(f, x[k]));
+    (0..PIECES).find_map(|k| root_of_piece(f, (x[k], v[k], d[k]), (x[k + 1], v[k + 1], d[k + 1]), tol, 0))
+}
+
+/// The first sign change of f in the piece (a, b], from f's value and slope at each end (as
+/// [`eval`] and [`eval_d`] give them): a bracket is bisected; a piece whose cubic through those
+/// values and slopes may dip across zero is split in two, the first half searched first.
+fn root_of_piece(f: &[f64], (a, fa, da): (f64, f64, f64), (b, fb, db): (f64, f64, f64), tol: f64, depth: usize) -> Option<f64> {
+    if b <= a {
+        return None;
+    }
+    // The sign just after a: of f(a) unless it is within the tolerance of zero.
+    let sa = if fa.abs() > tol { fa.signum() } else { sign_after(f, a, tol) };
     if fb.abs() > tol && fb.signum() != sa {
         return Some(bisect(f, a, b, sa));
     }
@@ -1164,7 +1192,6 @@ fn root_in(f: &[f64], a: f64, b: f64, tol: f64, depth: usize) -> Option<f64> {
     if depth >= 24 {
         return None;
     }
-    let (da, db) = (eval_d(f, a), eval_d(f, b));
     let dip = {
         let h = b - a;
         let m = (fb - fa) / h;
@@ -1177,7 +1204,8 @@ fn root_in(f: &[f64], a: f64, b: f64, tol: f64, depth: usize) -> Option<f64> {
         return None;
     }
     let mid = 0.5 * (a + b);
-    root_in(f, a, mid, tol, depth + 1).or_else(|| root_in(f, mid, b, tol, depth + 1))
+    let at_mid = (mid, eval(f, mid), eval_d(f, mid));
+    root_of_piece(f, (a, fa, da), at_mid, tol, depth + 1).or_else(|| root_of_piece(f, at_mid, (b, fb, db), tol, depth + 1))
 }
 
 /// Bisection of a sign change of f in (a, b] (sign `sa` just after a) to 1e-15 of the interval
@@ -1196,6 +1224,67 @@ fn bisect(f: &[f64], mut a: f64, mut b: f64, sa: f64) -> f64 {
         }
     }
     b
+}
+
+/// Extremes of an element's gap over the steps of a segment: what the segment-wide test of
+/// [`PiecewiseSimulator::scan`] reads.
+struct GapExtremes {
+    /// Smallest and largest s_i, i = 0..=steps, m.
+    min: f64,
+    max: f64,
+    /// Smallest s_i over the steps' starts, i < steps, m.
+    min_start: f64,
+    /// Largest |ṡ| at either end of a step (the step's own road slope at both), m/s.
+    rate: f64,
+    /// Largest |s_{i+1} − s_i|, m.
+    jump: f64,
+}
+
+/// Lanes of [`gap_extremes`]: four, so that its loop vectorises.
+const GAP_LANES: usize = 4;
+
+crate::cpu::multiversion! {
+    /// [`GapExtremes`] of the gap s_i = sign·δ_i + offset and rate ṡ = sign·(δ̇ + Σ_j ρ_j·r_j) over
+    /// steps 0..steps, δ and δ̇ the guard rows `d0`, `d1`, ρ the rate's weights `rho` on the
+    /// road slopes r (`slope[j·slope_ld + i]`; none when `no_slope`). Four steps at a time, so
+    /// that the lanes vectorise; a NaN is passed over (`f64::min`), as the step test passes it.
+    fn gap_extremes(d0: &[f64], d1: &[f64], rho: &[f64], no_slope: bool, slope: &[f64], slope_ld: usize, sign: f64, offset: f64, steps: usize) -> GapExtremes {
+        const L: usize = GAP_LANES;
+        let (lt, gt) = (f64::min, f64::max);
+        let (mut mn, mut mx, mut rate, mut jump) = ([f64::INFINITY; L], [f64::NEG_INFINITY; L], [0.0f64; L], [0.0f64; L]);
+        let whole = steps - steps % L;
+        for i0 in (0..whole).step_by(L) {
+            let d: &[f64; L + 1] = d0[i0..i0 + L + 1].try_into().expect("L + 1 values");
+            let v: &[f64; L + 1] = d1[i0..i0 + L + 1].try_into().expect("L + 1 values");
+            let mut r = [0.0; L];
+            if !no_slope {
+                for (j, c) in rho.iter().enumerate() {
+                    let sl: &[f64; L] = slope[j * slope_ld + i0..j * slope_ld + i0 + L].try_into().expect("L values");
+                    for l in 0..L {
+                        r[l] += c * sl[l];
+                    }
+                }
+            }
+            for l in 0..L {
+                let (sa, sb) = (sign * d[l] + offset, sign * d[l + 1] + offset);
+                let (va, vb) = (sign * (v[l] + r[l]), sign * (v[l + 1] + r[l]));
+                mn[l] = lt(sa, mn[l]);
+                mx[l] = gt(sa, mx[l]);
+                rate[l] = gt(gt(va.abs(), vb.abs()), rate[l]);
+                jump[l] = gt((sb - sa).abs(), jump[l]);
+            }
+        }
+        let (mut min_start, mut max) = (mn.iter().fold(f64::INFINITY, |a, &x| lt(x, a)), mx.iter().fold(f64::NEG_INFINITY, |a, &x| gt(x, a)));
+        let (mut v, mut dj) = (rate.iter().fold(0.0, |a, &x| gt(x, a)), jump.iter().fold(0.0, |a, &x| gt(x, a)));
+        for i in whole..steps {
+            let r: f64 = if no_slope { 0.0 } else { rho.iter().enumerate().map(|(j, c)| c * slope[j * slope_ld + i]).sum() };
+            let (sa, sb) = (sign * d0[i] + offset, sign * d0[i + 1] + offset);
+            let (va, vb) = (sign * (d1[i] + r), sign * (d1[i + 1] + r));
+            (min_start, max, v, dj) = (lt(sa, min_start), gt(sa, max), gt(gt(va.abs(), vb.abs()), v), gt((sb - sa).abs(), dj));
+        }
+        let end = sign * d0[steps] + offset;
+        GapExtremes { min: lt(end, min_start), max: gt(end, max), min_start, rate: v, jump: dj }
+    }
 }
 
 /// Whether the cubic through values fa, fb and slopes va, vb at the ends of a step of length h
