@@ -322,6 +322,9 @@ pub struct PiecewiseSimulator {
     nc: usize,
     default_mask: u64,
     configs: Mutex<HashMap<u64, Arc<Config>>>,
+    /// Whether the guard scan judges a whole segment at once where a bound settles it; off
+    /// only to check that doing so changes no answer.
+    whole_segments: bool,
 }
 
 /// Samples a segment is stepped ahead at most; after a switch the segment is short, then
@@ -413,6 +416,7 @@ impl PiecewiseSimulator {
             nc: sys.contacts.len(),
             default_mask,
             configs: Mutex::new(HashMap::new()),
+            whole_segments: true,
         };
         // The stiffest configuration: every tyre on the road and one stop of each link engaged
         // (a link's two stops have the same bumper and never act together).
@@ -773,7 +777,7 @@ impl PiecewiseSimulator {
             // most the cubic may leave its chord. So if the segment's extreme gap is that far
             // on the right side, no step would be suspect: skipping them changes no answer (a
             // relative margin of 1e-9 covers the rounding of the step test's own bound).
-            if first > 0 && (!engaged || e.c == 0.0) {
+            if self.whole_segments && first > 0 && (!engaged || e.c == 0.0) {
                 let x = gap_extremes(path, d0, d1, rc1, z1, slope, slope_ld, sg, off, first);
                 let reach = 0.25 * h * (x.rate + x.jump / h) * (1.0 + 1e-9);
                 let worst = if engaged { x.max } else { -x.min };
@@ -1504,4 +1508,34 @@ pub fn simulate_nonlinear(model: &Model, sys: &LinearSystem, road: &mut dyn Road
     let sim = PiecewiseSimulator::new(model, sys, &statics, opts.rate_hz)?;
     let rows: Vec<usize> = (0..sim.output_map().names.len()).collect();
     sim.run(road, (opts.duration_s * opts.rate_hz).round() as usize, &rows)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::road::{RoadDefaults, RoadSpec};
+
+    /// The guard scan's whole-segment test skips only what the step-by-step test would pass:
+    /// the half car over class E at 5 m/s on seed 5 (the rear tyre flies, the seat hits both
+    /// stops), 30 s, with and without it, on every path this CPU runs, gives the same switches
+    /// and every output bit for bit.
+    #[test]
+    fn whole_segments_change_no_answer() {
+        let model = crate::presets::load("saravanan-half-car", &[]).unwrap();
+        let sys = LinearSystem::assemble(&model).unwrap();
+        let statics = Statics::new(&model, &sys, crate::model::STANDARD_GRAVITY).unwrap();
+        let fast = PiecewiseSimulator::new(&model, &sys, &statics, 1000.0).unwrap();
+        let slow = PiecewiseSimulator { whole_segments: false, ..PiecewiseSimulator::new(&model, &sys, &statics, 1000.0).unwrap() };
+        let spec = RoadSpec::parse("iso8608:E,seed=5", &RoadDefaults::default()).unwrap();
+        let all: Vec<usize> = (0..fast.output_map().names.len()).collect();
+        let run = |sim: &PiecewiseSimulator| sim.run(&mut spec.road(&model, 5.0, 120.0).unwrap(), 30_000, &all).unwrap();
+        let (a, b) = (run(&fast), run(&slow));
+        assert!(b.outcome.switches > 20, "the case switches: {}", b.outcome.switches);
+        assert_eq!((a.outcome.switches, a.outcome.steps_redone), (b.outcome.switches, b.outcome.steps_redone));
+        for i in 0..all.len() {
+            assert_eq!(a.response.series(i), b.response.series(i), "{}", a.response.names[i]);
+        }
+        // Flights, impacts, peak forces, every interval.
+        assert_eq!(a.outcome, b.outcome);
+    }
 }
