@@ -169,8 +169,16 @@ crate::cpu::multiversion! {
                 }
                 (stats.sum_sq[r], stats.peak[r]) = (sq, pk);
             } else {
-                for i in 0..n {
-                    let y = terms.iter().fold(0.0, |acc: f64, &(k, w)| w.mul_add(series(s, n, road, k)[i], acc));
+                // A part chunk: the same sums over its n samples (a loop, not an iterator's fold,
+                // so that the multiply-add is compiled for this copy's CPU, not called).
+                let mut acc = [0.0; CHUNK];
+                for &(k, w) in terms {
+                    let x = series(s, n, road, k);
+                    for l in 0..n {
+                        acc[l] = w.mul_add(x[l], acc[l]);
+                    }
+                }
+                for (i, &y) in acc[..n].iter().enumerate() {
                     dst[r * ld + i].write(y);
                     let l = i % 8;
                     stats.sum_sq[r][l] = y.mul_add(y, stats.sum_sq[r][l]);
