@@ -1189,6 +1189,12 @@ fn root_of_piece(f: &[f64], (a, fa, da): (f64, f64, f64), (b, fb, db): (f64, f64
     if fb.abs() > tol && fb.signum() != sa {
         return Some(bisect(f, a, b, sa));
     }
+    // Just after a switch, f starts within its tolerance of zero and the dip test cannot pass
+    // the piece: it would split down to the last level. Where f leaves zero towards sa fast
+    // enough that no curvature can bring it back within the piece, nothing is there to find.
+    if fa.abs() <= tol && leaves_zero(f, a, b, sa, fa, da, tol) {
+        return None;
+    }
     // Splitting stops at 2⁻²⁴ of the piece (about 4e-9 of the span searched): two crossings
     // closer than that are one touch of no duration, and a value within tolerance of zero at
     // an end (a switch just made) would otherwise split both halves down to the last level
@@ -1210,6 +1216,24 @@ fn root_of_piece(f: &[f64], (a, fa, da): (f64, f64, f64), (b, fb, db): (f64, f64
     let mid = 0.5 * (a + b);
     let at_mid = (mid, eval(f, mid), eval_d(f, mid));
     root_of_piece(f, (a, fa, da), at_mid, tol, depth + 1).or_else(|| root_of_piece(f, at_mid, (b, fb, db), tol, depth + 1))
+}
+
+/// Whether f, within `tol` of zero at a (value fa, slope da) with sign `sa` just after it, keeps
+/// sa·f > −tol on all of (a, b]: by Taylor's theorem about a, sa·f(τ) ≥ sa·fa + sa·da·(τ − a) −
+/// ½·M₂·(τ − a)², M₂ bounding |f''| on [a, b] (Σ j(j−1)|c_j|·B^{j−2}, B = max(|a|, |b|)), so it
+/// holds when sa·fa ≥ −tol/2 and sa·da ≥ ½·M₂·(b − a). The half tolerance left over is many
+/// orders above the rounding of any value the search computes (about 1e-16 of the gap), so no
+/// computed value there would cross: skipping the piece changes no answer.
+#[allow(clippy::too_many_arguments)]
+fn leaves_zero(f: &[f64], a: f64, b: f64, sa: f64, fa: f64, da: f64, tol: f64) -> bool {
+    let big = a.abs().max(b.abs());
+    if !(big <= 1.0) || sa * fa < -0.5 * tol {
+        return false;
+    }
+    // Σ_{j≥2} j(j−1)|c_j|·B^{j−2} by Horner on the magnitudes.
+    let m2 = f.iter().enumerate().skip(2).rev().fold(0.0, |acc, (j, c)| acc * big + (j * (j - 1)) as f64 * c.abs());
+    // NaN compares false: no skip.
+    sa * da > 0.5 * m2 * (b - a) * (1.0 + 1e-9)
 }
 
 /// Bisection of a sign change of f in (a, b] (sign `sa` just after a) to 1e-15 of the interval
@@ -1514,6 +1538,38 @@ pub fn simulate_nonlinear(model: &Model, sys: &LinearSystem, road: &mut dyn Road
 mod tests {
     use super::*;
     use crate::road::{RoadDefaults, RoadSpec};
+
+    /// The root search passes a piece just after a switch only where f provably keeps its sign
+    /// past the tolerance: over gap-like polynomials (a value within the tolerance of zero at the
+    /// piece's start, slopes and curvatures spread over six decades so that some turn back within
+    /// the piece and some do not), every piece `leaves_zero` passes keeps sa·f > −tol at 4096
+    /// points, and the population holds pieces it rightly refuses, where f does come back across.
+    #[test]
+    fn leaves_zero_passes_only_pieces_without_a_crossing() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(14);
+        let (span, tol): (f64, f64) = (1e-3, 5e-14);
+        let (mut passed, mut turned_back) = (0, 0);
+        for _ in 0..20_000 {
+            let degree = rng.random_range(2..=8);
+            let mut f: Vec<f64> =
+                (0..=degree).map(|j| if j == 0 { 0.0 } else { rng.random_range(-1.0..1.0) * 10f64.powf(rng.random_range(-7.0..-1.0)) / span.powi(j) }).collect();
+            let a = rng.random_range(0.0..0.5) * span;
+            let b = a + span / 16.0;
+            // Shift f so that it sits within tol/2 of zero at a, as a gap just switched does.
+            f[0] -= eval(&f, a) - rng.random_range(-0.5..0.5) * tol;
+            let (fa, da) = (eval(&f, a), eval_d(&f, a));
+            let sa = sign_after(&f, a, tol);
+            let crosses = (1..=4096).any(|k| sa * eval(&f, a + (b - a) * k as f64 / 4096.0) < -tol);
+            if leaves_zero(&f, a, b, sa, fa, da, tol) {
+                passed += 1;
+                assert!(!crosses, "passed a piece that crosses: f = {f:?} on ({a}, {b}]");
+            } else if crosses {
+                turned_back += 1;
+            }
+        }
+        assert!(passed > 1000 && turned_back > 100, "the population tests both sides: {passed} passed, {turned_back} turn back");
+    }
 
     /// The guard scan's whole-segment test skips only what the step-by-step test would pass:
     /// the half car over class E at 5 m/s on seed 5 (the rear tyre flies, the seat hits both
