@@ -651,6 +651,7 @@ impl PiecewiseSimulator {
         let gld = BLOCK + 1;
         let mut gbuf = vec![MaybeUninit::new(0.0); self.guard_rows.max(1) * gld];
         let mut weights: HashMap<u64, OutputWeights> = HashMap::new();
+        let mut scratch = GapScratch::new();
         let mut cfg = self.config(self.default_mask);
         let mut z: Vec<f64> = Vec::new();
         let mut seg_len = BLOCK;
@@ -697,7 +698,7 @@ impl PiecewiseSimulator {
                     cfg.guard_w.apply(path, &h, &mut gbuf, gld);
                     // SAFETY: `apply` wrote rows 0..guard_rows, samples 0..=seg of each.
                     let g = unsafe { std::slice::from_raw_parts(gbuf.as_ptr().cast::<f64>(), gbuf.len()) };
-                    self.scan(path, &cfg, g, gld, &slope[o..], len, steps, track)
+                    self.scan(path, &cfg, g, gld, &slope[o..], len, steps, &mut scratch, track)
                 } else {
                     None
                 };
@@ -746,7 +747,18 @@ impl PiecewiseSimulator {
     /// force changes sign, or may cross zero and back), from the guard rows `g` (row r of
     /// sample i at `g[r·gld + i]`); tracks the bumpers' peak forces of the steps before it.
     #[allow(clippy::too_many_arguments)]
-    fn scan(&self, path: Path, cfg: &Config, g: &[f64], gld: usize, slope: &[f64], slope_ld: usize, steps: usize, track: &mut Tracker) -> Option<usize> {
+    fn scan(
+        &self,
+        path: Path,
+        cfg: &Config,
+        g: &[f64],
+        gld: usize,
+        slope: &[f64],
+        slope_ld: usize,
+        steps: usize,
+        scratch: &mut GapScratch,
+        track: &mut Tracker,
+    ) -> Option<usize> {
         let h = self.dt;
         let mut first = steps;
         for (ei, e) in self.elements.iter().enumerate() {
@@ -778,7 +790,7 @@ impl PiecewiseSimulator {
             // on the right side, no step would be suspect: skipping them changes no answer (a
             // relative margin of 1e-9 covers the rounding of the step test's own bound).
             if self.whole_segments && first > 0 && (!engaged || e.c == 0.0) {
-                let x = gap_extremes(path, d0, d1, rc1, z1, slope, slope_ld, sg, off, first);
+                let x = gap_extremes(path, d0, d1, rc1, z1, slope, slope_ld, sg, off, first, scratch);
                 let reach = 0.25 * h * (x.rate + x.jump / h) * (1.0 + 1e-9);
                 let worst = if engaged { x.max } else { -x.min };
                 if worst + reach + 1e-9 * worst.abs() < tol {
@@ -1268,50 +1280,89 @@ struct GapExtremes {
     jump: f64,
 }
 
-/// Lanes of [`gap_extremes`]: four, so that its loop vectorises.
-const GAP_LANES: usize = 4;
+/// The arrays [`gap_extremes`] fills, one block long, kept between calls.
+struct GapScratch {
+    s: Vec<f64>,
+    r: Vec<f64>,
+}
+
+impl GapScratch {
+    fn new() -> GapScratch {
+        GapScratch { s: vec![0.0; BLOCK + 1], r: vec![0.0; BLOCK] }
+    }
+}
+
+/// Lanes of [`gap_extremes`]: eight (two AVX2 registers), so that its loops vectorise.
+const GAP_LANES: usize = 8;
 
 crate::cpu::multiversion! {
     /// [`GapExtremes`] of the gap s_i = sign·δ_i + offset and rate ṡ = sign·(δ̇ + Σ_j ρ_j·r_j) over
     /// steps 0..steps, δ and δ̇ the guard rows `d0`, `d1`, ρ the rate's weights `rho` on the
     /// road slopes r (`slope[j·slope_ld + i]`; none when `no_slope`). Four steps at a time, so
     /// that the lanes vectorise; a NaN is passed over (`f64::min`), as the step test passes it.
-    fn gap_extremes(d0: &[f64], d1: &[f64], rho: &[f64], no_slope: bool, slope: &[f64], slope_ld: usize, sign: f64, offset: f64, steps: usize) -> GapExtremes {
+    fn gap_extremes(d0: &[f64], d1: &[f64], rho: &[f64], no_slope: bool, slope: &[f64], slope_ld: usize, sign: f64, offset: f64, steps: usize, scratch: &mut GapScratch) -> GapExtremes {
         const L: usize = GAP_LANES;
-        let (lt, gt) = (f64::min, f64::max);
-        let (mut mn, mut mx, mut rate, mut jump) = ([f64::INFINITY; L], [f64::NEG_INFINITY; L], [0.0f64; L], [0.0f64; L]);
-        let whole = steps - steps % L;
-        for i0 in (0..whole).step_by(L) {
-            let d: &[f64; L + 1] = d0[i0..i0 + L + 1].try_into().expect("L + 1 values");
-            let v: &[f64; L + 1] = d1[i0..i0 + L + 1].try_into().expect("L + 1 values");
-            let mut r = [0.0; L];
-            if !no_slope {
-                for (j, c) in rho.iter().enumerate() {
-                    let sl: &[f64; L] = slope[j * slope_ld + i0..j * slope_ld + i0 + L].try_into().expect("L values");
-                    for l in 0..L {
-                        r[l] += c * sl[l];
-                    }
+        // Comparisons with the accumulator second (`a < m ? a : m`): one vector instruction
+        // each, and a NaN a keeps m, as f64::min does.
+        let lo = |a: f64, m: f64| if a < m { a } else { m };
+        let hi = |a: f64, m: f64| if a > m { a } else { m };
+        // Plain passes over short arrays (a segment is at most a block), each of which
+        // vectorises: the gaps s_i, each step's road-slope term r_i = Σ_j ρ_j·slope_j[i] (zero
+        // where there is none: |ṡ| is the same whether a zero is added or not), then the
+        // extremes in L lanes.
+        let (s, r) = (&mut scratch.s[..=steps], &mut scratch.r[..steps]);
+        for (si, d) in s.iter_mut().zip(&d0[..=steps]) {
+            *si = sign * d + offset;
+        }
+        let no_slope = no_slope || rho.is_empty();
+        if !no_slope {
+            for (ri, sl) in r.iter_mut().zip(&slope[..steps]) {
+                *ri = rho[0] * sl;
+            }
+            for (j, c) in rho.iter().enumerate().skip(1) {
+                for (ri, sl) in r.iter_mut().zip(&slope[j * slope_ld..j * slope_ld + steps]) {
+                    *ri += c * sl;
                 }
             }
+        }
+        let whole = steps - steps % L;
+        let (mut mn, mut mx, mut rate, mut jump) = ([f64::INFINITY; L], [f64::NEG_INFINITY; L], [0.0f64; L], [0.0f64; L]);
+        for i0 in (0..whole).step_by(L) {
+            let x = &s[i0..i0 + L];
             for l in 0..L {
-                let (sa, sb) = (sign * d[l] + offset, sign * d[l + 1] + offset);
-                let (va, vb) = (sign * (v[l] + r[l]), sign * (v[l + 1] + r[l]));
-                mn[l] = lt(sa, mn[l]);
-                mx[l] = gt(sa, mx[l]);
-                rate[l] = gt(gt(va.abs(), vb.abs()), rate[l]);
-                jump[l] = gt((sb - sa).abs(), jump[l]);
+                mn[l] = lo(x[l], mn[l]);
+                mx[l] = hi(x[l], mx[l]);
             }
         }
+        for i0 in (0..whole).step_by(L) {
+            let (a, b) = (&s[i0..i0 + L], &s[i0 + 1..i0 + 1 + L]);
+            for l in 0..L {
+                jump[l] = hi((b[l] - a[l]).abs(), jump[l]);
+            }
+        }
+        // |ṡ| at both ends of each step, with the step's own slope term.
+        for i0 in (0..whole).step_by(L) {
+            let (a, b) = (&d1[i0..i0 + L], &d1[i0 + 1..i0 + 1 + L]);
+            if no_slope {
+                for l in 0..L {
+                    rate[l] = hi(b[l].abs(), hi(a[l].abs(), rate[l]));
+                }
+            } else {
+                let q = &r[i0..i0 + L];
+                for l in 0..L {
+                    rate[l] = hi((sign * (b[l] + q[l])).abs(), hi((sign * (a[l] + q[l])).abs(), rate[l]));
+                }
+            }
+        }
+        let (lt, gt) = (f64::min, f64::max);
         let (mut min_start, mut max) = (mn.iter().fold(f64::INFINITY, |a, &x| lt(x, a)), mx.iter().fold(f64::NEG_INFINITY, |a, &x| gt(x, a)));
         let (mut v, mut dj) = (rate.iter().fold(0.0, |a, &x| gt(x, a)), jump.iter().fold(0.0, |a, &x| gt(x, a)));
         for i in whole..steps {
-            let r: f64 = if no_slope { 0.0 } else { rho.iter().enumerate().map(|(j, c)| c * slope[j * slope_ld + i]).sum() };
-            let (sa, sb) = (sign * d0[i] + offset, sign * d0[i + 1] + offset);
-            let (va, vb) = (sign * (d1[i] + r), sign * (d1[i + 1] + r));
-            (min_start, max, v, dj) = (lt(sa, min_start), gt(sa, max), gt(gt(va.abs(), vb.abs()), v), gt((sb - sa).abs(), dj));
+            let q = if no_slope { 0.0 } else { r[i] };
+            let (va, vb) = (sign * (d1[i] + q), sign * (d1[i + 1] + q));
+            (min_start, max, v, dj) = (lt(s[i], min_start), gt(s[i], max), gt(gt(va.abs(), vb.abs()), v), gt((s[i + 1] - s[i]).abs(), dj));
         }
-        let end = sign * d0[steps] + offset;
-        GapExtremes { min: lt(end, min_start), max: gt(end, max), min_start, rate: v, jump: dj }
+        GapExtremes { min: lt(s[steps], min_start), max: gt(s[steps], max), min_start, rate: v, jump: dj }
     }
 }
 
@@ -1538,6 +1589,40 @@ pub fn simulate_nonlinear(model: &Model, sys: &LinearSystem, road: &mut dyn Road
 mod tests {
     use super::*;
     use crate::road::{RoadDefaults, RoadSpec};
+
+    /// The guard scan's extremes, on every path this CPU runs (portable always), equal those of
+    /// a plain loop over the steps, bit for bit: random gap and rate rows, with and without road
+    /// slopes, either sign, every segment length from 0 to a block (whole lane groups and tails).
+    #[test]
+    fn gap_extremes_equal_a_plain_loop() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(15);
+        let mut scratch = GapScratch::new();
+        for path in crate::cpu::paths_under_test("gap extremes") {
+            for steps in 0..=BLOCK {
+                let (nc, ld) = (2, BLOCK);
+                let d0: Vec<f64> = (0..=steps).map(|_| rng.random_range(-0.03..0.03)).collect();
+                let d1: Vec<f64> = (0..=steps).map(|_| rng.random_range(-0.5..0.5)).collect();
+                let slope: Vec<f64> = (0..nc * ld).map(|_| rng.random_range(-2.0..2.0)).collect();
+                let rho = [rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0)];
+                let (sign, offset) = (if steps % 2 == 0 { 1.0 } else { -1.0 }, rng.random_range(-0.06..0.06));
+                for no_slope in [false, true] {
+                    let x = gap_extremes(path, &d0, &d1, &rho, no_slope, &slope, ld, sign, offset, steps, &mut scratch);
+                    let gap = |i: usize| sign * d0[i] + offset;
+                    let (mut min_start, mut max, mut rate, mut jump) = (f64::INFINITY, f64::NEG_INFINITY, 0.0f64, 0.0f64);
+                    for i in 0..steps {
+                        let r: f64 = if no_slope { 0.0 } else { (0..nc).map(|j| rho[j] * slope[j * ld + i]).sum() };
+                        min_start = min_start.min(gap(i));
+                        max = max.max(gap(i));
+                        rate = rate.max((sign * (d1[i] + r)).abs()).max((sign * (d1[i + 1] + r)).abs());
+                        jump = jump.max((gap(i + 1) - gap(i)).abs());
+                    }
+                    let plain = (min_start.min(gap(steps)), max.max(gap(steps)), min_start, rate, jump);
+                    assert_eq!((x.min, x.max, x.min_start, x.rate, x.jump), plain, "{path:?}, {steps} steps, no slope {no_slope}");
+                }
+            }
+        }
+    }
 
     /// The root search passes a piece just after a switch only where f provably keeps its sign
     /// past the tolerance: over gap-like polynomials (a value within the tolerance of zero at the
