@@ -142,6 +142,18 @@ fn nonlinear_model_within_its_linear_range_equals_the_linear_run() {
         assert!((ra - rb).abs() <= 1e-12 * ra.max(1e-300), "{} r.m.s.", a.names[i]);
     }
     eprintln!("linear range: worst difference {worst:.1e} of the peak");
+    // Each tyre's lowest and largest load, tracked by the guard scan on its gap, against the
+    // linear run's force series of the link: load = static load − dynamic force (tension
+    // positive), at every sample but the last (whose step is not taken).
+    for t in &b.outcome.tyres {
+        let f = a.get(&t.link, OutputKind::Force).unwrap();
+        let f = &f[..samples - 1];
+        let lowest = t.static_load_n - f.iter().fold(f64::NEG_INFINITY, |m, &x| m.max(x));
+        let largest = t.static_load_n - f.iter().fold(f64::INFINITY, |m, &x| m.min(x));
+        assert!(lowest > 0.0 && lowest < t.static_load_n && largest > t.static_load_n, "{}: {lowest} < {} < {largest} N", t.link, t.static_load_n);
+        assert!((t.min_load_n - lowest).abs() <= 1e-9 * t.static_load_n, "{}: lowest load {} N, linear run {lowest} N", t.link, t.min_load_n);
+        assert!((t.peak_load_n - largest).abs() <= 1e-9 * t.static_load_n, "{}: peak load {} N, linear run {largest} N", t.link, t.peak_load_n);
+    }
 }
 
 /// A road input given sample by sample.

@@ -9,7 +9,7 @@ use wbv::sim::validity::LinearValidity;
 
 /// The tyres' table of a nonlinear run: header and rows of text (the terminal's and the
 /// report's, which escapes it).
-fn tyre_rows(o: &NonlinearOutcome) -> ([&'static str; 6], Vec<Vec<String>>) {
+fn tyre_rows(o: &NonlinearOutcome) -> ([&'static str; 8], Vec<Vec<String>>) {
     let rows = o
         .tyres
         .iter()
@@ -17,6 +17,8 @@ fn tyre_rows(o: &NonlinearOutcome) -> ([&'static str; 6], Vec<Vec<String>>) {
             vec![
                 t.link.clone(),
                 format!("{:.0}", t.static_load_n),
+                format!("{:.0}", t.min_load_n),
+                format!("{:.0}", t.peak_load_n),
                 t.flights.to_string(),
                 format!("{:.3}", t.time_in_air_s),
                 format!("{:.2}", 100.0 * t.fraction_in_air),
@@ -24,7 +26,7 @@ fn tyre_rows(o: &NonlinearOutcome) -> ([&'static str; 6], Vec<Vec<String>>) {
             ]
         })
         .collect();
-    (["tyre", "static load (N)", "flights", "time in the air (s)", "in the air (%)", "longest flight (s)"], rows)
+    (["tyre", "static load (N)", "lowest load (N)", "peak load (N)", "flights", "time in the air (s)", "in the air (%)", "longest flight (s)"], rows)
 }
 
 /// The stops' table of a nonlinear run, as [`tyre_rows`].

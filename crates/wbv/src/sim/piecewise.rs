@@ -178,6 +178,11 @@ pub struct TyreFlights {
     pub fraction_in_air: f64,
     /// Longest single flight, s.
     pub longest_flight_s: f64,
+    /// Lowest load at the samples, N (compression positive): zero when it flew, and otherwise
+    /// how close to lifting off it came.
+    pub min_load_n: f64,
+    /// Largest load at the samples, N.
+    pub peak_load_n: f64,
 }
 
 /// The impacts on one end-stop.
@@ -781,7 +786,7 @@ impl PiecewiseSimulator {
             let (sg, off) = (e.sign, e.offset);
             let tol = 1e-12 * (off.abs() + 1e-6);
             let ftol = tol * e.k;
-            let mut peak = 0.0f64;
+            let (mut peak, mut low) = (0.0f64, f64::INFINITY);
             // The whole segment at once where a bound settles it: an element that is off, or
             // on and undamped, switches only where its gap s crosses zero, and the step-by-step
             // test below passes a step when its cubic stays on the right side, which it does
@@ -797,6 +802,7 @@ impl PiecewiseSimulator {
                     if engaged {
                         // The peak of the steps' starts, as the step test takes it: max −k·s_i.
                         track.peak_force[ei] = track.peak_force[ei].max(-e.k * x.min_start);
+                        track.low_force[ei] = track.low_force[ei].min(-e.k * x.max);
                     }
                     continue;
                 }
@@ -816,7 +822,7 @@ impl PiecewiseSimulator {
                     };
                     if engaged {
                         let (fa, fva, fb, fvb) = force();
-                        peak = peak.max(-fa);
+                        (peak, low) = (peak.max(-fa), low.min(-fa));
                         // Leaves when its gap opens or its force turns round.
                         exceeds(sa, va, sb, vb, h, tol) || exceeds(fa, fva, fb, fvb, h, ftol)
                     } else {
@@ -827,7 +833,7 @@ impl PiecewiseSimulator {
                         }
                     }
                 } else if engaged {
-                    peak = peak.max(-e.k * sa);
+                    (peak, low) = (peak.max(-e.k * sa), low.min(-e.k * sa));
                     exceeds(sa, va, sb, vb, h, tol)
                 } else {
                     exceeds(-sa, -va, -sb, -vb, h, tol)
@@ -838,6 +844,7 @@ impl PiecewiseSimulator {
                 }
             }
             track.peak_force[ei] = track.peak_force[ei].max(peak);
+            track.low_force[ei] = track.low_force[ei].min(low);
         }
         (first < steps).then_some(first)
     }
@@ -1505,6 +1512,8 @@ struct Tracker {
     open: Vec<Option<(f64, f64, bool)>>,
     intervals: Vec<Interval>,
     peak_force: Vec<f64>,
+    /// Smallest force (compression positive) at the samples while engaged.
+    low_force: Vec<f64>,
     switches: usize,
     redone: usize,
     default: Vec<bool>,
@@ -1516,6 +1525,7 @@ impl Tracker {
             open: vec![None; elements.len()],
             intervals: Vec::new(),
             peak_force: vec![0.0; elements.len()],
+            low_force: vec![f64::INFINITY; elements.len()],
             switches: 0,
             redone: 0,
             default: elements.iter().map(|e| e.default_engaged).collect(),
@@ -1556,6 +1566,10 @@ impl Tracker {
                     time_in_air_s: total,
                     fraction_in_air: total / duration,
                     longest_flight_s: of(i).map(|iv| iv.end_s - iv.start_s).fold(0.0, f64::max),
+                    // In the air it carried nothing; never on the road (a whole run in the air),
+                    // nothing either.
+                    min_load_n: if count > 0 || !self.low_force[i].is_finite() { 0.0 } else { self.low_force[i] },
+                    peak_load_n: self.peak_force[i],
                 });
             } else {
                 stops.push(StopImpacts {
