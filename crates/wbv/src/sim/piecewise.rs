@@ -992,7 +992,7 @@ impl PiecewiseSimulator {
     /// Coefficients of the gap s(τ) = sign·(a·q(τ) − e·u(τ)) + offset of element `e`.
     fn gap_poly(&self, e: &Element, p: &Taylor, u: &[f64], r: &[f64]) -> Vec<f64> {
         let l = &self.base.links[e.link];
-        let mut s: Vec<f64> = p.c.iter().map(|cj| e.sign * l.a.dot(&cj.rows(0, self.n))).collect();
+        let mut s: Vec<f64> = p.on_displacements(&l.a).map(|d| e.sign * d).collect();
         if s.len() < 2 {
             s.resize(2, 0.0);
         }
@@ -1412,10 +1412,38 @@ fn exceeds(fa: f64, va: f64, fb: f64, vb: f64, h: f64, level: f64) -> bool {
 /// (ũ = [u; 1], the road ramping at slope r within the step), summed until the terms fall
 /// below rounding for the span asked.
 struct Taylor {
-    c: Vec<DVector<f64>>,
+    /// The terms c_j one after another: c_j at `c[j·ns..(j + 1)·ns]`.
+    c: Vec<f64>,
+    ns: usize,
     /// The road at τ = 0 and its slope, m and m/s.
     u: Vec<f64>,
     r: Vec<f64>,
+}
+
+crate::cpu::multiversion! {
+    /// y = A·x for a column-major A, column by column as nalgebra's product sums it (a multiply,
+    /// then an add: never fused, so every CPU path gives the same bits), so that the series is
+    /// the one its matrix products gave, without allocating a vector per term.
+    fn mat_vec(a: &DMatrix<f64>, x: &[f64], y: &mut [f64]) -> () {
+        let n = a.nrows();
+        for (k, col) in a.as_slice().chunks_exact(n).enumerate() {
+            let xk = x[k];
+            if k == 0 {
+                for (yi, &ai) in y.iter_mut().zip(col) {
+                    *yi = ai * xk;
+                }
+            } else {
+                for (yi, &ai) in y.iter_mut().zip(col) {
+                    *yi += ai * xk;
+                }
+            }
+        }
+    }
+}
+
+/// The largest |v_i|.
+fn abs_max(v: &[f64]) -> f64 {
+    v.iter().fold(0.0, |m: f64, x| m.max(x.abs()))
 }
 
 impl Taylor {
@@ -1441,39 +1469,51 @@ impl Taylor {
         let nc = u.len();
         let ns = x.len();
         let n = ns / 2;
-        let mut ut = DVector::zeros(nc + 1);
-        for j in 0..nc {
-            ut[j] = u[j];
-        }
+        let path = crate::cpu::selected_path();
+        let mut ut = vec![0.0; nc + 1];
+        ut[..nc].copy_from_slice(u);
         ut[nc] = 1.0;
-        let mut rt = DVector::zeros(nc + 1);
-        for j in 0..nc {
-            rt[j] = r[j];
+        let mut rt = vec![0.0; nc + 1];
+        rt[..nc].copy_from_slice(r);
+        // Room for the terms a step's series usually needs.
+        let mut c = Vec::with_capacity(24 * ns);
+        c.extend_from_slice(x.as_slice());
+        let mut bu = vec![0.0; ns];
+        // c_1 = A x + B ũ, c_2 = (A c_1 + B ṙ)/2: each product formed whole, then added.
+        c.resize(2 * ns, 0.0);
+        {
+            let (c0, c1) = c.split_at_mut(ns);
+            mat_vec(path, &cfg.a, c0, c1);
+            mat_vec(path, &cfg.b, &ut, &mut bu);
+            c1.iter_mut().zip(&bu).for_each(|(y, b)| *y += b);
         }
-        let mut c = vec![x.clone()];
-        let c1 = &cfg.a * x + &cfg.b * &ut;
-        let c2 = (&cfg.a * &c1 + &cfg.b * &rt) / 2.0;
-        c.push(c1);
-        c.push(c2);
+        c.resize(3 * ns, 0.0);
+        {
+            let (head, c2) = c.split_at_mut(2 * ns);
+            mat_vec(path, &cfg.a, &head[ns..], c2);
+            mat_vec(path, &cfg.b, &rt, &mut bu);
+            c2.iter_mut().zip(&bu).for_each(|(y, b)| *y = (*y + b) / 2.0);
+        }
         // Per block (q, p) the largest magnitude seen, against which a term is negligible.
-        let block_max = |v: &DVector<f64>, from: usize| v.rows(from, n).amax();
         let mut scale = [0.0f64; 2];
-        for (j, cj) in c.iter().enumerate() {
+        for (j, cj) in c.chunks_exact(ns).enumerate() {
             for (b, from) in [(0, 0), (1, n)] {
-                scale[b] = scale[b].max(block_max(cj, from) * span.powi(j as i32));
+                scale[b] = scale[b].max(abs_max(&cj[from..from + n]) * span.powi(j as i32));
             }
         }
         let mut quiet = 0;
         let mut ok = false;
         let mut pow = span * span;
         for j in 3..80 {
-            let next = (&cfg.a * &c[j - 1]) / j as f64;
+            c.resize((j + 1) * ns, 0.0);
+            let (head, next) = c.split_at_mut(j * ns);
+            mat_vec(path, &cfg.a, &head[(j - 1) * ns..], next);
+            next.iter_mut().for_each(|y| *y /= j as f64);
             pow *= span;
-            let term = [block_max(&next, 0) * pow, block_max(&next, n) * pow];
+            let term = [abs_max(&next[..n]) * pow, abs_max(&next[n..]) * pow];
             for b in 0..2 {
                 scale[b] = scale[b].max(term[b]);
             }
-            c.push(next);
             if term[0] <= 1e-18 * scale[0].max(f64::MIN_POSITIVE) && term[1] <= 1e-18 * scale[1].max(f64::MIN_POSITIVE) {
                 quiet += 1;
                 if quiet >= 2 {
@@ -1484,23 +1524,35 @@ impl Taylor {
                 quiet = 0;
             }
         }
-        (Taylor { c, u: u.to_vec(), r: r.to_vec() }, ok)
+        (Taylor { c, ns, u: u.to_vec(), r: r.to_vec() }, ok)
+    }
+
+    /// The terms c_j, in order.
+    fn terms(&self) -> std::slice::ChunksExact<'_, f64> {
+        self.c.chunks_exact(self.ns)
+    }
+
+    /// Σ_j (a·q_j) τ^j's coefficients: a (one per DOF) on each term's displacements.
+    fn on_displacements<'s>(&'s self, a: &'s DVector<f64>) -> impl Iterator<Item = f64> + 's {
+        let n = a.len();
+        self.terms().map(move |cj| a.dot(&nalgebra::DVectorView::from_slice(&cj[..n], n)))
     }
 
     /// x(τ).
     fn state(&self, tau: f64) -> DVector<f64> {
-        let mut x = self.c.last().expect("terms").clone();
-        for cj in self.c.iter().rev().skip(1) {
-            x *= tau;
-            x += cj;
+        let mut terms = self.terms().rev();
+        let mut x = DVector::from_column_slice(terms.next().expect("terms"));
+        for cj in terms {
+            for (xi, c) in x.iter_mut().zip(cj) {
+                *xi = *xi * tau + c;
+            }
         }
         x
     }
 
     /// δ̇ of link `l` at τ (m/s), given its contact's road slope.
     fn link_rate(&self, l: &crate::assembly::LinkMap, tau: f64, r: f64) -> f64 {
-        let n = l.a.len();
-        let d: Vec<f64> = self.c.iter().map(|cj| l.a.dot(&cj.rows(0, n))).collect();
+        let d: Vec<f64> = self.on_displacements(&l.a).collect();
         eval_d(&d, tau) - r
     }
 }
@@ -1668,6 +1720,23 @@ mod tests {
             }
         }
         assert!(passed > 1000 && turned_back > 100, "the population tests both sides: {passed} passed, {turned_back} turn back");
+    }
+
+    /// The series' product on every path this CPU runs (portable always) gives nalgebra's
+    /// product bit for bit: the terms, and so every switching instant, are what they were when
+    /// the series was formed with nalgebra (values whose products and sums round).
+    #[test]
+    fn series_product_is_nalgebras_bit_for_bit() {
+        for (rows, cols) in [(16, 16), (16, 3), (5, 7)] {
+            let a = DMatrix::from_fn(rows, cols, |i, j| ((i * 37 + j * 11) % 17) as f64 / 7.0 - 1.1);
+            let x = DVector::from_fn(cols, |j, _| ((j * 13) % 5) as f64 / 3.0 + 0.1);
+            let want = &a * &x;
+            for path in crate::cpu::paths_under_test("series product") {
+                let mut y = vec![f64::NAN; rows];
+                mat_vec(path, &a, x.as_slice(), &mut y);
+                assert_eq!(y.as_slice(), want.as_slice(), "{path:?}, {rows} x {cols}");
+            }
+        }
     }
 
     /// The guard scan's whole-segment test skips only what the step-by-step test would pass:
