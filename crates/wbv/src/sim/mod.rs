@@ -276,9 +276,9 @@ impl Simulator {
             // A whole result larger than the L2 cache would not be in cache when read anyway:
             // streamed past it, which saves reading each line before writing it.
             let stream = matches!(&dest, Destination::Whole(data, ..) if std::mem::size_of_val(*data) > STREAM_ABOVE_BYTES);
-            let (out, ld): (&mut [MaybeUninit<f64>], usize) = match &mut dest {
-                Destination::Whole(data, ld, _) => (&mut data[k0..], *ld),
-                Destination::Blocks(..) => (&mut block, BLOCK),
+            let (out, ld, stats): (&mut [MaybeUninit<f64>], usize, Option<&mut [RmsPeak]>) = match &mut dest {
+                Destination::Whole(data, ld, stats) => (&mut data[k0..], *ld, Some(&mut **stats)),
+                Destination::Blocks(_, stats) => (&mut block, BLOCK, stats.as_deref_mut()),
             };
             // The whole tiles in one fused pass where there is a kernel for the shape, the
             // rest (or all) in two stages: step into the history, then the output product.
@@ -298,39 +298,23 @@ impl Simulator {
                     None => weights.apply(self.path, &h, &mut out[done..], ld),
                 }
             }
-            match &mut dest {
-                Destination::Whole(data, ld, stats) => {
-                    let ld = *ld;
-                    for (r, s) in stats.iter_mut().enumerate() {
-                        if let Some(f) = &fused {
-                            s.add_reduced(f.sum_sq[r], f.peak[r], done);
-                        }
-                        if done < len && physical.is_some() {
-                            let (sq, pk) = gathered.of(r);
-                            s.add_reduced(sq, pk, len - done);
-                        } else if done < len {
-                            let written = &data[r * ld + k0 + done..r * ld + k0 + len];
-                            // SAFETY: these len − done values have just been written (`apply`).
-                            s.add(unsafe { std::slice::from_raw_parts(written.as_ptr().cast::<f64>(), len - done) });
-                        }
-                    }
+            // Each output's r.m.s. and peak: what the fused pass and the two-stage product
+            // gathered as they wrote, else a pass over what was written.
+            for (r, s) in stats.into_iter().flatten().enumerate() {
+                if let Some(f) = &fused {
+                    s.add_reduced(f.sum_sq[r], f.peak[r], done);
                 }
-                Destination::Blocks(sink, stats) => {
-                    // SAFETY: initialised when made, and only ever written with values since.
-                    let ready = unsafe { std::slice::from_raw_parts(block.as_ptr().cast::<f64>(), block.len()) };
-                    if let Some(stats) = stats {
-                        for (r, s) in stats.iter_mut().enumerate() {
-                            match &physical {
-                                Some(_) => {
-                                    let (sq, pk) = gathered.of(r);
-                                    s.add_reduced(sq, pk, len);
-                                }
-                                None => s.add(&ready[r * BLOCK..r * BLOCK + len]),
-                            }
-                        }
-                    }
-                    sink(k0, len, ready);
+                if done < len && physical.is_some() {
+                    s.add_lanes(&gathered.sum_sq[r], &gathered.peak[r], len - done);
+                } else if done < len {
+                    let written = &out[r * ld + done..r * ld + len];
+                    // SAFETY: these len − done values have just been written (`apply`).
+                    s.add(unsafe { std::slice::from_raw_parts(written.as_ptr().cast::<f64>(), len - done) });
                 }
+            }
+            if let Destination::Blocks(sink, _) = &mut dest {
+                // SAFETY: initialised when made, and only ever written with values since.
+                sink(k0, len, unsafe { std::slice::from_raw_parts(block.as_ptr().cast::<f64>(), block.len()) });
             }
             k0 += len;
         }

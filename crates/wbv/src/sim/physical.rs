@@ -37,10 +37,25 @@ impl BlockStats {
     pub(crate) fn reset(&mut self) {
         self.sum_sq.iter_mut().chain(self.peak.iter_mut()).for_each(|l| *l = [0.0; 8]);
     }
+}
 
-    /// Output r's sum of squares and largest |y|.
-    pub(crate) fn of(&self, r: usize) -> (f64, f64) {
-        (self.sum_sq[r].iter().sum(), self.peak[r].iter().fold(0.0, |m, &p| if p > m { p } else { m }))
+/// Adds the squares and |y| of `y` to the lanes (sample i to lane i % 8). The maxima are
+/// comparisons, `a > b ? a : b`, which vectorise where `f64::max` does not.
+#[inline(always)]
+fn gather(y: &[f64], sq: &mut [f64; 8], pk: &mut [f64; 8]) {
+    let add = |l: usize, v: f64, sq: &mut [f64; 8], pk: &mut [f64; 8]| {
+        sq[l] = v.mul_add(v, sq[l]);
+        let a = v.abs();
+        pk[l] = if a > pk[l] { a } else { pk[l] };
+    };
+    let mut eights = y.chunks_exact(8);
+    for c in &mut eights {
+        for (l, &v) in c.iter().enumerate() {
+            add(l, v, sq, pk);
+        }
+    }
+    for (l, &v) in eights.remainder().iter().enumerate() {
+        add(l, v, sq, pk);
     }
 }
 
@@ -142,8 +157,7 @@ crate::cpu::multiversion! {
     /// (x_t the chunk's series k_t: [`series`]), written at dst[r·ld + i] for every i < n, its
     /// square and |y_r[i]| added to lane i % 8 of `stats`. Every term is summed into the chunk
     /// before it is stored: the sums stay in registers. (On the portable path `mul_add` is exact
-    /// but may be slow where the CPU has no fused multiply-add; the vector copies have one. The
-    /// maxima are comparisons, `a > b ? a : b`, which vectorise where `f64::max` does not.)
+    /// but may be slow where the CPU has no fused multiply-add; the vector copies have one.)
     fn combine(s: &[f64], n: usize, road: &Road, starts: &[usize], terms: &[(usize, f64)], dst: &mut [MaybeUninit<f64>], ld: usize, stats: &mut BlockStats) -> () {
         for (r, span) in starts.windows(2).enumerate() {
             let terms = &terms[span[0]..span[1]];
@@ -160,13 +174,7 @@ crate::cpu::multiversion! {
                 }
                 // Lanes copied in and out, so that they stay in registers.
                 let (mut sq, mut pk) = (stats.sum_sq[r], stats.peak[r]);
-                for y in acc.chunks_exact(8) {
-                    for l in 0..8 {
-                        sq[l] = y[l].mul_add(y[l], sq[l]);
-                        let a = y[l].abs();
-                        pk[l] = if a > pk[l] { a } else { pk[l] };
-                    }
-                }
+                gather(&acc, &mut sq, &mut pk);
                 (stats.sum_sq[r], stats.peak[r]) = (sq, pk);
             } else {
                 // A part chunk: the same sums over its n samples (a loop, not an iterator's fold,
@@ -178,12 +186,10 @@ crate::cpu::multiversion! {
                         acc[l] = w.mul_add(x[l], acc[l]);
                     }
                 }
-                for (i, &y) in acc[..n].iter().enumerate() {
-                    dst[r * ld + i].write(y);
-                    let l = i % 8;
-                    stats.sum_sq[r][l] = y.mul_add(y, stats.sum_sq[r][l]);
-                    stats.peak[r][l] = if y.abs() > stats.peak[r][l] { y.abs() } else { stats.peak[r][l] };
+                for (o, &y) in dst[r * ld..r * ld + n].iter_mut().zip(&acc[..n]) {
+                    o.write(y);
                 }
+                gather(&acc[..n], &mut stats.sum_sq[r], &mut stats.peak[r]);
             }
         }
     }

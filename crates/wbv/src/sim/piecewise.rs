@@ -797,12 +797,13 @@ impl PiecewiseSimulator {
             if self.whole_segments && first > 0 && (!engaged || e.c == 0.0) {
                 let x = gap_extremes(path, d0, d1, rc1, z1, slope, slope_ld, sg, off, first, scratch);
                 let reach = 0.25 * h * (x.rate + x.jump / h) * (1.0 + 1e-9);
-                let worst = if engaged { x.max } else { -x.min };
+                let worst = if engaged { x.max() } else { -x.min() };
                 if worst + reach + 1e-9 * worst.abs() < tol {
                     if engaged {
-                        // The peak of the steps' starts, as the step test takes it: max −k·s_i.
+                        // The force's extremes over the steps' starts, as the step test takes
+                        // them: −k·s_i.
                         track.peak_force[ei] = track.peak_force[ei].max(-e.k * x.min_start);
-                        track.low_force[ei] = track.low_force[ei].min(-e.k * x.max);
+                        track.low_force[ei] = track.low_force[ei].min(-e.k * x.max_start);
                     }
                     continue;
                 }
@@ -1243,7 +1244,6 @@ fn root_of_piece(f: &[f64], (a, fa, da): (f64, f64, f64), (b, fb, db): (f64, f64
 /// holds when sa·fa ≥ −tol/2 and sa·da ≥ ½·M₂·(b − a). The half tolerance left over is many
 /// orders above the rounding of any value the search computes (about 1e-16 of the gap), so no
 /// computed value there would cross: skipping the piece changes no answer.
-#[allow(clippy::too_many_arguments)]
 fn leaves_zero(f: &[f64], a: f64, b: f64, sa: f64, fa: f64, da: f64, tol: f64) -> bool {
     let big = a.abs().max(b.abs());
     if !(big <= 1.0) || sa * fa < -0.5 * tol {
@@ -1276,15 +1276,27 @@ fn bisect(f: &[f64], mut a: f64, mut b: f64, sa: f64) -> f64 {
 /// Extremes of an element's gap over the steps of a segment: what the segment-wide test of
 /// [`PiecewiseSimulator::scan`] reads.
 struct GapExtremes {
-    /// Smallest and largest s_i, i = 0..=steps, m.
-    min: f64,
-    max: f64,
-    /// Smallest s_i over the steps' starts, i < steps, m.
+    /// Smallest and largest s_i over the steps' starts, i < steps, m.
     min_start: f64,
+    max_start: f64,
+    /// The gap at the segment's end, s_steps, m.
+    last: f64,
     /// Largest |ṡ| at either end of a step (the step's own road slope at both), m/s.
     rate: f64,
     /// Largest |s_{i+1} − s_i|, m.
     jump: f64,
+}
+
+impl GapExtremes {
+    /// Smallest s_i, i = 0..=steps, m.
+    fn min(&self) -> f64 {
+        self.min_start.min(self.last)
+    }
+
+    /// Largest s_i, i = 0..=steps, m.
+    fn max(&self) -> f64 {
+        self.max_start.max(self.last)
+    }
 }
 
 /// The arrays [`gap_extremes`] fills, one block long, kept between calls.
@@ -1305,7 +1317,7 @@ const GAP_LANES: usize = 8;
 crate::cpu::multiversion! {
     /// [`GapExtremes`] of the gap s_i = sign·δ_i + offset and rate ṡ = sign·(δ̇ + Σ_j ρ_j·r_j) over
     /// steps 0..steps, δ and δ̇ the guard rows `d0`, `d1`, ρ the rate's weights `rho` on the
-    /// road slopes r (`slope[j·slope_ld + i]`; none when `no_slope`). Four steps at a time, so
+    /// road slopes r (`slope[j·slope_ld + i]`; none when `no_slope`). Eight steps at a time, so
     /// that the lanes vectorise; a NaN is passed over (`f64::min`), as the step test passes it.
     fn gap_extremes(d0: &[f64], d1: &[f64], rho: &[f64], no_slope: bool, slope: &[f64], slope_ld: usize, sign: f64, offset: f64, steps: usize, scratch: &mut GapScratch) -> GapExtremes {
         const L: usize = GAP_LANES;
@@ -1362,14 +1374,14 @@ crate::cpu::multiversion! {
             }
         }
         let (lt, gt) = (f64::min, f64::max);
-        let (mut min_start, mut max) = (mn.iter().fold(f64::INFINITY, |a, &x| lt(x, a)), mx.iter().fold(f64::NEG_INFINITY, |a, &x| gt(x, a)));
+        let (mut min_start, mut max_start) = (mn.iter().fold(f64::INFINITY, |a, &x| lt(x, a)), mx.iter().fold(f64::NEG_INFINITY, |a, &x| gt(x, a)));
         let (mut v, mut dj) = (rate.iter().fold(0.0, |a, &x| gt(x, a)), jump.iter().fold(0.0, |a, &x| gt(x, a)));
         for i in whole..steps {
             let q = if no_slope { 0.0 } else { r[i] };
             let (va, vb) = (sign * (d1[i] + q), sign * (d1[i + 1] + q));
-            (min_start, max, v, dj) = (lt(s[i], min_start), gt(s[i], max), gt(gt(va.abs(), vb.abs()), v), gt((s[i + 1] - s[i]).abs(), dj));
+            (min_start, max_start, v, dj) = (lt(s[i], min_start), gt(s[i], max_start), gt(gt(va.abs(), vb.abs()), v), gt((s[i + 1] - s[i]).abs(), dj));
         }
-        GapExtremes { min: lt(s[steps], min_start), max: gt(s[steps], max), min_start, rate: v, jump: dj }
+        GapExtremes { min_start, max_start, last: s[steps], rate: v, jump: dj }
     }
 }
 
@@ -1441,7 +1453,8 @@ crate::cpu::multiversion! {
     }
 }
 
-/// The largest |v_i|.
+/// The largest |v_i| of a term's half (eight values for the half car): inline, where
+/// [`super::response::peak`] would dispatch per call to a lane kernel made for long series.
 fn abs_max(v: &[f64]) -> f64 {
     v.iter().fold(0.0, |m: f64, x| m.max(x.abs()))
 }
@@ -1675,16 +1688,16 @@ mod tests {
                 for no_slope in [false, true] {
                     let x = gap_extremes(path, &d0, &d1, &rho, no_slope, &slope, ld, sign, offset, steps, &mut scratch);
                     let gap = |i: usize| sign * d0[i] + offset;
-                    let (mut min_start, mut max, mut rate, mut jump) = (f64::INFINITY, f64::NEG_INFINITY, 0.0f64, 0.0f64);
+                    let (mut min_start, mut max_start, mut rate, mut jump) = (f64::INFINITY, f64::NEG_INFINITY, 0.0f64, 0.0f64);
                     for i in 0..steps {
                         let r: f64 = if no_slope { 0.0 } else { (0..nc).map(|j| rho[j] * slope[j * ld + i]).sum() };
                         min_start = min_start.min(gap(i));
-                        max = max.max(gap(i));
+                        max_start = max_start.max(gap(i));
                         rate = rate.max((sign * (d1[i] + r)).abs()).max((sign * (d1[i + 1] + r)).abs());
                         jump = jump.max((gap(i + 1) - gap(i)).abs());
                     }
-                    let plain = (min_start.min(gap(steps)), max.max(gap(steps)), min_start, rate, jump);
-                    assert_eq!((x.min, x.max, x.min_start, x.rate, x.jump), plain, "{path:?}, {steps} steps, no slope {no_slope}");
+                    let plain = (min_start.min(gap(steps)), max_start.max(gap(steps)), min_start, max_start, rate, jump);
+                    assert_eq!((x.min(), x.max(), x.min_start, x.max_start, x.rate, x.jump), plain, "{path:?}, {steps} steps, no slope {no_slope}");
                 }
             }
         }

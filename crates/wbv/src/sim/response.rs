@@ -147,9 +147,15 @@ impl RmsPeak {
     /// Takes in the next samples.
     pub fn add(&mut self, x: &[f64]) {
         let (sq, pk) = lane_sums(selected_path(), x);
-        self.sum_sq += sq.iter().sum::<f64>();
-        self.peak = pk.iter().fold(self.peak, |m, &p| m.max(p));
-        self.n += x.len();
+        self.add_lanes(&sq, &pk, x.len());
+    }
+
+    /// Takes in `n` samples already summed in eight lanes: their squares and largest |x| per
+    /// lane (as [`lane_sums`] and the two-stage product gather them).
+    pub(crate) fn add_lanes(&mut self, sum_sq: &[f64; 8], peak: &[f64; 8], n: usize) {
+        self.sum_sq += sum_sq.iter().sum::<f64>();
+        self.peak = peak.iter().fold(self.peak, |m, &p| m.max(p));
+        self.n += n;
     }
 
     /// Takes in `n` samples already reduced to their sum of squares and largest magnitude.
