@@ -180,12 +180,7 @@ impl Simulator {
         // that every sample was written whenever debug assertions are on.
         // SAFETY: `drive` returns Ok only after writing every sample of every output
         // (`OutputWeights::apply` and the fused pass write every element of each block).
-        let data = unsafe {
-            Columns::build(rows.len(), samples, |buf, ld| {
-                advise_huge_pages(buf);
-                self.drive(road, samples, rows, Destination::Whole(buf, ld, &mut stats))
-            })
-        }?;
+        let data = unsafe { Columns::build(rows.len(), samples, |buf, ld| self.drive(road, samples, rows, Destination::Whole(buf, ld, &mut stats))) }?;
         Ok(TimeResponse::of_rows(&self.map, rows, self.dt, samples, data, stats))
     }
 
@@ -211,7 +206,6 @@ impl Simulator {
         // which copies each kept row's samples of the block into its series.
         let data = unsafe {
             Columns::build(keep.len(), samples, |buf, ld| {
-                advise_huge_pages(buf);
                 let sink = &mut |k0, len, block: &[f64]| {
                     for r in 0..rows.len() {
                         observe(r, &block[r * BLOCK_LEN..r * BLOCK_LEN + len]);
@@ -353,27 +347,6 @@ impl Simulator {
             Stepper::Dense(_) => x0.iter().cloned().collect(),
         }
     }
-}
-
-/// Asks the kernel to back a large result with 2 MiB pages. A result of every output is tens
-/// of MB, usually fresh from the system: with 4 KiB pages, zeroing and mapping them one fault at
-/// a time costs several times the simulation itself. (A result the allocator takes from its heap
-/// instead leaves that part of the heap so advised; harmless.) Advice only: without it (other
-/// systems, or huge pages off) the run is the same, just slower.
-fn advise_huge_pages(buf: &mut [MaybeUninit<f64>]) {
-    #[cfg(target_os = "linux")]
-    {
-        const HUGE: usize = 2 << 20;
-        let (start, end) = (buf.as_ptr() as usize, buf.as_ptr() as usize + std::mem::size_of_val(buf));
-        let (from, to) = (start.div_ceil(HUGE) * HUGE, end / HUGE * HUGE);
-        if to > from {
-            // SAFETY: [from, to) lies inside `buf`, memory this process owns; MADV_HUGEPAGE
-            // changes how pages are backed, never their contents.
-            unsafe { libc::madvise(from as *mut libc::c_void, to - from, libc::MADV_HUGEPAGE) };
-        }
-    }
-    #[cfg(not(target_os = "linux"))]
-    let _ = buf;
 }
 
 /// Where the outputs of a run go.
