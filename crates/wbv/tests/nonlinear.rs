@@ -729,8 +729,9 @@ fn linear_validity_streamed_equals_stored() {
     let stored = LinearValidity::from_time_run(&m, &statics, &sim.run(&mut spec.road(&m, 5.0, 60.0).unwrap(), 60_000, &all).unwrap());
     let mut checks = wbv::sim::validity::TimeRunChecks::new(&m, &statics);
     let reader: Vec<Option<usize>> = all.iter().map(|&r| checks.outputs.iter().position(|(n, k)| sim.output_map().row(n, *k) == Some(r))).collect();
+    let watch: Vec<usize> = all.iter().copied().filter(|&r| reader[r].is_some()).collect();
     let (_, _) = sim
-        .run_keeping(&mut spec.road(&m, 5.0, 60.0).unwrap(), 60_000, &all, &[], &mut |r, block| {
+        .run_keeping(&mut spec.road(&m, 5.0, 60.0).unwrap(), 60_000, &all, &[], &watch, &mut |r, block| {
             if let Some(i) = reader[r] {
                 checks.push(i, block);
             }

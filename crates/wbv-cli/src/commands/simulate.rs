@@ -226,7 +226,8 @@ pub fn simulate(model: Model, road_args: &RoadArgs, opts: &RunOptions, nonlinear
                     c.push(i, block);
                 }
             };
-            let (response, stats) = sim.run_keeping(road.as_mut(), samples, &rows, &keep, &mut observe)?;
+            let watch: Vec<usize> = (0..reader.len()).filter(|&r| reader[r].is_some()).collect();
+            let (response, stats) = sim.run_keeping(road.as_mut(), samples, &rows, &keep, &watch, &mut observe)?;
             (response, Some(stats))
         };
         streamed = all.map(|s| (map.clone(), s));

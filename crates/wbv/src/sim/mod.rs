@@ -185,21 +185,26 @@ impl Simulator {
     }
 
     /// Runs `samples` steps from rest, gathers the r.m.s. and peak of every output in `rows`,
-    /// hands each block of every output in `rows` to `observe(position in rows, samples)` (the
-    /// checks a caller makes as the run streams by), and keeps the series of `keep` only
-    /// (indices into [`Simulator::output_map`], each also in `rows`): what a run that writes no
-    /// time series needs, without the memory of the rest. Returns the kept series (their stats
-    /// included) and the stats of `rows`, in its order.
+    /// hands each block of the outputs in `watch` to `observe(position in rows, samples)` (the
+    /// checks a caller makes as the run streams by), and keeps the series of `keep` only (both
+    /// indices into [`Simulator::output_map`], each also in `rows`): what a run that writes no
+    /// time series needs, without the memory of the rest. The other outputs are formed for
+    /// their r.m.s. and peak, and not stored even for a block. Returns the kept series (their
+    /// stats included) and the stats of `rows`, in its order.
     pub fn run_keeping(
         &self,
         road: &mut dyn RoadInput,
         samples: usize,
         rows: &[usize],
         keep: &[usize],
+        watch: &[usize],
         observe: &mut dyn FnMut(usize, &[f64]),
     ) -> Result<(TimeResponse, Vec<RmsPeak>)> {
-        let slot: Vec<usize> =
-            keep.iter().map(|k| rows.iter().position(|r| r == k).ok_or(AnalysisError::KeptNotRun { output: *k })).collect::<std::result::Result<_, _>>()?;
+        let position = |k: &usize| rows.iter().position(|r| r == k).ok_or(AnalysisError::KeptNotRun { output: *k });
+        let slot: Vec<usize> = keep.iter().map(position).collect::<std::result::Result<_, _>>()?;
+        let watched: Vec<usize> = watch.iter().map(position).collect::<std::result::Result<_, _>>()?;
+        let mut stored = vec![false; rows.len()];
+        slot.iter().chain(&watched).for_each(|&r| stored[r] = true);
         let mut stats = vec![RmsPeak::default(); rows.len()];
         // The kept series are written straight where the response keeps them, block by block.
         // SAFETY: `run_blocks` returns Ok only after handing every sample 0..samples to the sink,
@@ -207,7 +212,7 @@ impl Simulator {
         let data = unsafe {
             Columns::build(keep.len(), samples, |buf, ld| {
                 let sink = &mut |k0, len, block: &[f64]| {
-                    for r in 0..rows.len() {
+                    for &r in &watched {
                         observe(r, &block[r * BLOCK_LEN..r * BLOCK_LEN + len]);
                     }
                     for (j, &r) in slot.iter().enumerate() {
@@ -216,7 +221,7 @@ impl Simulator {
                         }
                     }
                 };
-                self.drive(road, samples, rows, Destination::Blocks(sink, Some(&mut stats)))
+                self.drive(road, samples, rows, Destination::Blocks(sink, Some(&mut stats), Some(&stored)))
             })
         }?;
         let response = TimeResponse::of_rows(&self.map, keep, self.dt, samples, data, slot.iter().map(|&s| stats[s]).collect());
@@ -227,7 +232,7 @@ impl Simulator {
     /// `sink(k0, len, block)` gets samples k0..k0+len, output r at `block[r·BLOCK_LEN + i]`.
     /// Memory stays constant whatever the duration (hours of simulated time stream through).
     pub fn run_blocks(&self, road: &mut dyn RoadInput, samples: usize, rows: &[usize], sink: &mut dyn FnMut(usize, usize, &[f64])) -> Result<()> {
-        self.drive(road, samples, rows, Destination::Blocks(sink, None))
+        self.drive(road, samples, rows, Destination::Blocks(sink, None, None))
     }
 
     fn drive(&self, road: &mut dyn RoadInput, samples: usize, rows: &[usize], mut dest: Destination) -> Result<()> {
@@ -247,6 +252,11 @@ impl Simulator {
         let mut block = match dest {
             Destination::Blocks(..) => vec![MaybeUninit::new(0.0); BLOCK * rows.len()],
             Destination::Whole(..) => Vec::new(),
+        };
+        let all = vec![true; rows.len()];
+        let stored = match &dest {
+            Destination::Blocks(_, _, Some(stored)) => stored,
+            _ => &all[..],
         };
         let mut u = vec![0.0; nc * (BLOCK + 1)];
         let mut ud = vec![0.0; nc * (BLOCK + 1)];
@@ -272,7 +282,7 @@ impl Simulator {
             let stream = matches!(&dest, Destination::Whole(data, ..) if std::mem::size_of_val(*data) > STREAM_ABOVE_BYTES);
             let (out, ld, stats): (&mut [MaybeUninit<f64>], usize, Option<&mut [RmsPeak]>) = match &mut dest {
                 Destination::Whole(data, ld, stats) => (&mut data[k0..], *ld, Some(&mut **stats)),
-                Destination::Blocks(_, stats) => (&mut block, BLOCK, stats.as_deref_mut()),
+                Destination::Blocks(_, stats, _) => (&mut block, BLOCK, stats.as_deref_mut()),
             };
             // The whole tiles in one fused pass where there is a kernel for the shape, the
             // rest (or all) in two stages: step into the history, then the output product.
@@ -287,7 +297,7 @@ impl Simulator {
                 match &physical {
                     Some(p) => {
                         gathered.reset();
-                        p.apply(self.path, &h, &mut scratch, &mut out[done..], ld, &mut gathered);
+                        p.apply(self.path, &h, &mut scratch, &mut out[done..], ld, stored, &mut gathered);
                     }
                     None => weights.apply(self.path, &h, &mut out[done..], ld),
                 }
@@ -306,8 +316,9 @@ impl Simulator {
                     s.add(unsafe { std::slice::from_raw_parts(written.as_ptr().cast::<f64>(), len - done) });
                 }
             }
-            if let Destination::Blocks(sink, _) = &mut dest {
-                // SAFETY: initialised when made, and only ever written with values since.
+            if let Destination::Blocks(sink, ..) = &mut dest {
+                // SAFETY: initialised when made, and only ever written with values since (the
+                // rows not stored keep their zeros, and the sink does not read them).
                 sink(k0, len, unsafe { std::slice::from_raw_parts(block.as_ptr().cast::<f64>(), block.len()) });
             }
             k0 += len;
@@ -355,8 +366,10 @@ enum Destination<'a> {
     /// r.m.s. and peak of each output, gathered as each block is written.
     Whole(&'a mut [MaybeUninit<f64>], usize, &'a mut [RmsPeak]),
     /// A block at a time, to a sink, and (if given) the r.m.s. and peak of each output,
-    /// gathered as each block is written.
-    Blocks(&'a mut dyn FnMut(usize, usize, &[f64]), Option<&'a mut [RmsPeak]>),
+    /// gathered as each block is written; and (if given) which outputs the sink reads, the
+    /// others formed for their r.m.s. and peak only, their rows of the block left as they were
+    /// (where the product allows: the two-stage one).
+    Blocks(&'a mut dyn FnMut(usize, usize, &[f64]), Option<&'a mut [RmsPeak]>, Option<&'a [bool]>),
 }
 
 /// Simulates `sys` over `road` and records every output (DOF displacement, velocity and

@@ -101,18 +101,30 @@ impl PhysicalPlan {
         self.state.outputs()
     }
 
-    /// Writes output r of sample i at `dst[r·ld + i]`, i < h.len, every one of them, as
-    /// [`OutputWeights::apply`] does, and adds each output's squares and |y| to `stats`;
+    /// Writes output r of sample i at `dst[r·ld + i]`, i < h.len, every one of them for each r
+    /// with `stored[r]` (as [`OutputWeights::apply`] does; the others are formed for their
+    /// r.m.s. and peak only and never stored), and adds each output's squares and |y| to `stats`;
     /// `scratch` holds stage one's states of a chunk (at least [`PhysicalPlan::scratch_len`]
     /// values).
     ///
     /// A chunk of samples at a time, both stages: the chunk's states (4 KiB for the half car)
     /// stay in the L1 cache for stage two. (A block's states, 2 KiB apart, would not: series
     /// at such a stride share the cache's sets and evict one another.)
-    pub(crate) fn apply(&self, path: Path, h: &History, scratch: &mut [MaybeUninit<f64>], dst: &mut [MaybeUninit<f64>], ld: usize, stats: &mut BlockStats) {
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn apply(
+        &self,
+        path: Path,
+        h: &History,
+        scratch: &mut [MaybeUninit<f64>],
+        dst: &mut [MaybeUninit<f64>],
+        ld: usize,
+        stored: &[bool],
+        stats: &mut BlockStats,
+    ) {
         let (len, nc, states) = (h.len, self.contacts, self.states());
         assert!(scratch.len() >= self.scratch_len(), "scratch too short");
         let outputs = self.starts.len() - 1;
+        assert!(stored.len() == outputs, "a store flag per output");
         assert!(outputs == 0 || len == 0 || (ld >= len && dst.len() >= (outputs - 1) * ld + len), "destination too short");
         for c0 in (0..len).step_by(CHUNK) {
             let n = CHUNK.min(len - c0);
@@ -121,7 +133,7 @@ impl PhysicalPlan {
             // SAFETY: `apply` wrote the first states·n values.
             let s = unsafe { std::slice::from_raw_parts(scratch.as_ptr().cast::<f64>(), states * n) };
             let road = Road { u: chunk.u, ud: chunk.ud, stride: h.stride, contacts: nc };
-            combine(path, s, n, &road, &self.starts, &self.terms, &mut dst[c0..], ld, stats);
+            combine(path, s, n, &road, &self.starts, &self.terms, &mut dst[c0..], ld, stored, stats);
         }
     }
 
@@ -154,11 +166,12 @@ fn series<'a>(s: &'a [f64], n: usize, road: &Road<'a>, k: usize) -> &'a [f64] {
 
 crate::cpu::multiversion! {
     /// y_r[i] = Σ_t w_t·x_t[i] over output r's terms (k_t, w_t) = terms[starts[r]..starts[r + 1]]
-    /// (x_t the chunk's series k_t: [`series`]), written at dst[r·ld + i] for every i < n, its
-    /// square and |y_r[i]| added to lane i % 8 of `stats`. Every term is summed into the chunk
+    /// (x_t the chunk's series k_t: [`series`]), written at dst[r·ld + i] for every i < n where
+    /// `stored[r]`, its square and |y_r[i]| added to lane i % 8 of `stats`. Every term is summed into the chunk
     /// before it is stored: the sums stay in registers. (On the portable path `mul_add` is exact
     /// but may be slow where the CPU has no fused multiply-add; the vector copies have one.)
-    fn combine(s: &[f64], n: usize, road: &Road, starts: &[usize], terms: &[(usize, f64)], dst: &mut [MaybeUninit<f64>], ld: usize, stats: &mut BlockStats) -> () {
+    #[allow(clippy::too_many_arguments)]
+    fn combine(s: &[f64], n: usize, road: &Road, starts: &[usize], terms: &[(usize, f64)], dst: &mut [MaybeUninit<f64>], ld: usize, stored: &[bool], stats: &mut BlockStats) -> () {
         for (r, span) in starts.windows(2).enumerate() {
             let terms = &terms[span[0]..span[1]];
             if n == CHUNK {
@@ -169,8 +182,10 @@ crate::cpu::multiversion! {
                         acc[l] = w.mul_add(x[l], acc[l]);
                     }
                 }
-                for (o, a) in dst[r * ld..r * ld + CHUNK].iter_mut().zip(acc) {
-                    o.write(a);
+                if stored[r] {
+                    for (o, a) in dst[r * ld..r * ld + CHUNK].iter_mut().zip(acc) {
+                        o.write(a);
+                    }
                 }
                 // Lanes copied in and out, so that they stay in registers.
                 let (mut sq, mut pk) = (stats.sum_sq[r], stats.peak[r]);
@@ -186,8 +201,10 @@ crate::cpu::multiversion! {
                         acc[l] = w.mul_add(x[l], acc[l]);
                     }
                 }
-                for (o, &y) in dst[r * ld..r * ld + n].iter_mut().zip(&acc[..n]) {
-                    o.write(y);
+                if stored[r] {
+                    for (o, &y) in dst[r * ld..r * ld + n].iter_mut().zip(&acc[..n]) {
+                        o.write(y);
+                    }
                 }
                 gather(&acc[..n], &mut stats.sum_sq[r], &mut stats.peak[r]);
             }
@@ -235,9 +252,23 @@ mod tests {
                         b.names[i]
                     );
                 }
-                // The same through a run that keeps one series and streams the rest.
-                let (kept, stats) = two.run_keeping(&mut SineRoad::new(&model, SineSpec::PAPER_DEFAULT).unwrap(), 1003, &all, &all[..1], &mut |_, _| {}).unwrap();
+                // The same through a run that keeps one series, hands two others to an observer
+                // block by block, and forms the rest for their r.m.s. and peak only.
+                let watch = [all[2], all[all.len() - 1]];
+                let mut seen = vec![Vec::new(); all.len()];
+                let (kept, stats) = two
+                    .run_keeping(&mut SineRoad::new(&model, SineSpec::PAPER_DEFAULT).unwrap(), 1003, &all, &all[..1], &watch, &mut |r, block| {
+                        seen[r].extend_from_slice(block)
+                    })
+                    .unwrap();
                 assert_eq!(kept.series(0), a.series(0), "{preset}: the kept series");
+                for (i, s) in seen.iter().enumerate() {
+                    if watch.contains(&all[i]) {
+                        assert_eq!(s, a.series(i), "{preset}: the observed series {}", a.names[i]);
+                    } else {
+                        assert!(s.is_empty(), "{preset}: {} observed but not watched", a.names[i]);
+                    }
+                }
                 for (i, st) in stats.iter().enumerate() {
                     assert_eq!((st.rms(), st.peak()), (a.stats(i).rms(), a.stats(i).peak()), "{preset}: streamed stats of {}", a.names[i]);
                 }
