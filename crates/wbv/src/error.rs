@@ -141,8 +141,8 @@ pub enum AnalysisError {
         samples: f64,
     },
 
-    /// A kept output that is not among the outputs run.
-    #[error("output {output} is kept but not run")]
+    /// A kept or watched output that is not among the outputs run.
+    #[error("output {output} is kept or watched but not run")]
     KeptNotRun {
         /// The output's index in the output map.
         output: usize,
