@@ -70,27 +70,30 @@ impl Columns {
     }
 }
 
-/// Asks the kernel to back a large result with 2 MiB pages, or to map a small one now, in one
-/// call. A result of every output is tens of MB, usually fresh from the system: with 4 KiB
-/// pages, zeroing and mapping them one fault at a time costs several times the simulation
-/// itself. A result too small for a whole 2 MiB page (a kept seat series, 1 MB for 120 s) would
-/// still fault once per 4 KiB page as it is written: 234 faults, which mapped in one call take
-/// about 0.5 ms less of a 10 ms process on the AVX2 host (docs/performance.md). A large one is
-/// not mapped ahead: that would be a pass over memory before the run's own (the stored
-/// 8-output benchmark ran 0.1–0.3 ms slower). (A result the allocator takes from its heap
-/// instead leaves that part of the heap so advised; harmless.) Advice only: without it (other
-/// systems, older kernels, huge pages off) the run is the same, just slower.
+/// Asks the kernel to back a result of 2 MiB or more with 2 MiB pages, or to map a smaller one
+/// now, in one call. A result of every output is tens of MB, usually fresh from the system:
+/// with 4 KiB pages, zeroing and mapping them one fault at a time costs several times the
+/// simulation itself. A small one (a kept seat series, 1 MB for 120 s) would still fault once
+/// per 4 KiB page as it is written: 234 faults, which mapped in one call take about 0.5 ms less
+/// of a 10 ms process on the AVX2 host (docs/performance.md). A large one is not mapped ahead,
+/// whether or not a whole 2 MiB page lies inside it: that would be a pass over memory before
+/// the run's own (the stored 8-output benchmark ran 0.1–0.3 ms slower). (A result the
+/// allocator takes from its heap instead leaves that part of the heap so advised; harmless.)
+/// Advice only: without it (other systems, older kernels, huge pages off) the run is the same,
+/// just slower.
 fn map_result_pages(buf: &mut [MaybeUninit<f64>]) {
     #[cfg(target_os = "linux")]
     {
         const HUGE: usize = 2 << 20;
         const PAGE: usize = 4096;
         let (start, end) = (buf.as_ptr() as usize, buf.as_ptr() as usize + std::mem::size_of_val(buf));
-        let (from, to) = (start.div_ceil(HUGE) * HUGE, end / HUGE * HUGE);
-        if to > from {
-            // SAFETY: [from, to) lies inside `buf`, memory this process owns; MADV_HUGEPAGE
-            // changes how pages are backed, never their contents.
-            unsafe { libc::madvise(from as *mut libc::c_void, to - from, libc::MADV_HUGEPAGE) };
+        if end - start >= HUGE {
+            let (from, to) = (start.div_ceil(HUGE) * HUGE, end / HUGE * HUGE);
+            if to > from {
+                // SAFETY: [from, to) lies inside `buf`, memory this process owns; MADV_HUGEPAGE
+                // changes how pages are backed, never their contents.
+                unsafe { libc::madvise(from as *mut libc::c_void, to - from, libc::MADV_HUGEPAGE) };
+            }
         } else {
             let (from, to) = (start.div_ceil(PAGE) * PAGE, end / PAGE * PAGE);
             if to > from {
