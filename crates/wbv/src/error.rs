@@ -143,7 +143,7 @@ pub enum AnalysisError {
 
     /// A kept or watched output that is not among the outputs run.
     #[error("output {output} is kept or watched but not run")]
-    KeptNotRun {
+    OutputNotRun {
         /// The output's index in the output map.
         output: usize,
     },

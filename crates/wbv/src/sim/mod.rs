@@ -200,7 +200,7 @@ impl Simulator {
         watch: &[usize],
         observe: &mut dyn FnMut(usize, &[f64]),
     ) -> Result<(TimeResponse, Vec<RmsPeak>)> {
-        let position = |k: &usize| rows.iter().position(|r| r == k).ok_or(AnalysisError::KeptNotRun { output: *k });
+        let position = |k: &usize| rows.iter().position(|r| r == k).ok_or(AnalysisError::OutputNotRun { output: *k });
         let slot: Vec<usize> = keep.iter().map(position).collect::<std::result::Result<_, _>>()?;
         let watched: Vec<usize> = watch.iter().map(position).collect::<std::result::Result<_, _>>()?;
         let mut stored = vec![false; rows.len()];
