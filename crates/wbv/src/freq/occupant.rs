@@ -46,17 +46,7 @@ pub fn occupant_on_rigid_seat(model: &Model) -> Result<OccupantModel> {
     if model.body_index(&seat).is_none() {
         return Err(AnalysisError::SeatNotBody { seat }.into());
     }
-    // Bodies reached upward from the seat.
-    let mut occ: Vec<String> = Vec::new();
-    let mut frontier = vec![seat.clone()];
-    while let Some(b) = frontier.pop() {
-        for l in &model.links {
-            if l.lower == b && l.upper != seat && !occ.contains(&l.upper) {
-                occ.push(l.upper.clone());
-                frontier.push(l.upper.clone());
-            }
-        }
-    }
+    let occ = model.bodies_above(&seat);
     if occ.is_empty() {
         return Err(AnalysisError::NothingOnSeat { seat }.into());
     }

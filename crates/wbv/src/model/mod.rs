@@ -414,6 +414,22 @@ impl Model {
         }
     }
 
+    /// The bodies resting on `body`, directly or through others (each link's upper body,
+    /// followed upward from `body`), in the order reached: for the seat, its occupant.
+    pub fn bodies_above(&self, body: &str) -> Vec<String> {
+        let mut above: Vec<String> = Vec::new();
+        let mut frontier = vec![body.to_string()];
+        while let Some(b) = frontier.pop() {
+            for l in &self.links {
+                if l.lower == b && l.upper != body && !above.contains(&l.upper) {
+                    above.push(l.upper.clone());
+                    frontier.push(l.upper.clone());
+                }
+            }
+        }
+        above
+    }
+
     /// Whether any link is unilateral or has end-stops: the model has a nonlinear behaviour
     /// that `--nonlinear` simulates (linear analyses use its linearisation about the static
     /// equilibrium).
@@ -424,5 +440,33 @@ impl Model {
     /// The model as TOML, ready to edit and load again.
     pub fn to_toml(&self) -> String {
         toml::to_string_pretty(self).unwrap_or_default()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    /// What rests on the seat of the composed presets is their occupant part, body for body;
+    /// on the vehicle's body, the seat too; on the head, nothing.
+    #[test]
+    fn the_bodies_above_the_seat_are_the_occupant() {
+        let occupant = crate::presets::load("wan-schimmels-4dof", &[]).unwrap();
+        let mut want: Vec<String> = occupant.bodies.iter().map(|b| b.name.clone()).collect();
+        want.sort();
+        for preset in ["saravanan-half-car", "saravanan-full-car", "saravanan-tractor"] {
+            let m = crate::presets::load(preset, &[]).unwrap();
+            let mut above = m.bodies_above(m.seat_body().unwrap());
+            above.sort();
+            assert_eq!(above, want, "{preset}");
+            let mut on_body = m.bodies_above("body");
+            on_body.sort();
+            let mut with_seat = [want.clone(), vec!["seat".to_string()]].concat();
+            with_seat.sort();
+            assert_eq!(on_body, with_seat, "{preset}: on the vehicle body");
+            assert!(m.bodies_above("head").is_empty(), "{preset}: on the head");
+        }
+        // The occupant part alone rests on its contact named seat.
+        let mut alone = occupant.bodies_above("seat");
+        alone.sort();
+        assert_eq!(alone, want);
     }
 }

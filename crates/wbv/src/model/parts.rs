@@ -277,16 +277,7 @@ pub fn split(model: &Model) -> Result<(Model, Model, Model, Mount)> {
         .seat_body()
         .ok_or_else(|| invalid(format!("model '{name}' names no seat ([model] seat): it cannot be split into vehicle, seat and occupant to swap one of them")))?
         .to_string();
-    let mut occ: Vec<String> = Vec::new();
-    let mut frontier = vec![seat.clone()];
-    while let Some(b) = frontier.pop() {
-        for l in &model.links {
-            if l.lower == b && l.upper != seat && !occ.contains(&l.upper) {
-                occ.push(l.upper.clone());
-                frontier.push(l.upper.clone());
-            }
-        }
-    }
+    let occ = model.bodies_above(&seat);
     let is_occ = |n: &str| occ.iter().any(|o| o == n);
     let (mut vlinks, mut slinks, mut olinks) = (Vec::new(), Vec::new(), Vec::new());
     let mut mount: Option<Mount> = None;
