@@ -257,19 +257,20 @@ fn exposure_vdv_route() {
     assert_eq!(v["vdv"]["exceeds_action_value"], true);
 }
 
+/// A malformed operation is a usage error (exit 2), its message naming what is wrong.
 #[test]
 fn exposure_bad_op_syntax() {
-    refused(&wbv(&["exposure", "--op", "0.8-3h"]), 1, &["0.8-3h", "AW:DURATION"]);
-    refused(&wbv(&["exposure", "--op", "0.8:3"]), 1, &["no unit"]);
-    refused(&wbv(&["exposure", "--op", "abc:3h"]), 1, &["'abc' is not a number"]);
-    refused(&wbv(&["exposure", "--op", "0.8:3days"]), 1, &["unknown unit 'days'"]);
-    refused(&wbv(&["exposure", "--vdv", "12:30min"]), 1, &["VDV:MEASURED:EXPOSURE"]);
+    refused(&wbv(&["exposure", "--op", "0.8-3h"]), 2, &["0.8-3h", "AW:DURATION"]);
+    refused(&wbv(&["exposure", "--op", "0.8:3"]), 2, &["no unit"]);
+    refused(&wbv(&["exposure", "--op", "abc:3h"]), 2, &["'abc' is not a number"]);
+    refused(&wbv(&["exposure", "--op", "0.8:3days"]), 2, &["unknown unit 'days'"]);
+    refused(&wbv(&["exposure", "--vdv", "12:30min"]), 2, &["VDV:MEASURED:EXPOSURE"]);
 }
 
 #[test]
 fn exposure_negative_duration() {
-    refused(&wbv(&["exposure", "--op", "0.5:-2h"]), 1, &["-2h", "negative"]);
-    refused(&wbv(&["exposure", "--op", "-0.5:2h"]), 1, &["-0.5", "negative"]);
+    refused(&wbv(&["exposure", "--op", "0.5:-2h"]), 2, &["-2h", "negative"]);
+    refused(&wbv(&["exposure", "--op", "-0.5:2h"]), 2, &["-0.5", "negative"]);
 }
 
 #[test]
@@ -369,7 +370,7 @@ fn unknown_column() {
     let p = three_axis_csv(d.path(), 1.5);
     refused(&wbv(&["assess", p.to_str().unwrap(), "--columns", "z=vertical"]), 1, &["ride.csv", "unknown column 'vertical'", "t, x, y, z"]);
     let q = write_csv(d.path(), "odd.csv", "t,foo,bar", 1500, |k| format!("{:.3},0.1,0.2", k as f64 / FS));
-    refused(&wbv(&["assess", q.to_str().unwrap()]), 1, &["odd.csv", "unknown column", "foo, bar"]);
+    refused(&wbv(&["assess", q.to_str().unwrap()]), 1, &["odd.csv", "no column is named after an axis", "t, foo, bar", "--columns"]);
 }
 
 #[test]

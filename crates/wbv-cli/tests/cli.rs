@@ -107,13 +107,25 @@ fn equations_print_the_paper_form_and_the_matrices() {
 #[test]
 fn help_on_every_verb_has_an_example() {
     let d = tempfile::tempdir().unwrap();
-    for verb in ["run", "simulate", "equations", "presets"] {
-        let o = wbv(&[verb, "--help"], d.path());
+    // Every verb `wbv --help` lists, and the one sub-verb.
+    let help = support::stdout(&wbv(&["--help"], d.path()));
+    let listed = &help[help.find("Commands:").expect("a list of verbs")..help.find("Options:").expect("options")];
+    let mut verbs: Vec<Vec<&str>> = listed.lines().skip(1).filter_map(|l| l.split_whitespace().next()).filter(|v| *v != "help").map(|v| vec![v]).collect();
+    assert!(verbs.len() >= 13, "{listed}");
+    verbs.push(vec!["presets", "show"]);
+    for verb in verbs {
+        let o = wbv(&[verb.as_slice(), &["--help"]].concat(), d.path());
         assert!(o.status.success());
-        assert!(String::from_utf8_lossy(&o.stdout).contains("Example"), "{verb}");
+        assert!(String::from_utf8_lossy(&o.stdout).contains("Example"), "{verb:?}");
     }
     assert_eq!(wbv(&["simulate"], d.path()).status.code(), Some(2), "missing MODEL is a usage error");
     assert_eq!(wbv(&["simulate", "x", "--no-such-flag"], d.path()).status.code(), Some(2));
+    // What a verb needs besides its model, and a malformed operation, are usage errors too.
+    for args in [&["random", "saravanan-half-car"][..], &["frf", "saravanan-half-car"], &["exposure"], &["exposure", "--op", "0.8"], &["exposure", "--vdv", "12.5:30min"]]
+    {
+        let o = wbv(args, d.path());
+        support::refused(&o, 2, &[]);
+    }
 }
 
 #[test]
@@ -334,4 +346,33 @@ fn a_run_without_a_folder_streams_and_reports_the_same_numbers() {
     }
     assert_eq!(streamed["iso2631"]["axes"], kept["iso2631"]["axes"]);
     assert_eq!(streamed["linear_validity"], kept["linear_validity"]);
+}
+
+/// The model files the README shows (its section "Model files") load and run as printed.
+#[test]
+fn the_readme_model_files_load() {
+    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../README.md")).unwrap();
+    let section = &readme[readme.find("## Model files").expect("the section")..];
+    let section = &section[..section[3..].find("\n## ").map_or(section.len(), |i| i + 3)];
+    let blocks: Vec<&str> = section.split("```toml\n").skip(1).map(|b| &b[..b.find("```").expect("a closed block")]).collect();
+    assert_eq!(blocks.len(), 2, "a flat model and a parts file");
+    for text in blocks {
+        let d = tempfile::tempdir().unwrap();
+        let f = model_file(d.path(), text);
+        let o = wbv(&["modes", &f, "--json"], d.path());
+        assert!(o.status.success(), "{text}\n{}", stderr(&o));
+    }
+}
+
+/// A body whose pitch no link restrains (one tyre at its centre) is refused when the file is
+/// read, naming the file and the body's line, not only "model".
+#[test]
+fn an_unrestrained_freedom_names_the_file_and_line() {
+    let d = tempfile::tempdir().unwrap();
+    let text = "[model]\nname = \"tipsy\"\n\n[[body]]\nname = \"body\"\nmass = 400.0\npitch_inertia = 500.0\n\n[[contact]]\nname = \"front\"\n\n[[link]]\nupper = \"body\"\nlower = \"front\"\nk = 1.8e5\n";
+    let f = model_file(d.path(), text);
+    for verb in ["modes", "statics", "simulate"] {
+        let o = wbv(&[verb, &f], d.path());
+        fails_with(&o, &["model.toml, line 5:", "the pitch of body 'body' is restrained by no link"]);
+    }
 }

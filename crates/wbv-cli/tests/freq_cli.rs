@@ -115,7 +115,8 @@ fn bad_speed_for_delays() {
 #[test]
 fn nothing_to_compute() {
     let d = tempfile::tempdir().unwrap();
-    refused(&wbv(&["frf", "saravanan-half-car"], d.path()), 1, &["--to", "--seat-to-head"]);
+    // A usage error: the argument parser names the choices.
+    refused(&wbv(&["frf", "saravanan-half-car"], d.path()), 2, &["--to", "--seat-to-head"]);
 }
 
 #[test]
@@ -172,7 +173,8 @@ fn random_response_bad_input() {
     let o = run(&["random", "saravanan-half-car", "--class", "C", "--speed", "0"]);
     assert_eq!(o.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&o.stderr).contains("--speed must be positive"));
+    // No road at all is a usage error.
     let o = run(&["random", "saravanan-half-car"]);
-    assert_eq!(o.status.code(), Some(1));
+    assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("--class"));
 }

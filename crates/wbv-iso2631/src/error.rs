@@ -49,8 +49,9 @@ pub enum Iso2631Error {
     /// The time column is increasing but its steps are not uniform (beyond what its printed
     /// precision explains; steps longer than 1.5 typical steps are gaps, reported apart).
     #[error(
-        "{file}: the time column is not uniform: worst jitter {jitter_percent:.2} % of the {step_s} s step at line {line} \
-         (tolerance {tolerance_percent} %); resample the record or give --rate"
+        "{file}: the time column is not uniform: worst jitter {jitter_percent:.2} % of the {:.4} ms step at line {line} \
+         (tolerance {tolerance_percent} %); resample the record or give --rate",
+        .step_s * 1e3
     )]
     TimeNotUniform {
         /// File name.
@@ -93,6 +94,14 @@ pub enum Iso2631Error {
         file: String,
         /// The name asked for.
         name: String,
+        /// Comma-separated list of available columns.
+        known: String,
+    },
+    /// A header with no column named after an axis, and no mapping given.
+    #[error("{file}: no column is named after an axis (x, ax, acc_x or a_x, and likewise for y and z; rx, ry, rz for rotations); the file has: {known}; give a mapping such as --columns x=NAME,y=NAME,z=NAME")]
+    NoAxisColumn {
+        /// File name.
+        file: String,
         /// Comma-separated list of available columns.
         known: String,
     },
@@ -149,13 +158,13 @@ pub enum Iso2631Error {
         reason: String,
     },
     /// The file could not be opened or read.
-    #[error("{file}: {source}")]
+    #[error("{file}: {reason}")]
     Io {
         /// File name.
         file: String,
-        /// Underlying error.
-        #[source]
-        source: std::io::Error,
+        /// Underlying error. Said in the message and not also as its source, so that a chain
+        /// of causes does not print it twice.
+        reason: std::io::Error,
     },
     /// The file is not valid CSV or WAV.
     #[error("{file}: {message}")]

@@ -89,6 +89,11 @@ fn csv_bad_inputs() {
         e => panic!("{e:?}"),
     }
     assert!(matches!(open_err("z\n1\n", CsvOptions::default()), Iso2631Error::UnknownColumn { .. }));
+    // No column named after an axis and no mapping: the message lists the file's columns.
+    match open_err("t,a,b\n0,1,2\n0.01,1,2\n", CsvOptions::default()) {
+        e @ Iso2631Error::NoAxisColumn { .. } => assert!(e.to_string().ends_with("the file has: t, a, b; give a mapping such as --columns x=NAME,y=NAME,z=NAME"), "{e}"),
+        e => panic!("{e:?}"),
+    }
     assert!(matches!(open_err("z,x\n1\n", rate()), Iso2631Error::FieldCount { line: 2, found: 1, expected: 2, .. }));
 }
 

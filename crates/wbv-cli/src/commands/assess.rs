@@ -28,7 +28,7 @@ const BLOCK: usize = 4096;
 #[command(
     after_help = "Examples:\n  wbv assess ride.csv\n  wbv assess ride.csv --columns x=acc_fwd,y=acc_lat,z=acc_vert --units g --hours 6\n  wbv assess seat_z.csv --axis z --rate 1000 --json\n  wbv assess ride.wav --scale 49.05 --out ride-report/\n  wbv assess backrest.csv --position seat-back --purpose comfort --weighting x=Wc"
 )]
-#[command(mut_arg("out", out_help("Write summary.json and metrics.csv (one row per axis) to this folder")))]
+#[command(mut_arg("out", out_help("Write summary.json, metrics.csv (one row per axis), report.html and its plots (SVG) to this folder")))]
 pub struct AssessArgs {
     /// The record: a CSV file, or a WAV file (by its .wav extension).
     pub file: PathBuf,

@@ -18,12 +18,13 @@ use wbv_iso2631::exposure::{self, format_hours, Operation, VdvOperation};
 /// `1h30min`. The VDV route takes `VDV:MEASURED:EXPOSURE`: a VDV (m/s^1.75) measured over
 /// MEASURED and the daily EXPOSURE at that condition, e.g. `12.5:30min:4h`.
 #[derive(Args)]
+#[command(group(clap::ArgGroup::new("operations").required(true).multiple(true).args(["ops", "vdv", "summaries"])))]
 #[command(
-    after_help = "Examples:\n  wbv exposure --op 0.8:3h --op 0.4:2.5h\n  wbv exposure --op 1.1:90min --op 0.3:5h --json\n  wbv exposure --op 0.6:4h --vdv 12.5:30min:4h\n  wbv exposure --summary ploughing/summary.json:5h --summary road/summary.json:2h"
+    after_help = "Examples:\n  wbv exposure --op 0.8:3h --op 0.4:2.5h\n  wbv exposure --op 1.1:90min --op 0.3:5h --json\n  wbv exposure --op 0.6:4h --vdv 12.5:30min:4h\n  wbv exposure --summary ploughing/summary.json:5h --summary transport/summary.json:2h"
 )]
 pub struct ExposureArgs {
     /// An operation AW:DURATION (m/s², with h, min or s), e.g. 0.8:3h; repeatable.
-    #[arg(long = "op", value_name = "AW:DURATION", required_unless_present_any = ["vdv", "summaries"], allow_hyphen_values = true)]
+    #[arg(long = "op", value_name = "AW:DURATION", allow_hyphen_values = true, value_parser = op_arg)]
     pub ops: Vec<String>,
     /// A measured condition: the summary.json of `wbv assess --out` (or its `--json` output) and
     /// the hours a day spent in it, FILE:DURATION; repeatable. Combined axis by axis with their
@@ -31,7 +32,7 @@ pub struct ExposureArgs {
     #[arg(long = "summary", value_name = "FILE:DURATION", conflicts_with_all = ["ops", "vdv"])]
     pub summaries: Vec<String>,
     /// A VDV operation VDV:MEASURED:EXPOSURE (m/s^1.75; durations as for --op), e.g. 12.5:30min:4h; repeatable.
-    #[arg(long = "vdv", value_name = "VDV:MEASURED:EXPOSURE", allow_hyphen_values = true)]
+    #[arg(long = "vdv", value_name = "VDV:MEASURED:EXPOSURE", allow_hyphen_values = true, value_parser = vdv_arg)]
     pub vdv: Vec<String>,
     /// Print one JSON object on stdout instead of tables.
     #[arg(long)]
@@ -150,6 +151,16 @@ fn parse_level(text: &str, what: &str) -> Result<f64> {
         bail!("{what} '{t}' is negative");
     }
     Ok(v)
+}
+
+/// `--op` as the argument parser checks it: a malformed operation is a usage error (exit 2).
+fn op_arg(text: &str) -> std::result::Result<String, String> {
+    parse_op(text).map(|_| text.to_string()).map_err(|e| format!("{e:#}"))
+}
+
+/// `--vdv` as the argument parser checks it, as [`op_arg`].
+fn vdv_arg(text: &str) -> std::result::Result<String, String> {
+    parse_vdv(text).map(|_| text.to_string()).map_err(|e| format!("{e:#}"))
 }
 
 /// `AW:DURATION` → operation.

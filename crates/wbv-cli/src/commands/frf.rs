@@ -29,6 +29,7 @@ pub enum Quantity {
 
 /// Frequency response from the road (or the seat) to DOFs and links.
 #[derive(Args)]
+#[command(group(clap::ArgGroup::new("responses").required(true).multiple(true).args(["to", "seat_to_head"])))]
 #[command(
     after_help = "Examples:\n  wbv frf saravanan-half-car --to seat,head\n  wbv frf saravanan-half-car --from front --to body,seat-body --fmax 30 --out frf/\n  wbv frf saravanan-half-car --seat-to-head --json"
 )]

@@ -16,6 +16,7 @@ pub struct PresetsArgs {
 #[derive(Subcommand)]
 enum Action {
     /// Print a preset's TOML.
+    #[command(after_help = "Examples:\n  wbv presets show saravanan-half-car > my-tractor.toml\n  wbv presets show wan-schimmels-4dof   # an occupant part")]
     Show {
         /// Preset name (see `wbv presets`).
         name: String,

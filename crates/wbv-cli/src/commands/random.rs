@@ -40,6 +40,7 @@ pub enum Tracks {
 
 /// The r.m.s. response to an ISO 8608 random road, without a time run.
 #[derive(Args)]
+#[command(group(clap::ArgGroup::new("random_road").required(true).args(["class", "gd"])))]
 #[command(
     after_help = "Examples:\n  wbv random saravanan-half-car --class C --speed 2\n  wbv random saravanan-full-car --class D --speed 3 --tracks independent --method both\n  wbv random my-tractor.toml --gd 2e-4 --speed 4 --json"
 )]

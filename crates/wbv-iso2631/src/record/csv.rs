@@ -258,7 +258,7 @@ pub struct CsvHeader {
 }
 
 fn io_err(file: &str) -> impl Fn(std::io::Error) -> Iso2631Error + '_ {
-    move |e| Iso2631Error::Io { file: file.to_string(), source: e }
+    move |e| Iso2631Error::Io { file: file.to_string(), reason: e }
 }
 
 fn line_too_long(file: &str, line: u64) -> Iso2631Error {
@@ -416,7 +416,7 @@ impl CsvRecord {
                 }
             }
             if picked.is_empty() {
-                return Err(Iso2631Error::UnknownColumn { file, name: "x/y/z (or ax/ay/az); give a mapping such as x=ax,y=ay,z=az".into(), known: known() });
+                return Err(Iso2631Error::NoAxisColumn { file, known: known() });
             }
         } else {
             for (i, (axis, name)) in opts.mapping.iter().enumerate() {

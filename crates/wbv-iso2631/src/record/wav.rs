@@ -51,7 +51,7 @@ impl WavRecord {
     pub fn open(path: &Path, opts: &WavOptions) -> Result<Self, Iso2631Error> {
         let file = path.display().to_string();
         let reader = hound::WavReader::open(path).map_err(|e| match e {
-            hound::Error::IoError(io) if io.kind() != std::io::ErrorKind::UnexpectedEof => Iso2631Error::Io { file: file.clone(), source: io },
+            hound::Error::IoError(io) if io.kind() != std::io::ErrorKind::UnexpectedEof => Iso2631Error::Io { file: file.clone(), reason: io },
             other => Iso2631Error::Format { file: file.clone(), message: format!("not a readable WAV file: {other}") },
         })?;
         let spec = reader.spec();

@@ -86,8 +86,27 @@ pub fn parse_model_with(source: &ModelSource, sets: &[String], swaps: &Swaps) ->
             message,
         }
     })?;
+    assembles(&model, with_sets(&source.name, sets), sets.is_empty().then_some(source.text.as_str()))?;
     record_sets(&mut model, applied);
     Ok(model)
+}
+
+/// A model that validates may still not assemble (a freedom no link restrains, a link that
+/// cannot act along its axis): checked where the file is known, so that the error names it,
+/// and the item's line where `text` is the model's own (no overrides, no parts), instead of
+/// only "model".
+fn assembles(model: &Model, source_name: String, text: Option<&str>) -> Result<()> {
+    match crate::assembly::LinearSystem::assemble(model) {
+        Err(WbvError::Invalid { message, .. }) => {
+            let source_name = match text.and_then(|t| locate(t, &message)) {
+                Some(l) => format!("{source_name}, line {l}"),
+                None => source_name,
+            };
+            Err(WbvError::Invalid { source_name, message })
+        }
+        Err(e) => Err(e),
+        Ok(_) => Ok(()),
+    }
 }
 
 /// The source's name with the overrides applied to it, for errors that may be theirs.
@@ -113,7 +132,9 @@ fn finish(source: &ModelSource, composed: Model, sets: &[String]) -> Result<Mode
     let mut model: Model = toml::Value::Table(table)
         .try_into()
         .map_err(|e: toml::de::Error| WbvError::Parse { source_name: with_sets(&source.name, sets), message: decorate(e.message()) })?;
-    validate::validate(&model).map_err(|message| WbvError::Invalid { source_name: format!("{} (composed from parts)", with_sets(&source.name, sets)), message })?;
+    let name = format!("{} (composed from parts)", with_sets(&source.name, sets));
+    validate::validate(&model).map_err(|message| WbvError::Invalid { source_name: name.clone(), message })?;
+    assembles(&model, name, None)?;
     record_sets(&mut model, applied);
     Ok(model)
 }

@@ -328,6 +328,11 @@ impl Constraint {
             Bound::AtMost(_) => "≤",
             Bound::AtLeast(_) => "≥",
         };
-        format!("{}{at} {op} {} {}", self.metric.name(), self.bound.limit(), self.metric.unit())
+        // A ratio's unit "1" is not written after the number.
+        let unit = match self.metric.unit() {
+            "1" => String::new(),
+            u => format!(" {u}"),
+        };
+        format!("{}{at} {op} {}{unit}", self.metric.name(), self.bound.limit())
     }
 }
