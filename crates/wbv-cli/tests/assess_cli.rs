@@ -345,7 +345,7 @@ fn time_not_uniform() {
         let t = k as f64 / FS + if k >= 700 { 0.0003 } else { 0.0 };
         format!("{t:.4},0.1")
     });
-    refused(&wbv(&["assess", p.to_str().unwrap()]), 1, &["jitter.csv", "not uniform", "jitter 30.00 %", "line 702"]);
+    refused(&wbv(&["assess", p.to_str().unwrap()]), 1, &["jitter.csv", "not uniform", "jitter 30.00 % of the 1.0000 ms step", "line 702"]);
 }
 
 #[test]

@@ -121,8 +121,14 @@ fn help_on_every_verb_has_an_example() {
     assert_eq!(wbv(&["simulate"], d.path()).status.code(), Some(2), "missing MODEL is a usage error");
     assert_eq!(wbv(&["simulate", "x", "--no-such-flag"], d.path()).status.code(), Some(2));
     // What a verb needs besides its model, and a malformed operation, are usage errors too.
-    for args in [&["random", "saravanan-half-car"][..], &["frf", "saravanan-half-car"], &["exposure"], &["exposure", "--op", "0.8"], &["exposure", "--vdv", "12.5:30min"]]
-    {
+    for args in [
+        &["random", "saravanan-half-car"][..],
+        &["frf", "saravanan-half-car"],
+        &["exposure"],
+        &["exposure", "--op", "0.8"],
+        &["exposure", "--vdv", "12.5:30min"],
+        &["exposure", "--summary", "ride/summary.json:3"],
+    ] {
         let o = wbv(args, d.path());
         support::refused(&o, 2, &[]);
     }
@@ -375,4 +381,14 @@ fn an_unrestrained_freedom_names_the_file_and_line() {
         let o = wbv(&[verb, &f], d.path());
         fails_with(&o, &["model.toml, line 5:", "the pitch of body 'body' is restrained by no link"]);
     }
+    // Both tyres under one point of the body: it pitches about that point and carries its
+    // seat (behind it, so the seat moves more than the body's angle in radians). The body is
+    // blamed, not the seat, with the point.
+    let text = "[model]\nname = \"same-point\"\nseat = \"seat\"\n\n[[body]]\nname = \"body\"\nmass = 400.0\npitch_inertia = 500.0\n\n\
+                [[body]]\nname = \"seat\"\nmass = 5.0\n\n[[contact]]\nname = \"front\"\n\n[[contact]]\nname = \"rear\"\nx = -1.3\n\n\
+                [[link]]\nupper = \"seat\"\nlower = \"body\"\nlower_at = { x = -1.5 }\nk = 3000.0\n\n\
+                [[link]]\nupper = \"body\"\nlower = \"front\"\nupper_at = { x = 0.8 }\nk = 1.8e5\n\n\
+                [[link]]\nupper = \"body\"\nlower = \"rear\"\nupper_at = { x = 0.8 }\nk = 1.8e5\n";
+    let f = model_file(d.path(), text);
+    fails_with(&wbv(&["modes", &f], d.path()), &["model.toml, line 6:", "the pitch of body 'body' about x = 0.800 m is restrained by no link"]);
 }

@@ -338,3 +338,28 @@ fn tyre_lift_off_on_a_random_road_is_the_gaussian_tail_of_the_tyre_force() {
     assert!(p > 1e-6 && p < 0.5, "class E at 5 m/s should lift a tyre now and then: {p}");
     assert!((p - want).abs() <= 1e-9 * want, "lift-off {p} vs Φ(−L₀/σ) = {want}");
 }
+
+/// A box whose corner leaves a freedom unrestrained (both tyres under one point of a pitching
+/// body) is a valid spec: reading it checks the corners' fields, not that they assemble. The
+/// search then meets that corner as a candidate that fails (an error, which it scores worst),
+/// while the base and the inside of the box evaluate.
+#[test]
+fn a_corner_that_does_not_assemble_is_a_failed_candidate_not_a_bad_spec() {
+    let d = tempfile::tempdir().unwrap();
+    let model = "[model]\nname = \"pitching\"\nseat = \"seat\"\n\n[[body]]\nname = \"body\"\nmass = 400.0\npitch_inertia = 500.0\n\n\
+                 [[body]]\nname = \"seat\"\nmass = 5.0\n\n[[contact]]\nname = \"front\"\nx = 1.2\n\n[[contact]]\nname = \"rear\"\nx = -1.3\n\n\
+                 [[link]]\nupper = \"seat\"\nlower = \"body\"\nlower_at = { x = -0.3 }\nk = 3000.0\nc = 180.0\n\n\
+                 [[link]]\nname = \"front-tyre\"\nupper = \"body\"\nlower = \"front\"\nupper_at = { x = 1.2 }\nk = 1.8e5\nc = 500.0\n\n\
+                 [[link]]\nname = \"rear-tyre\"\nupper = \"body\"\nlower = \"rear\"\nupper_at = { x = -1.3 }\nk = 1.8e5\nc = 500.0\n";
+    std::fs::write(d.path().join("pitching.toml"), model).unwrap();
+    let spec_text = "model = \"pitching.toml\"\n[[scenario]]\nname = \"paper\"\nroad = \"sine\"\n\
+                     [[variable]]\npath = \"rear-tyre.upper_at.x\"\nmin = -1.3\nmax = 1.2\n\
+                     [[objective]]\nmetric = \"seat_aw\"\n[algorithm]\nkind = \"ga\"\npopulation = 8\ngenerations = 2\nseed = 1\n";
+    let spec = parse_spec("pitching-spec.toml", spec_text, Some(d.path())).unwrap_or_else(|e| panic!("{e}"));
+    let ev = optimize::Evaluator::new(&spec).unwrap();
+    let at = |x: f64| optimize::evaluate(&spec, &ev, &[x]);
+    assert!(at(-1.3).unwrap().objectives[0].is_finite(), "the base");
+    assert!(at(0.0).unwrap().objectives[0].is_finite(), "inside the box");
+    let corner = at(1.2).expect_err("both tyres under x = 1.2: the pitch is free");
+    assert!(corner.to_string().contains("no elastic path"), "{corner}");
+}

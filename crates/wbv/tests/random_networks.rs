@@ -79,15 +79,16 @@ fn networks_found_at_the_edge_keep_their_invariants() {
 /// Every invariant of an assembled network, and that nothing panics.
 fn invariants_hold(text: &str) -> Result<(), TestCaseError> {
     {
-        let model = parse_model(&ModelSource { name: "random".into(), text: text.to_string() }, &[]).unwrap();
-        let sys = match LinearSystem::assemble(&model) {
-            Ok(s) => s,
-            // A random network may leave a rotation free; that must be an error, not a panic.
+        // A random network may leave a rotation free: reading it is then an error (the file
+        // is checked to assemble), not a panic.
+        let model = match parse_model(&ModelSource { name: "random".into(), text: text.to_string() }, &[]) {
+            Ok(m) => m,
             Err(e) => {
-                prop_assert!(e.to_string().contains("no elastic path"));
+                prop_assert!(e.to_string().contains("no elastic path"), "{e}");
                 return Ok(());
             }
         };
+        let sys = LinearSystem::assemble(&model).map_err(|e| TestCaseError::fail(format!("read, but does not assemble: {e}")))?;
         let n = sys.n();
         for m in [&sys.m, &sys.c, &sys.k] {
             prop_assert!((m - m.transpose()).amax() <= 1e-12 * m.amax().max(1.0));

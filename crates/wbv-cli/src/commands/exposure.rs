@@ -24,16 +24,16 @@ use wbv_iso2631::exposure::{self, format_hours, Operation, VdvOperation};
 )]
 pub struct ExposureArgs {
     /// An operation AW:DURATION (m/s², with h, min or s), e.g. 0.8:3h; repeatable.
-    #[arg(long = "op", value_name = "AW:DURATION", allow_hyphen_values = true, value_parser = op_arg)]
-    pub ops: Vec<String>,
+    #[arg(long = "op", value_name = "AW:DURATION", allow_hyphen_values = true, value_parser = parse_op)]
+    pub ops: Vec<Operation>,
     /// A measured condition: the summary.json of `wbv assess --out` (or its `--json` output) and
     /// the hours a day spent in it, FILE:DURATION; repeatable. Combined axis by axis with their
     /// k factors, then judged as one day.
-    #[arg(long = "summary", value_name = "FILE:DURATION", conflicts_with_all = ["ops", "vdv"])]
-    pub summaries: Vec<String>,
+    #[arg(long = "summary", value_name = "FILE:DURATION", conflicts_with_all = ["ops", "vdv"], value_parser = parse_summary_arg)]
+    pub summaries: Vec<(String, f64)>,
     /// A VDV operation VDV:MEASURED:EXPOSURE (m/s^1.75; durations as for --op), e.g. 12.5:30min:4h; repeatable.
-    #[arg(long = "vdv", value_name = "VDV:MEASURED:EXPOSURE", allow_hyphen_values = true, value_parser = vdv_arg)]
-    pub vdv: Vec<String>,
+    #[arg(long = "vdv", value_name = "VDV:MEASURED:EXPOSURE", allow_hyphen_values = true, value_parser = parse_vdv)]
+    pub vdv: Vec<VdvOperation>,
     /// Print one JSON object on stdout instead of tables.
     #[arg(long)]
     pub json: bool,
@@ -153,41 +153,43 @@ fn parse_level(text: &str, what: &str) -> Result<f64> {
     Ok(v)
 }
 
-/// `--op` as the argument parser checks it: a malformed operation is a usage error (exit 2).
-fn op_arg(text: &str) -> std::result::Result<String, String> {
-    parse_op(text).map(|_| text.to_string()).map_err(|e| format!("{e:#}"))
-}
-
-/// `--vdv` as the argument parser checks it, as [`op_arg`].
-fn vdv_arg(text: &str) -> std::result::Result<String, String> {
-    parse_vdv(text).map(|_| text.to_string()).map_err(|e| format!("{e:#}"))
-}
-
-/// `AW:DURATION` → operation.
-pub fn parse_op(text: &str) -> Result<Operation> {
-    let ctx = || format!("--op '{text}' (expected AW:DURATION, e.g. 0.8:3h; a_w in m/s², duration in h, min or s)");
-    let Some((a, d)) = text.split_once(':') else {
-        bail!("{}: no ':' between level and duration", ctx());
+/// `AW:DURATION` → operation: the argument parser's reading of `--op`, so that a malformed one
+/// is a usage error (exit 2). Its message follows clap's "invalid value '…' for '--op'".
+fn parse_op(text: &str) -> std::result::Result<Operation, String> {
+    let read = || -> Result<Operation> {
+        let Some((a, d)) = text.split_once(':') else {
+            bail!("no ':' between level and duration");
+        };
+        Ok(Operation::new(parse_level(a, "level")?, parse_duration(d)?)?)
     };
-    let aw = parse_level(a, "level").with_context(ctx)?;
-    let duration_s = parse_duration(d).with_context(ctx)?;
-    Operation::new(aw, duration_s).with_context(ctx)
+    read().map_err(|e| format!("{e:#} (expected AW:DURATION, e.g. 0.8:3h; a_w in m/s², duration in h, min or s)"))
 }
 
-/// `VDV:MEASURED:EXPOSURE` → VDV operation.
-pub fn parse_vdv(text: &str) -> Result<VdvOperation> {
-    let ctx = || format!("--vdv '{text}' (expected VDV:MEASURED:EXPOSURE, e.g. 12.5:30min:4h; VDV in m/s^1.75)");
-    let parts: Vec<&str> = text.split(':').collect();
-    if parts.len() != 3 {
-        bail!("{}: {} field(s) where 3 are needed", ctx(), parts.len());
-    }
-    let vdv = parse_level(parts[0], "VDV").with_context(ctx)?;
-    let measured_s = parse_duration(parts[1]).with_context(ctx)?;
-    let exposure_s = parse_duration(parts[2]).with_context(ctx)?;
-    if measured_s <= 0.0 {
-        bail!("{}: the measurement duration must be more than 0", ctx());
-    }
-    Ok(VdvOperation { vdv, measured_s, exposure_s })
+/// `VDV:MEASURED:EXPOSURE` → VDV operation, read by the argument parser as [`parse_op`].
+fn parse_vdv(text: &str) -> std::result::Result<VdvOperation, String> {
+    let read = || -> Result<VdvOperation> {
+        let parts: Vec<&str> = text.split(':').collect();
+        if parts.len() != 3 {
+            bail!("{} field(s) where 3 are needed", parts.len());
+        }
+        let (vdv, measured_s, exposure_s) = (parse_level(parts[0], "VDV")?, parse_duration(parts[1])?, parse_duration(parts[2])?);
+        if measured_s <= 0.0 {
+            bail!("the measurement duration must be more than 0");
+        }
+        Ok(VdvOperation { vdv, measured_s, exposure_s })
+    };
+    read().map_err(|e| format!("{e:#} (expected VDV:MEASURED:EXPOSURE, e.g. 12.5:30min:4h; VDV in m/s^1.75)"))
+}
+
+/// `FILE:DURATION` of `--summary`, its form checked by the argument parser as [`parse_op`] (the
+/// file is read later): the file and the daily duration, s.
+fn parse_summary_arg(text: &str) -> std::result::Result<(String, f64), String> {
+    let expected = "(expected FILE:DURATION, e.g. ride/summary.json:5h)";
+    let Some((file, d)) = text.rsplit_once(':') else {
+        return Err(format!("no ':' between the file and the hours a day {expected}"));
+    };
+    let duration_s = parse_duration(d).map_err(|e| format!("{e:#} {expected}"))?;
+    Ok((file.to_string(), duration_s))
 }
 
 /// "after 3 h 10 min" / "never" / "not within a 24 h day".
@@ -203,8 +205,7 @@ fn after(h: f64) -> String {
 
 /// Combines the operations.
 pub fn combine(args: &ExposureArgs) -> Result<Summary> {
-    let ops: Vec<Operation> = args.ops.iter().map(|o| parse_op(o)).collect::<Result<_>>()?;
-    let vops: Vec<VdvOperation> = args.vdv.iter().map(|o| parse_vdv(o)).collect::<Result<_>>()?;
+    let (ops, vops) = (&args.ops, &args.vdv);
     let total_s: f64 = ops.iter().map(|o| o.duration_s).sum();
     if total_s > 24.0 * 3600.0 {
         bail!("--op: the operations add up to {:.2} h, more than a 24 h day", total_s / 3600.0);
@@ -224,7 +225,7 @@ pub fn combine(args: &ExposureArgs) -> Result<Summary> {
     let (a8, equivalent_aw, hta, htl) = if ops.is_empty() {
         (None, None, None, None)
     } else {
-        let a8 = exposure::a8_checked(&ops)?;
+        let a8 = exposure::a8_checked(ops)?;
         let eq = if total_s > 0.0 { (energy / total_s).sqrt() } else { 0.0 };
         let hta = exposure::hours_to_reach_a8(eq, exposure::ACTION_A8);
         let htl = exposure::hours_to_reach_a8(eq, exposure::LIMIT_A8);
@@ -254,7 +255,7 @@ pub fn combine(args: &ExposureArgs) -> Result<Summary> {
         if total_exp > 24.0 * 3600.0 {
             bail!("--vdv: the exposures add up to {:.2} h, more than a 24 h day", total_exp / 3600.0);
         }
-        let day = exposure::vdv_day(&vops)?;
+        let day = exposure::vdv_day(vops)?;
         let operations = vops
             .iter()
             .map(|o| Ok(VdvOperationSummary { vdv: o.vdv, measured_s: o.measured_s, exposure_s: o.exposure_s, vdv_exposure: exposure::vdv_day(&[*o])? }))
@@ -392,13 +393,8 @@ struct SummaryAxis {
     vdv: f64,
 }
 
-/// `FILE:DURATION` → one condition of the day (the duration is after the last ':').
-fn read_summary(text: &str) -> Result<(wbv_iso2631::assessment::DayPart, String, String)> {
-    let ctx = || format!("--summary '{text}' (expected FILE:DURATION, e.g. ride/summary.json:5h)");
-    let Some((file, d)) = text.rsplit_once(':') else {
-        bail!("{}: no ':' between the file and the hours a day", ctx());
-    };
-    let duration_s = parse_duration(d).with_context(ctx)?;
+/// One condition of the day: the summary `file` and its daily `duration_s`, s.
+fn read_summary(file: &str, duration_s: f64) -> Result<(wbv_iso2631::assessment::DayPart, String, String)> {
     let body = std::fs::read_to_string(file).with_context(|| format!("--summary: cannot read {file}"))?;
     let s: SummaryFile = serde_json::from_str(&body).with_context(|| format!("{file}: not the summary of `wbv assess` (summary.json or its --json output)"))?;
     let mut axes = Vec::new();
@@ -413,8 +409,8 @@ fn read_summary(text: &str) -> Result<(wbv_iso2631::assessment::DayPart, String,
 pub fn combine_summaries(args: &ExposureArgs) -> Result<wbv_iso2631::Assessment> {
     let mut parts = Vec::new();
     let mut place: Option<(String, String)> = None;
-    for t in &args.summaries {
-        let (part, position, purpose) = read_summary(t)?;
+    for (file, duration_s) in &args.summaries {
+        let (part, position, purpose) = read_summary(file, *duration_s)?;
         match &place {
             Some((p, q)) if *p != position || *q != purpose => {
                 bail!(

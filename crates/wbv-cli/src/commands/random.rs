@@ -48,7 +48,7 @@ pub struct RandomArgs {
     #[command(flatten)]
     pub model: super::ModelArgs,
     /// ISO 8608 class A–H (geometric mean Gd(n0) of the class).
-    #[arg(long, value_name = "A-H", conflicts_with = "gd")]
+    #[arg(long, value_name = "A-H")]
     pub class: Option<String>,
     /// Explicit Gd(n0) at n0 = 0.1 cycles/m, m³.
     #[arg(long, value_name = "M3")]
@@ -107,7 +107,8 @@ struct Report {
     /// The ISO 2631 assessment of the seat (docs/assessment.md), from seat_axes; its findings of
     /// kind `model` say where the linear answer stops holding.
     iso2631: Option<wbv_iso2631::Assessment>,
-    /// What a part swap replaced (`--vehicle/--seat/--occupant/--mount`); absent without one.
+    /// What a part swap replaced (`--vehicle/--seat/--occupant/--mount`), which seat axes are
+    /// judged and why, the method's remarks; absent when there is none of these.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     notes: Vec<String>,
     /// Whether the linear answer holds, from the Gaussian r.m.s. of every tyre force and
@@ -123,6 +124,8 @@ pub fn run(args: &RandomArgs) -> Result<()> {
     let profile = match (&args.class, args.gd) {
         (Some(c), None) => Iso8608::class(c.parse::<RoadClass>()?),
         (None, Some(gd)) => Iso8608 { gd_n0_m3: gd, ..Iso8608::class(RoadClass::A) },
+        // The argument parser's group asks for exactly one; kept for a caller that builds the
+        // arguments itself.
         _ => bail!("give the road as --class A–H or --gd Gd(n0) in m³"),
     };
     profile.check()?;

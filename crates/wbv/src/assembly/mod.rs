@@ -385,7 +385,7 @@ impl LinearSystem {
             seat_axes,
         };
         sys.tidy_symbols();
-        sys.check_grounded()?;
+        sys.check_grounded(model)?;
         Ok(sys)
     }
 
@@ -448,8 +448,12 @@ impl LinearSystem {
         self.dofs.iter().find(|d| d.body == dof.body && d.kind == DofKind::Heave).map(|d| d.name.clone()).unwrap_or_default()
     }
 
-    /// A singular K means a free rigid-body motion; name the DOF that moves most in it.
-    fn check_grounded(&self) -> Result<()> {
+    /// A singular K means a free rigid-body motion. It is blamed on the lowest body that moves
+    /// in it (fewest links from the road), since the bodies above only ride along; on that
+    /// body, on a rotation if one takes part, since a heave with a pitch is a pitch about
+    /// another point, which the message gives. (The largest component alone would compare
+    /// metres with radians, and blame a seat carried by a pitching body.)
+    fn check_grounded(&self, model: &Model) -> Result<()> {
         let scale = self.k.amax().max(f64::MIN_POSITIVE);
         let eig = nalgebra::SymmetricEigen::new(self.k.clone() / scale);
         let (imin, &lmin) = eig.eigenvalues.iter().enumerate().min_by(|a, b| a.1.total_cmp(b.1)).expect("at least one DOF");
@@ -457,8 +461,22 @@ impl LinearSystem {
             return Ok(());
         }
         let v = eig.eigenvectors.column(imin);
-        let free = &self.dofs[v.iamax()];
-        let freedom = match free.kind {
+        // The DOFs that take part (the largest alone where the vector is degenerate).
+        let mut moving: Vec<usize> = (0..self.dofs.len()).filter(|&i| v[i].abs() >= 0.1 * v.amax()).collect();
+        if moving.is_empty() {
+            moving.push(v.iamax());
+        }
+        let depth = body_depths(model);
+        let body = moving.iter().map(|&i| self.dofs[i].body).min_by_key(|&b| depth[b]).unwrap_or(self.dofs[moving[0]].body);
+        let on_body: Vec<usize> = moving.iter().copied().filter(|&i| self.dofs[i].body == body).collect();
+        let largest = |dofs: &mut dyn Iterator<Item = usize>| dofs.max_by(|&a, &b| v[a].abs().total_cmp(&v[b].abs()));
+        let free =
+            largest(&mut on_body.iter().copied().filter(|&i| self.dofs[i].kind.is_rotation())).or_else(|| largest(&mut on_body.iter().copied())).unwrap_or(moving[0]);
+        let heave = on_body.iter().copied().find(|&i| self.dofs[i].kind == DofKind::Heave).map_or(0.0, |i| v[i]);
+        let f = &self.dofs[free];
+        // A point (x, y) of the body moves by z − x·θ + y·φ: it is still at x = z/θ (pitch) or
+        // y = −z/φ (roll).
+        let freedom = match f.kind {
             DofKind::Heave => "heave",
             DofKind::Pitch => "pitch",
             DofKind::Roll => "roll",
@@ -466,16 +484,45 @@ impl LinearSystem {
             DofKind::Sway => "sway (lateral)",
             DofKind::Yaw => "yaw",
         };
+        let about = match f.kind {
+            DofKind::Pitch if heave != 0.0 => format!(" about x = {:.3} m", heave / v[free]),
+            DofKind::Roll if heave != 0.0 => format!(" about y = {:.3} m", -heave / v[free]),
+            _ => String::new(),
+        };
         Err(WbvError::Invalid {
             source_name: "model".into(),
             message: format!(
-                "the {freedom} of body '{}' is restrained by no link: DOF '{}' has no elastic path to the road (the stiffness matrix is singular); \
+                "the {freedom} of body '{}'{about} is restrained by no link: DOF '{}' has no elastic path to the road (the stiffness matrix is singular); \
                  add a link along that freedom, or for a rotation attach links at different positions",
-                self.model_body_name(free),
-                free.name
+                self.model_body_name(f),
+                f.name
             ),
         })
     }
+}
+
+/// Each body's number of links from the road (1: on a contact), by the links' lower ends;
+/// `usize::MAX` for a body no chain of links reaches.
+fn body_depths(model: &Model) -> Vec<usize> {
+    let mut depth = vec![usize::MAX; model.bodies.len()];
+    let mut changed = true;
+    while changed {
+        changed = false;
+        for l in &model.links {
+            let below = match model.lower_end(l) {
+                Some(LowerEnd::Contact(_)) => 0,
+                Some(LowerEnd::Body(b)) if depth[b] != usize::MAX => depth[b],
+                _ => continue,
+            };
+            if let Some(u) = model.body_index(&l.upper) {
+                if below + 1 < depth[u] {
+                    depth[u] = below + 1;
+                    changed = true;
+                }
+            }
+        }
+    }
+    depth
 }
 
 /// `k_s` with `owner` → `k_{s,owner}`; `k_{s}` → `k_{s,owner}`; `k` → `k_{owner}`.

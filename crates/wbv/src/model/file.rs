@@ -1,4 +1,5 @@
-//! Reading model files: TOML text → overrides applied → [`Model`] → validated.
+//! Reading model files: TOML text → overrides applied → [`Model`] → validated → assembled once,
+//! so that a model that cannot be assembled is refused naming its file.
 
 use super::parts::{self, Parts, Swaps};
 use super::{overrides, validate, Model};
@@ -14,14 +15,14 @@ pub struct ModelSource {
     pub text: String,
 }
 
-/// Reads a model file, applies `--set` overrides and validates it.
+/// Reads a model file, applies `--set` overrides, validates it and checks that it assembles.
 pub fn load_model(path: &Path, sets: &[String]) -> Result<Model> {
     let text = std::fs::read_to_string(path).map_err(|e| WbvError::Unreadable { path: path.display().to_string(), reason: e.to_string() })?;
     parse_model(&ModelSource { name: path.display().to_string(), text }, sets)
 }
 
-/// Parses model TOML, applies `--set PATH=VALUE` overrides and validates the result. A parts
-/// file (with `[parts]`) is composed first ([`parts`]).
+/// Parses model TOML, applies `--set PATH=VALUE` overrides, validates the result and checks
+/// that it assembles. A parts file (with `[parts]`) is composed first ([`parts`]).
 pub fn parse_model(source: &ModelSource, sets: &[String]) -> Result<Model> {
     parse_model_with(source, sets, &Swaps::default())
 }
@@ -35,6 +36,17 @@ fn source_dir(source: &ModelSource) -> Option<std::path::PathBuf> {
 /// As [`parse_model`], replacing parts first: in a parts file, its `[parts]` entries; in a flat
 /// model, the parts found by [`parts::split`]. Overrides apply to the composed model.
 pub fn parse_model_with(source: &ModelSource, sets: &[String], swaps: &Swaps) -> Result<Model> {
+    parse(source, sets, swaps, true)
+}
+
+/// As [`parse_model_with`] without the check that the model assembles: for the optimiser's
+/// probes of its bounds, where a candidate that cannot be assembled (two attachment points
+/// that meet at a corner) is one the search penalises, not a fault of the spec.
+pub(crate) fn parse_model_unassembled(source: &ModelSource, sets: &[String], swaps: &Swaps) -> Result<Model> {
+    parse(source, sets, swaps, false)
+}
+
+fn parse(source: &ModelSource, sets: &[String], swaps: &Swaps, assemble: bool) -> Result<Model> {
     let mut table: toml::Table = toml::from_str(&source.text).map_err(|e| parse_error(source, &e))?;
     let invalid = |e: WbvError| match e {
         WbvError::Invalid { message, .. } => WbvError::Invalid { source_name: source.name.clone(), message },
@@ -61,12 +73,13 @@ pub fn parse_model_with(source: &ModelSource, sets: &[String], swaps: &Swaps) ->
             toml::Value::Table(table).try_into().map_err(|e: toml::de::Error| WbvError::Parse { source_name: source.name.clone(), message: decorate(e.message()) })?;
         let mut composed = parts::compose_parts(&p, own, source_dir(source).as_deref()).map_err(invalid)?;
         composed.model.notes.splice(0..0, replaced);
-        return finish(source, composed, sets);
+        return finish(source, composed, sets, assemble);
     }
     if !swaps.is_empty() {
-        let flat = parse_model_with(source, &[], &Swaps::default())?;
+        // Only the composed model need assemble.
+        let flat = parse(source, &[], &Swaps::default(), false)?;
         let composed = parts::swap(&flat, swaps, source_dir(source).as_deref()).map_err(invalid)?;
-        return finish(source, composed, sets);
+        return finish(source, composed, sets, assemble);
     }
     let applied = sets.iter().map(|set| overrides::apply(&mut table, set)).collect::<Result<Vec<_>>>()?;
     // Re-serialising loses spans, so schema errors are first checked on the original text
@@ -86,7 +99,9 @@ pub fn parse_model_with(source: &ModelSource, sets: &[String], swaps: &Swaps) ->
             message,
         }
     })?;
-    assembles(&model, with_sets(&source.name, sets), sets.is_empty().then_some(source.text.as_str()))?;
+    if assemble {
+        assembles(&model, with_sets(&source.name, sets), sets.is_empty().then_some(source.text.as_str()))?;
+    }
     record_sets(&mut model, applied);
     Ok(model)
 }
@@ -126,7 +141,7 @@ fn record_sets(model: &mut Model, applied: Vec<String>) {
 }
 
 /// Overrides and validation of a composed model (no lines to point at: it has no text).
-fn finish(source: &ModelSource, composed: Model, sets: &[String]) -> Result<Model> {
+fn finish(source: &ModelSource, composed: Model, sets: &[String], assemble: bool) -> Result<Model> {
     let mut table = toml::Table::try_from(&composed).map_err(|e| WbvError::Parse { source_name: source.name.clone(), message: e.to_string() })?;
     let applied = sets.iter().map(|set| overrides::apply(&mut table, set)).collect::<Result<Vec<_>>>()?;
     let mut model: Model = toml::Value::Table(table)
@@ -134,7 +149,9 @@ fn finish(source: &ModelSource, composed: Model, sets: &[String]) -> Result<Mode
         .map_err(|e: toml::de::Error| WbvError::Parse { source_name: with_sets(&source.name, sets), message: decorate(e.message()) })?;
     let name = format!("{} (composed from parts)", with_sets(&source.name, sets));
     validate::validate(&model).map_err(|message| WbvError::Invalid { source_name: name.clone(), message })?;
-    assembles(&model, name, None)?;
+    if assemble {
+        assembles(&model, name, None)?;
+    }
     record_sets(&mut model, applied);
     Ok(model)
 }

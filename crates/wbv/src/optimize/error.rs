@@ -89,10 +89,12 @@ pub enum OptimizeError {
     },
 
     /// The seat test of the candidate's seat part failed.
+    // The cause is said in the message, not also as a source: a chain of causes would print it
+    // twice.
     #[error("seat test of the candidate's seat part: {0}")]
-    SeatTest(#[source] Box<crate::seat_test::SeatTestError>),
+    SeatTest(Box<crate::seat_test::SeatTestError>),
 
     /// The base model itself cannot be evaluated.
     #[error("the base model cannot be evaluated: {0}")]
-    Base(#[source] Box<crate::error::WbvError>),
+    Base(Box<crate::error::WbvError>),
 }

@@ -213,8 +213,8 @@ impl Evaluator {
             .iter()
             .map(|v| Target::resolve(&spec.base, &v.path).ok_or_else(|| OptimizeError::NotAModelNumber { path: v.path.clone() }.into()))
             .collect::<Result<Vec<_>>>()?;
-        // A base that cannot be planned (it fails to assemble) leaves each candidate to plan
-        // its own, and to report the error.
+        // A parsed spec's base assembles (it is checked when read); one made in code may not,
+        // and then each candidate plans its own and reports the error.
         let base_sys = LinearSystem::assemble(&spec.base).ok();
         let plans = spec
             .scenarios

@@ -127,6 +127,14 @@ impl Metric {
         }
     }
 
+    /// `value` and its unit, for a label or a message: `0.025 m`; a ratio (unit 1) bare.
+    pub fn with_unit(self, value: f64) -> String {
+        match self.unit() {
+            "1" => format!("{value}"),
+            u => format!("{value} {u}"),
+        }
+    }
+
     /// SI unit.
     pub fn unit(self) -> &'static str {
         match self {
@@ -328,11 +336,20 @@ impl Constraint {
             Bound::AtMost(_) => "≤",
             Bound::AtLeast(_) => "≥",
         };
-        // A ratio's unit "1" is not written after the number.
-        let unit = match self.metric.unit() {
-            "1" => String::new(),
-            u => format!(" {u}"),
-        };
-        format!("{}{at} {op} {}{unit}", self.metric.name(), self.bound.limit())
+        format!("{}{at} {op} {}", self.metric.name(), self.metric.with_unit(self.bound.limit()))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A bound's label carries the metric's unit, except a ratio's "1".
+    #[test]
+    fn a_label_gives_the_unit_but_not_a_ratios_one() {
+        let c = |metric, bound| Constraint { metric, scenario: None, bound };
+        assert_eq!(c(Metric::SeatTravelRms, Bound::AtMost(0.025)).label(&[]), "seat_travel_rms ≤ 0.025 m");
+        assert_eq!(c(Metric::DampingTransmissibility, Bound::AtMost(2.0)).label(&[]), "damping_transmissibility ≤ 2");
+        assert_eq!(Metric::SeatFactor.with_unit(0.8), "0.8");
     }
 }

@@ -45,7 +45,7 @@ use super::objective::{Bound, Constraint, Metric, Objective};
 use super::operators::Variation;
 use super::search::{Settings, MIN_GENERATIONS, MIN_POPULATION};
 use crate::error::{Result, WbvError};
-use crate::model::{parse_model_with, Model, ModelSource, Swaps};
+use crate::model::{file::parse_model_unassembled, parse_model_with, Model, ModelSource, Swaps};
 use crate::road::{RoadDefaults, RoadSpec, SineSpec};
 use crate::seat_test::InputClass;
 use serde::Deserialize;
@@ -468,12 +468,15 @@ fn constraints(file: &SpecFile, names: &[String], at: &At) -> Result<Vec<Constra
             (None, Some(x)) => ("min", Bound::AtLeast(x)),
             (Some(_), Some(_)) => return Err(at.err("min", format!("{what}: give max or min, not both (write two [[constraint]]s for a range)"))),
             (None, None) => {
-                return Err(at.err(&format!("\"{}\"", c.metric), format!("{what}: give max = … (an upper limit) or min = … (a lower limit), in {}", metric.unit())))
+                return Err(at.err(
+                    &format!("\"{}\"", c.metric),
+                    format!("{what}: give max = … (an upper limit) or min = … (a lower limit), in {}", if metric.unit() == "1" { "1 (a ratio)" } else { metric.unit() }),
+                ))
             }
         };
         let limit = bound.limit();
         if !(limit.is_finite() && limit > 0.0) {
-            return Err(at.err(field, format!("{what}: {field} must be positive and finite, got {limit} {}", metric.unit())));
+            return Err(at.err(field, format!("{what}: {field} must be positive and finite, got {}", metric.with_unit(limit))));
         }
         constraints.push(Constraint { metric, scenario: scenario_ref(&c.scenario, &what, names, at)?, bound });
     }
@@ -560,7 +563,9 @@ fn scenario(s: &ScenarioFile, i: usize, names: &[String], at: &At) -> Result<Sce
 
 /// The design variables (at least one): each path must exist, bounds must be ordered and
 /// finite, and the model must be valid at both corners of the box (every field's validity is
-/// an interval, so the whole box is then valid).
+/// an interval, so the whole box is then valid). Valid, not assembled: a candidate whose
+/// links leave a freedom unrestrained (attachment points that meet) is penalised by the
+/// search, so the box may hold some.
 fn variables(file: &SpecFile, base: &Base, at: &At, swaps: &Swaps) -> Result<Vec<Variable>> {
     if file.variables.is_empty() {
         return Err(at.err("", "no design variable: add a [[variable]] with path (e.g. \"seat-body.k\"), min and max".into()));
@@ -571,7 +576,8 @@ fn variables(file: &SpecFile, base: &Base, at: &At, swaps: &Swaps) -> Result<Vec
     }
     for corner in ["min", "max"] {
         let sets: Vec<String> = file.set.iter().cloned().chain(variables.iter().map(|v| format!("{}={}", v.path, if corner == "min" { v.min } else { v.max }))).collect();
-        parse_model_with(&base.source, &sets, swaps).map_err(|e| at.err("", format!("the design variables at their {corner} bounds make an invalid model: {e}")))?;
+        parse_model_unassembled(&base.source, &sets, swaps)
+            .map_err(|e| at.err("", format!("the design variables at their {corner} bounds make an invalid model: {e}")))?;
     }
     Ok(variables)
 }
@@ -593,7 +599,7 @@ fn variable(v: &VariableFile, earlier: &[Variable], file: &SpecFile, base: &Base
         return Err(at.err(&here, format!("{what}: given twice")));
     }
     let probe: Vec<String> = file.set.iter().cloned().chain([format!("{}={}", v.path, v.min)]).collect();
-    parse_model_with(&base.source, &probe, swaps).map_err(|e| at.err(&here, format!("{what}: {e}")))?;
+    parse_model_unassembled(&base.source, &probe, swaps).map_err(|e| at.err(&here, format!("{what}: {e}")))?;
     if crate::model::number::Target::resolve(&base.model, &v.path).is_none() {
         return Err(at.err(
             &here,
