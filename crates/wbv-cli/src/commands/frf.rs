@@ -122,11 +122,6 @@ pub fn compute(args: &FrfArgs) -> Result<FrfSummary> {
     if args.points < 2 {
         bail!("--points must be at least 2, got {}", args.points);
     }
-    // The argument parser's group asks for one of them; kept for a caller that builds the
-    // arguments itself.
-    if args.to.is_empty() && !args.seat_to_head {
-        bail!("say what to compute: --to DOF[,DOF…] (or link names), and/or --seat-to-head");
-    }
     let model = args.model.resolve()?;
     let f = log_grid(args.fmin, args.fmax, args.points)?;
     let sys = LinearSystem::assemble(&model)?;

@@ -124,8 +124,7 @@ pub fn run(args: &RandomArgs) -> Result<()> {
     let profile = match (&args.class, args.gd) {
         (Some(c), None) => Iso8608::class(c.parse::<RoadClass>()?),
         (None, Some(gd)) => Iso8608 { gd_n0_m3: gd, ..Iso8608::class(RoadClass::A) },
-        // The argument parser's group asks for exactly one; kept for a caller that builds the
-        // arguments itself.
+        // The argument parser's group lets exactly one through; this arm only completes the match.
         _ => bail!("give the road as --class A–H or --gd Gd(n0) in m³"),
     };
     profile.check()?;

@@ -449,7 +449,7 @@ impl LinearSystem {
     }
 
     /// A singular K means a free rigid-body motion. It is blamed on the lowest body that moves
-    /// in it (fewest links from the road), since the bodies above only ride along; on that
+    /// in it (one that rests on no other moving body), since the bodies above only ride along; on that
     /// body, on a rotation if one takes part, since a heave with a pitch is a pitch about
     /// another point, which the message gives. (The largest component alone would compare
     /// metres with radians, and blame a seat carried by a pitching body.)
@@ -466,8 +466,14 @@ impl LinearSystem {
         if moving.is_empty() {
             moving.push(v.iamax());
         }
-        let depth = body_depths(model);
-        let body = moving.iter().map(|&i| self.dofs[i].body).min_by_key(|&b| depth[b]).unwrap_or(self.dofs[moving[0]].body);
+        // The lowest: a moving body that rests on no other moving body.
+        let name = |b: usize| model.bodies[b].name.as_str();
+        let moves = |b: usize| moving.iter().any(|&i| self.dofs[i].body == b);
+        let body = moving
+            .iter()
+            .map(|&i| self.dofs[i].body)
+            .find(|&b| !model.bodies_below(name(b)).iter().any(|n| model.body_index(n).is_some_and(moves)))
+            .unwrap_or(self.dofs[moving[0]].body);
         let on_body: Vec<usize> = moving.iter().copied().filter(|&i| self.dofs[i].body == body).collect();
         let largest = |dofs: &mut dyn Iterator<Item = usize>| dofs.max_by(|&a, &b| v[a].abs().total_cmp(&v[b].abs()));
         let free =
@@ -499,30 +505,6 @@ impl LinearSystem {
             ),
         })
     }
-}
-
-/// Each body's number of links from the road (1: on a contact), by the links' lower ends;
-/// `usize::MAX` for a body no chain of links reaches.
-fn body_depths(model: &Model) -> Vec<usize> {
-    let mut depth = vec![usize::MAX; model.bodies.len()];
-    let mut changed = true;
-    while changed {
-        changed = false;
-        for l in &model.links {
-            let below = match model.lower_end(l) {
-                Some(LowerEnd::Contact(_)) => 0,
-                Some(LowerEnd::Body(b)) if depth[b] != usize::MAX => depth[b],
-                _ => continue,
-            };
-            if let Some(u) = model.body_index(&l.upper) {
-                if below + 1 < depth[u] {
-                    depth[u] = below + 1;
-                    changed = true;
-                }
-            }
-        }
-    }
-    depth
 }
 
 /// `k_s` with `owner` → `k_{s,owner}`; `k_{s}` → `k_{s,owner}`; `k` → `k_{owner}`.

@@ -417,17 +417,31 @@ impl Model {
     /// The bodies resting on `body`, directly or through others (each link's upper body,
     /// followed upward from `body`), in the order reached: for the seat, its occupant.
     pub fn bodies_above(&self, body: &str) -> Vec<String> {
-        let mut above: Vec<String> = Vec::new();
-        let mut frontier = vec![body.to_string()];
+        self.linked_from(body, |l| (l.lower.as_str(), Some(l.upper.as_str())))
+    }
+
+    /// The bodies `body` rests on, directly or through others (each link's lower end where it
+    /// is a body, followed downward), its own supports first: for the seat, the vehicle under it.
+    pub fn bodies_below(&self, body: &str) -> Vec<String> {
+        self.linked_from(body, |l| (l.upper.as_str(), self.body_index(&l.lower).map(|_| l.lower.as_str())))
+    }
+
+    /// The bodies reached from `from` along the links, each link read by `step` as (the end it
+    /// is entered from, the body it leads to, if any).
+    fn linked_from<'a>(&'a self, from: &str, step: impl Fn(&'a Link) -> (&'a str, Option<&'a str>)) -> Vec<String> {
+        let mut found: Vec<String> = Vec::new();
+        let mut frontier = vec![from.to_string()];
         while let Some(b) = frontier.pop() {
             for l in &self.links {
-                if l.lower == b && l.upper != body && !above.contains(&l.upper) {
-                    above.push(l.upper.clone());
-                    frontier.push(l.upper.clone());
+                if let (at, Some(next)) = step(l) {
+                    if at == b && next != from && !found.iter().any(|f| f == next) {
+                        found.push(next.to_string());
+                        frontier.push(next.to_string());
+                    }
                 }
             }
         }
-        above
+        found
     }
 
     /// Whether any link is unilateral or has end-stops: the model has a nonlinear behaviour

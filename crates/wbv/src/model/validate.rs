@@ -135,8 +135,8 @@ pub(super) fn validate(m: &Model) -> Result<(), String> {
         let Some(seat) = m.seat_body() else {
             return Err("model.seat_point is given but the model has no seat body (model.seat, or a body named 'seat')".into());
         };
-        let below = bodies_below(m, seat);
-        if !below.contains(&p.body.as_str()) {
+        let below = m.bodies_below(seat);
+        if !below.contains(&p.body) {
             return Err(format!(
                 "model.seat_point body '{}' is not on the vehicle under the seat '{seat}'{}",
                 p.body,
@@ -145,24 +145,6 @@ pub(super) fn validate(m: &Model) -> Result<(), String> {
         }
     }
     Ok(())
-}
-
-/// The bodies reached from `seat` by going down its links, nearest first.
-fn bodies_below<'a>(m: &'a Model, seat: &str) -> Vec<&'a str> {
-    let mut found: Vec<&str> = Vec::new();
-    let mut frontier = vec![seat.to_string()];
-    while let Some(top) = frontier.pop() {
-        for l in m.links.iter().filter(|l| l.upper == top) {
-            if let Some(LowerEnd::Body(b)) = m.lower_end(l) {
-                let name = m.bodies[b].name.as_str();
-                if !found.contains(&name) && name != seat {
-                    found.push(name);
-                    frontier.push(name.to_string());
-                }
-            }
-        }
-    }
-    found
 }
 
 fn positive(what: &str, field: &str, v: f64, unit: &str) -> Result<(), String> {
