@@ -460,7 +460,7 @@ impl Model {
 #[cfg(test)]
 mod tests {
     /// What rests on the seat of the composed presets is their occupant part, body for body;
-    /// on the vehicle's body, the seat too; on the head, nothing.
+    /// on the vehicle's body, the seat too; on the head, nothing; under the seat, the vehicle.
     #[test]
     fn the_bodies_above_the_seat_are_the_occupant() {
         let occupant = crate::presets::load("wan-schimmels-4dof", &[]).unwrap();
@@ -477,6 +477,11 @@ mod tests {
             with_seat.sort();
             assert_eq!(on_body, with_seat, "{preset}: on the vehicle body");
             assert!(m.bodies_above("head").is_empty(), "{preset}: on the head");
+            // Going down from the seat: the vehicle's bodies, never a road contact or the occupant.
+            let below = m.bodies_below(m.seat_body().unwrap());
+            assert!(below.first().is_some_and(|b| b == "body"), "{preset}: {below:?}");
+            assert!(below.iter().all(|b| m.body_index(b).is_some() && !want.contains(b) && b != "seat"), "{preset}: {below:?}");
+            assert_eq!(below.len(), m.bodies.len() - want.len() - 1, "{preset}: every vehicle body");
         }
         // The occupant part alone rests on its contact named seat.
         let mut alone = occupant.bodies_above("seat");
